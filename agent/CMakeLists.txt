@@ -1,0 +1,13 @@
+# Core: the paper's behaviours summed into one steering acceleration (no DDS).
+add_library(swarmnet_agent_core STATIC
+  src/behaviors.cpp)
+target_include_directories(swarmnet_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarmnet_agent_core PUBLIC swarmnet_core)
+
+# Glue: mission, route, states in; state and steering command out.
+add_library(swarmnet_agent_app STATIC src/agent_app.cpp)
+target_include_directories(swarmnet_agent_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarmnet_agent_app PUBLIC swarmnet_agent_core swarmnet_dds)
+
+add_executable(swarm-agent src/main.cpp)
+target_link_libraries(swarm-agent PRIVATE swarmnet_agent_app Boost::program_options)

@@ -1,0 +1,15 @@
+# Core: kinematics, hazard detection, swarm metrics and the run report (no DDS).
+add_library(swarmnet_world_core STATIC
+  src/dynamics.cpp
+  src/metrics.cpp
+  src/report.cpp)
+target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core PRIVATE nlohmann_json::nlohmann_json)
+
+# Glue: scenario in, mission out; commands in, states, hits and status out.
+add_library(swarmnet_world_app STATIC src/world_app.cpp)
+target_include_directories(swarmnet_world_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarmnet_world_app PUBLIC swarmnet_world_core swarmnet_dds PRIVATE nlohmann_json::nlohmann_json)
+
+add_executable(swarm-world src/main.cpp)
+target_link_libraries(swarm-world PRIVATE swarmnet_world_app Boost::program_options)

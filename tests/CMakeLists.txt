@@ -1,0 +1,26 @@
+include(Catch)
+
+add_library(swarmnet_catch_main STATIC unit/catch_main.cpp)
+target_link_libraries(swarmnet_catch_main PUBLIC Catch2::Catch2)
+
+function(swarmnet_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE swarmnet_catch_main)
+  catch_discover_tests(${name} PROPERTIES LABELS unit)
+endfunction()
+
+swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp)
+target_link_libraries(unit_common PRIVATE swarmnet_core)
+target_compile_definitions(unit_common PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+swarmnet_unit_test(unit_planner unit/test_planner.cpp)
+target_link_libraries(unit_planner PRIVATE swarmnet_planner_core nlohmann_json::nlohmann_json)
+target_compile_definitions(unit_planner PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+swarmnet_unit_test(unit_behaviors unit/test_behaviors.cpp)
+target_link_libraries(unit_behaviors PRIVATE swarmnet_agent_core)
+
+swarmnet_unit_test(unit_world unit/test_dynamics.cpp unit/test_metrics.cpp unit/test_report.cpp)
+target_link_libraries(unit_world PRIVATE swarmnet_world_core nlohmann_json::nlohmann_json)
+
+add_subdirectory(integration)
