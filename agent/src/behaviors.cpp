@@ -1,1 +1,344 @@
-// placeholder
+#include "swarmnet/agent/behaviors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace swarmnet::agent {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTwoPi = 6.283185307179586476925286766559; // [rad]
+
+/// A parameter that must be a finite value >= 0; anything else reads as 0.
+double nonNeg(double x) { return std::isfinite(x) && x > 0.0 ? x : 0.0; }
+
+/// `v` when finite, else zero: the last line of defence of every term.
+Vec2 finiteOr0(const Vec2& v) { return isFinite(v) ? v : Vec2::Zero(); }
+
+/// |v| without intermediate overflow (finite v gives a finite result unless |v| > DBL_MAX).
+double safeNorm(const Vec2& v) { return std::hypot(v.x(), v.y()); }
+
+/// Unit vector of v, or `fallback` when v is shorter than eps or not finite. Scales by the
+/// largest component first, so huge finite vectors still normalise.
+Vec2 unitOr(const Vec2& v, const Vec2& fallback, double eps = kCoincidentEps) {
+  if (!isFinite(v)) {
+    return fallback;
+  }
+  const double m = std::max(std::abs(v.x()), std::abs(v.y()));
+  if (!(m > 0.0)) {
+    return fallback;
+  }
+  const Vec2 w = v / m;        // largest component is +-1
+  const double n = w.norm();   // in [1, sqrt 2]
+  if (!(m * n > eps)) {        // true norm, may be +inf for huge v: still > eps
+    return fallback;
+  }
+  return w / n;
+}
+
+/// v shortened to at most max_norm (>= 0); non-finite v gives zero. Overflow-safe.
+Vec2 clampNormSafe(const Vec2& v, double max_norm) {
+  if (!isFinite(v)) {
+    return Vec2::Zero();
+  }
+  const double n = safeNorm(v);
+  if (n <= max_norm) {
+    return v;
+  }
+  return unitOr(v, Vec2::Zero(), 0.0) * max_norm;
+}
+
+/// splitmix64 finaliser: a well-mixed 64-bit hash of x.
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+bool neighbourLess(const Neighbour& a, const Neighbour& b) {
+  if (a.id != b.id) {
+    return a.id < b.id;
+  }
+  if (a.position.x() != b.position.x()) {
+    return a.position.x() < b.position.x();
+  }
+  return a.position.y() < b.position.y();
+}
+
+} // namespace
+
+// ---------------------------------------------------------------------------------------------
+Vec2 onTopDirection(std::uint32_t self_id, std::uint32_t other_id) {
+  const std::uint32_t lo = std::min(self_id, other_id);
+  const std::uint32_t hi = std::max(self_id, other_id);
+  const std::uint64_t h = mix64((static_cast<std::uint64_t>(lo) << 32) | hi);
+  // Top 53 bits -> [0, 1) -> angle [rad]. Sign from the ordering, so the pair gets u and -u.
+  const double angle = static_cast<double>(h >> 11) * 0x1.0p-53 * kTwoPi;
+  const Vec2 u(std::cos(angle), std::sin(angle));
+  return self_id <= other_id ? u : Vec2(-u);
+}
+
+Vec2 neighbourTerm(std::uint32_t self_id, const Vec2& self, const std::vector<Neighbour>& others,
+                   const BehaviorParams& p) {
+  if (!isFinite(self)) {
+    return Vec2::Zero();
+  }
+  const double r = nonNeg(p.sense_radius);
+  const double d = nonNeg(p.desired_distance);
+
+  // Select, then sort: the sum below is then independent of the order of `others`.
+  std::vector<const Neighbour*> nb;
+  nb.reserve(others.size());
+  for (const Neighbour& o : others) {
+    if (o.id == self_id || !isFinite(o.position)) {
+      continue;
+    }
+    const double dist = safeNorm(o.position - self);
+    if (dist < r) { // also rejects +inf (overflowed difference)
+      nb.push_back(&o);
+    }
+  }
+  if (nb.empty()) {
+    return Vec2::Zero();
+  }
+  std::sort(nb.begin(), nb.end(), [](const Neighbour* a, const Neighbour* b) { return neighbourLess(*a, *b); });
+
+  Vec2 sum = Vec2::Zero();
+  for (const Neighbour* o : nb) {
+    const Vec2 diff = o->position - self;
+    const double dist = safeNorm(diff);
+    const Vec2 dir = unitOr(diff, onTopDirection(self_id, o->id));
+    sum += dir * (dist - d); // [m/s]: farther than d -> toward, nearer -> away
+  }
+  return finiteOr0(sum / static_cast<double>(nb.size()));
+}
+
+// ---------------------------------------------------------------------------------------------
+Vec2 threatTerm(const Vec2& self, const Vec2& velocity, const std::vector<Threat>& threats,
+                const BehaviorParams& p) {
+  if (!isFinite(self)) {
+    return Vec2::Zero();
+  }
+  const double l = nonNeg(p.safety_margin);
+  const double gain = nonNeg(p.threat_gain);
+  const double push_max = nonNeg(p.threat_push_max);
+  // Exactly at a centre: back out the way the UAV came, or +x when it is not moving.
+  const Vec2 at_centre = unitOr(-velocity, Vec2::UnitX());
+
+  Vec2 sum = Vec2::Zero();
+  for (const Threat& t : threats) {
+    if (!isFinite(t.center) || !std::isfinite(t.radius) || t.radius < 0.0) {
+      continue;
+    }
+    const Vec2 diff = self - t.center;
+    const double dist = safeNorm(diff);
+    const double margin = t.radius + l; // [m] outer edge of the threat's influence
+    if (!(dist <= margin)) {
+      continue;
+    }
+    const double push = std::min(gain * (margin - dist), push_max); // [m/s], >= 0
+    sum += unitOr(diff, at_centre) * push;
+  }
+  return finiteOr0(sum);
+}
+
+// ---------------------------------------------------------------------------------------------
+double arrivalScale(const Vec2& self, const Vec2& final_target, const BehaviorParams& p) {
+  const double ar = nonNeg(p.arrival_radius);
+  if (!(ar > 0.0)) {
+    return 1.0;
+  }
+  const double dist = safeNorm(final_target - self);
+  if (!std::isfinite(dist)) {
+    return 1.0; // NaN or overflow: far away
+  }
+  return std::min(1.0, dist / ar);
+}
+
+Vec2 migrationTerm(const Vec2& self, const Vec2& goal, const Vec2& final_target, const BehaviorParams& p) {
+  const double v = nonNeg(p.migration_speed);
+  const Vec2 dir = unitOr(goal - self, Vec2::Zero()); // zero at the goal
+  return finiteOr0(dir * (v * arrivalScale(self, final_target, p)));
+}
+
+// ---------------------------------------------------------------------------------------------
+Polyline::Projection projectOnWindow(const Polyline& route, const Vec2& q, double s_min, double s_max) {
+  Polyline::Projection best;
+  best.distance = kInf;
+  const auto& pts = route.points();
+  if (pts.empty()) {
+    return best;
+  }
+  const double len = route.length();
+  double lo = std::isfinite(s_min) ? std::clamp(s_min, 0.0, len) : 0.0;
+  double hi = std::isfinite(s_max) ? std::clamp(s_max, 0.0, len) : len;
+  if (hi < lo) {
+    hi = lo;
+  }
+  best.s = lo;
+  best.point = route.pointAt(lo);
+  if (!isFinite(q)) {
+    return best;
+  }
+  if (pts.size() == 1) {
+    best.distance = safeNorm(q - pts[0]);
+    return best;
+  }
+  double seg_start = 0.0; // [m] arc length at pts[i]
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const double seg_len = (pts[i + 1] - pts[i]).norm();
+    const double seg_end = seg_start + seg_len;
+    // Part of this segment inside the window, as arc lengths [a, b].
+    const double a = std::max(lo, seg_start);
+    const double b = std::min(hi, seg_end);
+    if (a <= b) {
+      Vec2 pa = pts[i];
+      Vec2 pb = pts[i];
+      if (seg_len > 0.0) {
+        const Vec2 dir = (pts[i + 1] - pts[i]) / seg_len;
+        pa = pts[i] + dir * (a - seg_start);
+        pb = pts[i] + dir * (b - seg_start);
+      }
+      double t = 0.0;
+      const Vec2 c = closestPointOnSegment(q, pa, pb, &t);
+      if (!std::isfinite(t)) {
+        t = 0.0;
+      }
+      const double dist = safeNorm(q - c);
+      if (dist < best.distance) { // strict: ties keep the smallest arc length
+        best.distance = dist;
+        best.segment = i;
+        best.point = isFinite(c) ? c : pa;
+        best.s = a + t * (b - a);
+      }
+    }
+    seg_start = seg_end;
+  }
+  return best;
+}
+
+Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const BehaviorParams& p, double s_min,
+                    double s_max) {
+  if (route.empty() || !isFinite(self.position)) {
+    return Vec2::Zero();
+  }
+  Vec2 predicted = self.position + self.velocity * nonNeg(p.path_predict_time);
+  if (!isFinite(predicted)) {
+    predicted = self.position; // non-finite or overflowing velocity: no prediction
+  }
+  const Polyline::Projection proj = projectOnWindow(route, predicted, s_min, s_max);
+  if (proj.distance <= nonNeg(p.path_radius)) {
+    return Vec2::Zero(); // on the path (within its radius): nothing to correct
+  }
+  const Vec2 seek = route.pointAt(proj.s + nonNeg(p.path_lookahead));
+  return finiteOr0(unitOr(seek - self.position, Vec2::Zero()) * nonNeg(p.migration_speed));
+}
+
+Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const BehaviorParams& p) {
+  return pathFollowTerm(self, route, p, 0.0, route.length());
+}
+
+// ---------------------------------------------------------------------------------------------
+void combineTerms(BehaviorTerms& t, const Vec2& velocity, const BehaviorParams& p) {
+  const Vec2 sum = nonNeg(p.w_neighbour) * t.neighbour + nonNeg(p.w_threat) * t.threat +
+                   nonNeg(p.w_migration) * t.migration + nonNeg(p.w_path) * t.path;
+  t.desired_velocity = clampNormSafe(sum, nonNeg(p.max_speed));
+  // response_time is validated > 0; guard anyway so 0 cannot divide (1 ms floor).
+  const double tau = std::max(nonNeg(p.response_time), 1e-3); // [s]
+  const Vec2 v = isFinite(velocity) ? velocity : Vec2::Zero();
+  // (desired - v) / tau, computed overflow-safely for huge finite v.
+  Vec2 dv = t.desired_velocity - v;
+  if (!isFinite(dv)) {
+    dv = -v;
+  }
+  const double max_accel = nonNeg(p.max_accel);
+  const double n = safeNorm(dv);
+  Vec2 a = Vec2::Zero();
+  if (std::isfinite(n / tau) && n / tau <= max_accel) {
+    a = dv / tau;
+  } else {
+    a = unitOr(dv, Vec2::Zero(), 0.0) * max_accel;
+  }
+  t.acceleration = finiteOr0(a);
+}
+
+// ---------------------------------------------------------------------------------------------
+void SwarmBehavior::setThreats(std::vector<Threat> threats) {
+  threats.erase(std::remove_if(threats.begin(), threats.end(),
+                               [](const Threat& t) {
+                                 return !isFinite(t.center) || !std::isfinite(t.radius) || t.radius < 0.0;
+                               }),
+                threats.end());
+  threats_ = std::move(threats);
+}
+
+void SwarmBehavior::setTarget(const Vec2& target) {
+  if (isFinite(target)) {
+    target_ = target;
+  }
+}
+
+void SwarmBehavior::setRoute(std::vector<Vec2> waypoints) {
+  waypoints.erase(std::remove_if(waypoints.begin(), waypoints.end(), [](const Vec2& w) { return !isFinite(w); }),
+                  waypoints.end());
+  route_ = Polyline(std::move(waypoints));
+  if (!std::isfinite(route_.length())) { // waypoints so far apart the length overflows: unusable
+    route_ = Polyline();
+  }
+  progress_ = 0.0;
+}
+
+void SwarmBehavior::setProgressWindow(double window) {
+  if (std::isfinite(window) && window >= 0.0) {
+    window_ = window;
+  }
+}
+
+void SwarmBehavior::setProgress(double s) {
+  if (std::isfinite(s)) {
+    progress_ = std::clamp(s, 0.0, route_.length());
+  }
+}
+
+BehaviorTerms SwarmBehavior::update(std::uint32_t self_id, const Kinematics& self,
+                                    const std::vector<Neighbour>& others) {
+  BehaviorTerms t;
+  if (!isFinite(self.position) || !isFinite(self.velocity)) {
+    return t; // no trustworthy own state: command nothing
+  }
+  const Vec2& q = self.position;
+
+  scratch_.clear();
+  for (const Neighbour& o : others) {
+    if (o.id != self_id && isFinite(o.position) && isFinite(o.velocity)) {
+      scratch_.push_back(o);
+    }
+  }
+  t.neighbour = neighbourTerm(self_id, q, scratch_, params_);
+  t.threat = threatTerm(q, self.velocity, threats_, params_);
+
+  const double arrival = arrivalScale(q, target_, params_);
+  if (hasRoute()) {
+    // Progress: projection of the current position on [progress, progress + window]; never back.
+    const Polyline::Projection proj = projectOnWindow(route_, q, progress_, progress_ + window_);
+    if (proj.s > progress_) {
+      progress_ = proj.s;
+    }
+    goal_ = route_.pointAt(progress_ + nonNeg(params_.migration_lookahead));
+    // Reynolds projection in the same window. Scaled by the arrival factor: at the route's end the
+    // path degenerates to its end point, and an unscaled seek (v toward the end point from anyone
+    // outside path_radius) would squeeze the whole swarm onto the target at full speed.
+    t.path = pathFollowTerm(self, route_, params_, progress_, progress_ + window_) * arrival;
+  } else {
+    goal_ = target_;
+  }
+  t.migration = migrationTerm(q, goal_, target_, params_);
+
+  combineTerms(t, self.velocity, params_);
+  return t;
+}
+
+} // namespace swarmnet::agent

@@ -1,1 +1,35 @@
-int main() { return 0; }
+// swarm-agent: one UAV of the swarm.
+#include "swarmnet/agent/agent_app.hpp"
+#include "swarmnet/cli.hpp"
+#include "swarmnet/logging.hpp"
+#include "swarmnet/shutdown.hpp"
+
+int main(int argc, char** argv) {
+  swarmnet::ShutdownSignal shutdown; // first: blocks SIGINT/SIGTERM before any thread starts
+  return swarmnet::cli::guarded("swarm-agent", [&] {
+    namespace po = boost::program_options;
+    swarmnet::cli::CommonOptions common;
+    swarmnet::agent::AgentOptions opt;
+    po::options_description desc("swarm-agent options");
+    desc.add_options()
+        ("id", po::value<std::uint32_t>(&opt.id)->required(), "UAV id, 1..N (slot N of the mission's start positions)")
+        ("lease", po::value<double>(&opt.lease_s)->default_value(1.0), "[s] liveliness lease of the agent's writers")
+        ("persist", po::bool_switch(&opt.persist), "stay up after the run finishes and join the next run");
+    swarmnet::cli::addCommonOptions(desc, common);
+    if (const int rc = swarmnet::cli::parse("swarm-agent", "--id N [--domain N]", desc, argc, argv, common); rc >= 0) {
+      return rc;
+    }
+    if (opt.id == 0) {
+      std::cerr << "swarm-agent: error: option '--id' must be >= 1\n";
+      return swarmnet::cli::kUsageError;
+    }
+    if (!(opt.lease_s > 0.0)) {
+      std::cerr << "swarm-agent: error: option '--lease' must be > 0\n";
+      return swarmnet::cli::kUsageError;
+    }
+    opt.dds = common.dds;
+    auto log = swarmnet::makeLogger("agent-" + std::to_string(opt.id), common.log_level);
+    swarmnet::agent::AgentApp app(opt, log);
+    return app.run(shutdown);
+  });
+}

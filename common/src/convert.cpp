@@ -1,1 +1,185 @@
-// placeholder
+#include "swarmnet/convert.hpp"
+
+#include <cmath>
+
+namespace swarmnet {
+
+MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(s.name) {
+  for (const auto& t : s.threats) {
+    threats_.push_back(swarmnet_msg_Threat{toMsg(t.center), t.radius});
+  }
+  for (const auto& u : s.uavs) {
+    slots_.push_back(toMsg(u));
+  }
+  msg_.run_id = run_id;
+  msg_.scenario_name = const_cast<char*>(name_.c_str());
+  msg_.clock = s.clock == ClockMode::Lockstep ? swarmnet_msg_CLOCK_LOCKSTEP : swarmnet_msg_CLOCK_REALTIME;
+  msg_.dt = s.world.dt;
+  msg_.duration = s.world.duration;
+  msg_.collision_radius = s.world.collision_radius;
+  msg_.target_radius = s.world.target_radius;
+  msg_.target = toMsg(s.target);
+  msg_.threats = {static_cast<uint32_t>(threats_.size()), static_cast<uint32_t>(threats_.size()), threats_.data(), false};
+  msg_.start_slots = {static_cast<uint32_t>(slots_.size()), static_cast<uint32_t>(slots_.size()), slots_.data(), false};
+  msg_.planner.k = s.planner.k;
+  msg_.planner.mode = s.planner.mode == CostMode::Paper ? swarmnet_msg_COST_PAPER : swarmnet_msg_COST_SAFE;
+  msg_.planner.clearance = s.planner.clearance;
+  const auto& b = s.behavior;
+  auto& m = msg_.behavior;
+  m.desired_distance = b.desired_distance;
+  m.sense_radius = b.sense_radius;
+  m.safety_margin = b.safety_margin;
+  m.migration_speed = b.migration_speed;
+  m.max_speed = b.max_speed;
+  m.max_accel = b.max_accel;
+  m.threat_push_max = b.threat_push_max;
+  m.threat_gain = b.threat_gain;
+  m.path_radius = b.path_radius;
+  m.path_predict_time = b.path_predict_time;
+  m.path_lookahead = b.path_lookahead;
+  m.migration_lookahead = b.migration_lookahead;
+  m.arrival_radius = b.arrival_radius;
+  m.response_time = b.response_time;
+  m.w_neighbour = b.w_neighbour;
+  m.w_threat = b.w_threat;
+  m.w_migration = b.w_migration;
+  m.w_path = b.w_path;
+}
+
+Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
+  Scenario s;
+  s.source = "mission topic";
+  s.name = msg.scenario_name != nullptr ? msg.scenario_name : "";
+  s.clock = msg.clock == swarmnet_msg_CLOCK_REALTIME ? ClockMode::Realtime : ClockMode::Lockstep;
+  s.world.dt = msg.dt;
+  s.world.duration = msg.duration;
+  s.world.collision_radius = msg.collision_radius;
+  s.world.target_radius = msg.target_radius;
+  s.target = toVec2(msg.target);
+  for (uint32_t i = 0; i < msg.threats._length; ++i) {
+    s.threats.push_back(Threat{toVec2(msg.threats._buffer[i].center), msg.threats._buffer[i].radius});
+  }
+  for (uint32_t i = 0; i < msg.start_slots._length; ++i) {
+    s.uavs.push_back(toVec2(msg.start_slots._buffer[i]));
+  }
+  s.planner.k = msg.planner.k;
+  s.planner.mode = msg.planner.mode == swarmnet_msg_COST_PAPER ? CostMode::Paper : CostMode::Safe;
+  s.planner.clearance = msg.planner.clearance;
+  const auto& m = msg.behavior;
+  auto& b = s.behavior;
+  b.desired_distance = m.desired_distance;
+  b.sense_radius = m.sense_radius;
+  b.safety_margin = m.safety_margin;
+  b.migration_speed = m.migration_speed;
+  b.max_speed = m.max_speed;
+  b.max_accel = m.max_accel;
+  b.threat_push_max = m.threat_push_max;
+  b.threat_gain = m.threat_gain;
+  b.path_radius = m.path_radius;
+  b.path_predict_time = m.path_predict_time;
+  b.path_lookahead = m.path_lookahead;
+  b.migration_lookahead = m.migration_lookahead;
+  b.arrival_radius = m.arrival_radius;
+  b.response_time = m.response_time;
+  b.w_neighbour = m.w_neighbour;
+  b.w_threat = m.w_threat;
+  b.w_migration = m.w_migration;
+  b.w_path = m.w_path;
+  validateScenario(s);
+  return s;
+}
+
+RouteMessage::RouteMessage(const RouteData& r) : mode_(r.mode) {
+  for (const auto& w : r.waypoints) {
+    waypoints_.push_back(toMsg(w));
+  }
+  for (const auto& e : r.voronoi_edges) {
+    edges_.push_back(swarmnet_msg_Segment2{toMsg(e.first), toMsg(e.second)});
+  }
+  msg_.run_id = r.run_id;
+  msg_.version = r.version;
+  msg_.waypoints = {static_cast<uint32_t>(waypoints_.size()), static_cast<uint32_t>(waypoints_.size()), waypoints_.data(), false};
+  msg_.cost = r.cost;
+  msg_.length = r.length;
+  msg_.threat_cost = r.threat_cost;
+  msg_.k = r.k;
+  msg_.mode = const_cast<char*>(mode_.c_str());
+  msg_.voronoi_edges = {static_cast<uint32_t>(edges_.size()), static_cast<uint32_t>(edges_.size()), edges_.data(), false};
+}
+
+std::optional<RouteData> routeFromMsg(const swarmnet_msg_Route& m, std::string* why) {
+  RouteData r;
+  r.run_id = m.run_id;
+  r.version = m.version;
+  r.cost = m.cost;
+  r.length = m.length;
+  r.threat_cost = m.threat_cost;
+  r.k = m.k;
+  r.mode = m.mode != nullptr ? m.mode : "";
+  for (uint32_t i = 0; i < m.waypoints._length; ++i) {
+    const Vec2 p = toVec2(m.waypoints._buffer[i]);
+    if (!isFinite(p)) {
+      *why = "waypoint " + std::to_string(i) + " is not finite";
+      return std::nullopt;
+    }
+    r.waypoints.push_back(p);
+  }
+  if (r.waypoints.empty()) {
+    *why = "no waypoints";
+    return std::nullopt;
+  }
+  for (uint32_t i = 0; i < m.voronoi_edges._length; ++i) {
+    const Vec2 a = toVec2(m.voronoi_edges._buffer[i].a);
+    const Vec2 b = toVec2(m.voronoi_edges._buffer[i].b);
+    if (isFinite(a) && isFinite(b)) {
+      r.voronoi_edges.emplace_back(a, b);
+    }
+  }
+  return r;
+}
+
+namespace {
+bool checkKinematics(std::uint32_t id, std::uint32_t uav_count, double x, double y, double vx, double vy, double t,
+                     double max_speed, std::string* why) {
+  if (id < 1 || id > uav_count) {
+    *why = "unknown UAV id " + std::to_string(id) + " (mission has 1.." + std::to_string(uav_count) + ")";
+    return false;
+  }
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(vx) || !std::isfinite(vy) || !std::isfinite(t)) {
+    *why = "non-finite field from UAV " + std::to_string(id);
+    return false;
+  }
+  // Twice the limit leaves room for rounding and realtime jitter; far beyond it is a broken sender.
+  if (std::hypot(vx, vy) > 2.0 * max_speed) {
+    *why = "speed " + std::to_string(std::hypot(vx, vy)) + " m/s of UAV " + std::to_string(id) + " far beyond the limit";
+    return false;
+  }
+  return true;
+}
+} // namespace
+
+bool checkUavState(const swarmnet_msg_UavState& s, std::uint32_t uav_count, double max_speed, std::string* why) {
+  return checkKinematics(s.id, uav_count, s.x, s.y, s.vx, s.vy, s.t, max_speed, why);
+}
+
+bool checkWorldState(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_count, double max_speed, std::string* why) {
+  return checkKinematics(s.id, uav_count, s.x, s.y, s.vx, s.vy, s.t, max_speed, why);
+}
+
+bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count, double max_accel, std::string* why) {
+  if (c.id < 1 || c.id > uav_count) {
+    *why = "command for unknown UAV id " + std::to_string(c.id);
+    return false;
+  }
+  if (!std::isfinite(c.ax) || !std::isfinite(c.ay)) {
+    *why = "non-finite command from UAV " + std::to_string(c.id);
+    return false;
+  }
+  if (std::hypot(c.ax, c.ay) > 2.0 * max_accel) {
+    *why = "acceleration demand of UAV " + std::to_string(c.id) + " far beyond the limit";
+    return false;
+  }
+  return true;
+}
+
+} // namespace swarmnet

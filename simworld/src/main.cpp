@@ -1,1 +1,59 @@
-int main() { return 0; }
+// swarm-world: loads the scenario, publishes the mission, integrates the UAVs, reports the run.
+#include "swarmnet/cli.hpp"
+#include "swarmnet/logging.hpp"
+#include "swarmnet/shutdown.hpp"
+#include "swarmnet/world/world_app.hpp"
+
+int main(int argc, char** argv) {
+  swarmnet::ShutdownSignal shutdown; // first: blocks SIGINT/SIGTERM before any thread starts
+  return swarmnet::cli::guarded("swarm-world", [&] {
+    namespace po = boost::program_options;
+    swarmnet::cli::CommonOptions common;
+    swarmnet::world::WorldOptions opt;
+    std::string clock;
+    bool check_only = false;
+    po::options_description desc("swarm-world options");
+    desc.add_options()
+        ("scenario", po::value<std::string>(&opt.scenario_path)->required(), "scenario YAML file")
+        ("check", po::bool_switch(&check_only), "only check the scenario: print its UAV count and exit")
+        ("mode", po::value<std::string>(&clock), "clock: lockstep or realtime (default: the scenario's)")
+        ("out", po::value<std::string>(&opt.out_dir), "folder for report.json, trajectories.csv and the SVG pictures")
+        ("start-timeout", po::value<double>(&opt.start_timeout_s)->default_value(30.0),
+         "[s] wait this long for every agent before starting without the missing ones")
+        ("lease", po::value<double>(&opt.lease_s)->default_value(1.0), "[s] liveliness lease of the world's writers")
+        ("progress", po::value<double>(&opt.progress_interval_s)->default_value(1.0),
+         "[s] simulated time between progress lines");
+    swarmnet::cli::addCommonOptions(desc, common);
+    if (const int rc = swarmnet::cli::parse("swarm-world", "--scenario FILE [--mode lockstep|realtime] [--out DIR] [--domain N]",
+                                            desc, argc, argv, common);
+        rc >= 0) {
+      return rc;
+    }
+    if (!clock.empty()) {
+      if (clock == "lockstep") {
+        opt.clock = swarmnet::ClockMode::Lockstep;
+      } else if (clock == "realtime") {
+        opt.clock = swarmnet::ClockMode::Realtime;
+      } else {
+        std::cerr << "swarm-world: error: option '--mode' must be lockstep or realtime, got '" << clock << "'\n";
+        return swarmnet::cli::kUsageError;
+      }
+    }
+    if (!(opt.start_timeout_s > 0.0) || !(opt.lease_s > 0.0) || !(opt.progress_interval_s > 0.0)) {
+      std::cerr << "swarm-world: error: --start-timeout, --lease and --progress must be > 0\n";
+      return swarmnet::cli::kUsageError;
+    }
+    opt.dds = common.dds;
+    auto log = swarmnet::makeLogger("world", common.log_level);
+    auto scenario = swarmnet::loadScenarioFile(opt.scenario_path);
+    if (check_only) {
+      for (const auto& w : scenario.warnings) {
+        std::cerr << "swarm-world: warning: " << opt.scenario_path << ": " << w << "\n";
+      }
+      std::cout << scenario.uavs.size() << "\n";
+      return 0;
+    }
+    swarmnet::world::WorldApp app(opt, std::move(scenario), log);
+    return app.run(shutdown);
+  });
+}

@@ -1,1 +1,195 @@
-// placeholder
+#include "swarmnet/world/metrics.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace swarmnet::world {
+namespace {
+
+/// Edge of the sense graph. A NaN distance compares false, so a UAV with a non-finite position
+/// has no edge.
+bool senses(const Vec2& a, const Vec2& b, double sense_radius) {
+  return (a - b).norm() < sense_radius;
+}
+
+/// Cosine of the angle between two velocities; 0 when either is (nearly) still or not finite.
+double velocityCosine(const Vec2& a, const Vec2& b) {
+  const double na = a.norm();
+  const double nb = b.norm();
+  if (!(na > kStillSpeed) || !(nb > kStillSpeed) || !std::isfinite(na) || !std::isfinite(nb)) {
+    return 0.0;
+  }
+  return std::clamp(a.dot(b) / (na * nb), -1.0, 1.0);
+}
+
+/// Disjoint-set root with path halving.
+std::size_t findRoot(std::vector<std::size_t>& parent, std::size_t i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+} // namespace
+
+std::size_t senseComponents(const std::vector<Vec2>& pos, double sense_radius) {
+  const std::size_t n = pos.size();
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  std::size_t components = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (!senses(pos[i], pos[j], sense_radius)) {
+        continue;
+      }
+      const std::size_t ri = findRoot(parent, i);
+      const std::size_t rj = findRoot(parent, j);
+      if (ri != rj) {
+        parent[std::max(ri, rj)] = std::min(ri, rj);
+        --components;
+      }
+    }
+  }
+  return components;
+}
+
+SwarmMetrics computeMetrics(const std::vector<Vec2>& pos, const std::vector<Vec2>& vel,
+                            double sense_radius, double collision_radius) {
+  if (pos.size() != vel.size()) {
+    throw std::invalid_argument("computeMetrics: " + std::to_string(pos.size()) +
+                                " positions but " + std::to_string(vel.size()) + " velocities");
+  }
+  const std::size_t n = pos.size();
+  SwarmMetrics m;
+  if (n == 0) {
+    m.order = 0.0;
+    m.safety = 1.0;
+    m.union_ = 0.0;
+    m.connectivity = 0.0;
+    return m;
+  }
+
+  // Order: per UAV the mean cosine with its neighbours, then the mean over UAVs that have any.
+  double order_sum = 0.0;
+  std::size_t order_count = 0;
+  // Safety: pairs closer than twice the collision radius.
+  std::size_t close_pairs = 0;
+  // Unweighted Laplacian of the sense graph.
+  Eigen::MatrixXd laplacian = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n),
+                                                    static_cast<Eigen::Index>(n));
+  const double close_distance = 2.0 * collision_radius; // [m]
+  for (std::size_t i = 0; i < n; ++i) {
+    double cos_sum = 0.0;
+    std::size_t neighbours = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) {
+        continue;
+      }
+      const double d = (pos[i] - pos[j]).norm(); // [m]
+      if (j > i && d < close_distance) {
+        ++close_pairs;
+      }
+      if (d < sense_radius) {
+        cos_sum += velocityCosine(vel[i], vel[j]);
+        ++neighbours;
+        const auto ei = static_cast<Eigen::Index>(i);
+        const auto ej = static_cast<Eigen::Index>(j);
+        laplacian(ei, ej) = -1.0;
+        laplacian(ei, ei) += 1.0;
+      }
+    }
+    if (neighbours > 0) {
+      order_sum += cos_sum / static_cast<double>(neighbours);
+      ++order_count;
+    }
+  }
+  m.order = order_count > 0 ? std::clamp(order_sum / static_cast<double>(order_count), -1.0, 1.0)
+                            : 0.0;
+
+  if (n < 2) {
+    m.safety = 1.0;
+    m.union_ = 1.0;
+    m.connectivity = 0.0;
+    return m;
+  }
+  const double pairs = static_cast<double>(n) * static_cast<double>(n - 1) / 2.0;
+  m.safety = std::clamp(1.0 - static_cast<double>(close_pairs) / pairs, 0.0, 1.0);
+
+  const std::size_t components = senseComponents(pos, sense_radius);
+  m.union_ = static_cast<double>(n - components) / static_cast<double>(n - 1);
+
+  if (components > 1) {
+    // lambda_2 of a disconnected graph is exactly 0; do not let round-off make it 1e-16.
+    m.connectivity = 0.0;
+  } else {
+    // Connected: lambda_2 >= 4 / (N * diameter) >= 4 / N^2, far above round-off.
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(laplacian,
+                                                                Eigen::EigenvaluesOnly);
+    double lambda2 = 0.0;
+    if (solver.info() == Eigen::Success) {
+      lambda2 = solver.eigenvalues()(1); // ascending order
+    }
+    m.connectivity = std::clamp(lambda2 / static_cast<double>(n), 0.0, 1.0);
+  }
+  return m;
+}
+
+double minSeparation(const std::vector<Vec2>& pos) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    for (std::size_t j = i + 1; j < pos.size(); ++j) {
+      const double d = (pos[i] - pos[j]).norm();
+      if (d < best) { // NaN compares false and is skipped
+        best = d;
+      }
+    }
+  }
+  return best;
+}
+
+double minThreatClearance(const std::vector<Vec2>& pos, const std::vector<Threat>& threats) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec2& p : pos) {
+    for (const Threat& t : threats) {
+      const double c = (p - t.center).norm() - t.radius;
+      if (c < best) {
+        best = c;
+      }
+    }
+  }
+  return best;
+}
+
+void MetricSeries::add(double value) {
+  if (!std::isfinite(value)) {
+    return;
+  }
+  if (count_ == 0 || value < min_) {
+    min_ = value;
+  }
+  sum_ += value;
+  last_ = value;
+  ++count_;
+}
+
+double MetricSeries::min() const {
+  return count_ == 0 ? std::numeric_limits<double>::quiet_NaN() : min_;
+}
+
+double MetricSeries::mean() const {
+  return count_ == 0 ? std::numeric_limits<double>::quiet_NaN()
+                     : sum_ / static_cast<double>(count_);
+}
+
+double MetricSeries::last() const {
+  return count_ == 0 ? std::numeric_limits<double>::quiet_NaN() : last_;
+}
+
+} // namespace swarmnet::world

@@ -1,1 +1,470 @@
-// placeholder
+#include "swarmnet/world/world_app.hpp"
+
+#include "swarmnet/convert.hpp"
+#include "swarmnet/qos.hpp"
+#include "swarmnet/topics.hpp"
+#include "swarmnet/world/sim_world.hpp"
+
+#include <chrono>
+#include <random>
+#include <thread>
+
+namespace swarmnet::world {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr dds_attach_t kStop = 1;
+constexpr dds_attach_t kData = 2;
+
+std::uint64_t newRunId() {
+  std::random_device rd;
+  const auto now = static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  std::uint64_t id = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ now;
+  return id == 0 ? 1 : id;
+}
+
+swarmnet_msg_UavStatus toMsg(UavStatus s) {
+  switch (s) {
+    case UavStatus::Waiting: return swarmnet_msg_UAV_WAITING;
+    case UavStatus::Active: return swarmnet_msg_UAV_ACTIVE;
+    case UavStatus::Arrived: return swarmnet_msg_UAV_ARRIVED;
+    case UavStatus::Lost: return swarmnet_msg_UAV_LOST;
+    case UavStatus::Absent: return swarmnet_msg_UAV_ABSENT;
+  }
+  return swarmnet_msg_UAV_LOST;
+}
+
+} // namespace
+
+struct WorldApp::Impl {
+  struct AgentView {
+    bool alive = false;
+    std::uint32_t route_version = 0;
+  };
+
+  Impl(WorldOptions o, Scenario s, std::shared_ptr<spdlog::logger> l)
+      : opt(std::move(o)),
+        scenario(std::move(s)),
+        log(std::move(l)),
+        lease(static_cast<dds_duration_t>(opt.lease_s * 1e9)),
+        pp(opt.dds),
+        t_mission(pp, qos::mission()),
+        t_route(pp, qos::route()),
+        t_agent(pp, qos::state(lease)),
+        t_cmd(pp, qos::command(lease)),
+        t_world(pp, qos::state(lease)),
+        t_hit(pp, qos::event()),
+        t_status(pp, qos::status()),
+        w_mission(pp, t_mission, qos::mission()),
+        w_world(pp, t_world, qos::state(lease)),
+        w_hit(pp, t_hit, qos::event()),
+        w_status(pp, t_status, qos::status()),
+        r_route(pp, t_route, qos::route()),
+        r_agent(pp, t_agent, qos::state(lease)),
+        r_cmd(pp, t_cmd, qos::command(lease)),
+        c_route(r_route.get()),
+        c_agent(r_agent.get()),
+        c_cmd(r_cmd.get()),
+        g_stop(pp),
+        ws(pp),
+        sim(scenario),
+        run_id(newRunId()),
+        agents(scenario.uavs.size()),
+        cmd_tick(scenario.uavs.size(), -1) {
+    ws.attach(g_stop.get(), kStop);
+    ws.attach(c_route.get(), kData);
+    ws.attach(c_agent.get(), kData);
+    ws.attach(c_cmd.get(), kData);
+  }
+
+  WorldOptions opt;
+  Scenario scenario;
+  std::shared_ptr<spdlog::logger> log;
+  dds_duration_t lease;
+  dds::Participant pp;
+  dds::Topic<swarmnet_msg_Mission> t_mission;
+  dds::Topic<swarmnet_msg_Route> t_route;
+  dds::Topic<swarmnet_msg_UavState> t_agent;
+  dds::Topic<swarmnet_msg_SteeringCommand> t_cmd;
+  dds::Topic<swarmnet_msg_WorldUavState> t_world;
+  dds::Topic<swarmnet_msg_HitEvent> t_hit;
+  dds::Topic<swarmnet_msg_SwarmStatus> t_status;
+  dds::Writer<swarmnet_msg_Mission> w_mission;
+  dds::Writer<swarmnet_msg_WorldUavState> w_world;
+  dds::Writer<swarmnet_msg_HitEvent> w_hit;
+  dds::Writer<swarmnet_msg_SwarmStatus> w_status;
+  dds::Reader<swarmnet_msg_Route> r_route;
+  dds::Reader<swarmnet_msg_UavState> r_agent;
+  dds::Reader<swarmnet_msg_SteeringCommand> r_cmd;
+  dds::ReadCondition c_route, c_agent, c_cmd;
+  dds::GuardCondition g_stop;
+  dds::WaitSet ws;
+  SimWorld sim;
+  std::uint64_t run_id;
+  std::vector<AgentView> agents;
+  std::vector<std::int64_t> cmd_tick;
+  std::optional<RouteData> route;
+  bool running = false;
+  bool status_dirty = true;
+  RateLimiter bad_sample_limiter;
+  std::uint64_t dropped = 0;
+  std::vector<FaultRecord> faults;
+
+  void dropSample(const std::string& why) {
+    ++dropped;
+    std::uint64_t held = 0;
+    if (bad_sample_limiter.allow(held)) {
+      log->warn("dropped a bad sample: {} ({} more dropped since the last warning, {} in all)", why, held, dropped);
+    }
+  }
+
+  void agentGone(std::uint32_t id, const char* how) {
+    auto& a = agents[id - 1];
+    const bool was_alive = a.alive;
+    a.alive = false;
+    if (running && sim.flying(id)) {
+      sim.markLost(id);
+      log->warn("UAV {} lost at t = {:.2f} s: its agent {}", id, sim.time(), how);
+      status_dirty = true;
+    } else if (!running && was_alive) {
+      log->info("agent of UAV {} left before the start ({})", id, how);
+    }
+  }
+
+  void poll() {
+    r_route.take([&](const swarmnet_msg_Route& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        return;
+      }
+      std::string why;
+      auto r = routeFromMsg(m, &why);
+      if (!r) {
+        dropSample("route: " + why);
+        return;
+      }
+      if (r->run_id != run_id) {
+        return; // planned for another run of the world
+      }
+      if (!route || route->version != r->version) {
+        log->info("route version {:#010x}: {} waypoints, length {:.1f} m, cost {:.6g} ({})", r->version,
+                  r->waypoints.size(), r->length, r->cost, r->mode);
+      }
+      route = std::move(*r);
+    });
+    const auto n = sim.uavCount();
+    r_agent.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
+      if (m.id < 1 || m.id > n) {
+        if (info.valid_data) {
+          dropSample("agent state for unknown UAV id " + std::to_string(m.id));
+        }
+        return;
+      }
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE) {
+          agentGone(m.id, info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "left" : "lost its liveliness");
+        }
+        return;
+      }
+      std::string why;
+      if (!checkUavState(m, n, scenario.behavior.max_speed, &why)) {
+        dropSample(why);
+        return;
+      }
+      if (m.run_id != run_id) {
+        return;
+      }
+      auto& a = agents[m.id - 1];
+      if (!a.alive && !running) {
+        log->info("agent of UAV {} is up", m.id);
+      }
+      a.alive = true;
+      a.route_version = m.route_version;
+    });
+    r_cmd.take([&](const swarmnet_msg_SteeringCommand& c, const dds_sample_info_t& info) {
+      if (c.id < 1 || c.id > n) {
+        if (info.valid_data) {
+          dropSample("command for unknown UAV id " + std::to_string(c.id));
+        }
+        return;
+      }
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE) {
+          agentGone(c.id, info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "left" : "lost its liveliness");
+        }
+        return;
+      }
+      std::string why;
+      if (!checkCommand(c, n, scenario.behavior.max_accel, &why)) {
+        dropSample(why);
+        return;
+      }
+      if (c.run_id != run_id || !running || !sim.flying(c.id)) {
+        return;
+      }
+      const auto tick = static_cast<std::int64_t>(c.tick);
+      const bool lockstep = scenario.clock == ClockMode::Lockstep;
+      if (tick > static_cast<std::int64_t>(sim.tick()) || (lockstep && tick < static_cast<std::int64_t>(sim.tick())) ||
+          tick < cmd_tick[c.id - 1]) {
+        dropSample("command of UAV " + std::to_string(c.id) + " for tick " + std::to_string(c.tick) + " at tick " +
+                   std::to_string(sim.tick()));
+        return;
+      }
+      sim.setCommand(c.id, {c.ax, c.ay});
+      cmd_tick[c.id - 1] = tick;
+    });
+  }
+
+  bool waitAndPoll(dds_duration_t timeout, ShutdownSignal& shutdown) {
+    ws.wait(timeout);
+    poll();
+    return !shutdown.requested();
+  }
+
+  void publishMission() {
+    MissionMessage m(scenario, run_id);
+    w_mission.write(m.msg());
+    log->info("mission '{}' published: run {:#018x}, {} UAVs, {} threats, clock {}", scenario.name, run_id,
+              scenario.uavs.size(), scenario.threats.size(), toString(scenario.clock));
+  }
+
+  void publishStatus(swarmnet_msg_RunPhase phase, bool success) {
+    std::vector<std::uint32_t> ids = sim.flyingIds();
+    swarmnet_msg_SwarmStatus st{};
+    st.run_id = run_id;
+    st.phase = phase;
+    st.tick = sim.tick();
+    st.t = sim.time();
+    st.uav_count = sim.uavCount();
+    st.active_count = static_cast<std::uint32_t>(ids.size());
+    st.arrived_count = sim.arrivedCount();
+    st.lost_count = sim.lostCount();
+    st.threat_entries = sim.threatEntries();
+    st.collisions = sim.collisions();
+    st.success = success;
+    st.active_ids = {static_cast<uint32_t>(ids.size()), static_cast<uint32_t>(ids.size()), ids.data(), false};
+    w_status.write(st);
+    status_dirty = false;
+  }
+
+  void publishStates() {
+    for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
+      if (!sim.flying(id)) {
+        continue;
+      }
+      const auto& b = sim.body(id);
+      swarmnet_msg_WorldUavState s{};
+      s.id = id;
+      s.run_id = run_id;
+      s.tick = sim.tick();
+      s.t = sim.time();
+      s.x = b.position.x();
+      s.y = b.position.y();
+      s.vx = b.velocity.x();
+      s.vy = b.velocity.y();
+      s.status = toMsg(sim.status(id));
+      w_world.write(s);
+    }
+  }
+
+  void publishHits(const std::vector<Hazard>& hits) {
+    for (const auto& h : hits) {
+      swarmnet_msg_HitEvent e{};
+      e.run_id = run_id;
+      e.kind = h.kind == Hazard::Kind::ThreatEntry ? swarmnet_msg_HIT_THREAT_ENTRY : swarmnet_msg_HIT_COLLISION;
+      e.uav_id = h.uav_id;
+      e.other_id = h.other_id;
+      e.tick = sim.tick();
+      e.t = sim.time();
+      e.x = h.position.x();
+      e.y = h.position.y();
+      e.depth = h.depth;
+      w_hit.write(e);
+      if (h.kind == Hazard::Kind::ThreatEntry) {
+        log->warn("UAV {} entered threat T{} at t = {:.2f} s ({:.2f} m deep)", h.uav_id, h.other_id, sim.time(), h.depth);
+      } else {
+        log->warn("UAVs {} and {} collided at t = {:.2f} s", h.uav_id, h.other_id, sim.time());
+      }
+    }
+  }
+
+  /// Waits for every agent (with the current route) or the start timeout. False when interrupted.
+  bool waitForAgents(ShutdownSignal& shutdown) {
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(opt.start_timeout_s));
+    auto next_status = Clock::now();
+    auto next_log = Clock::now() + std::chrono::seconds(2);
+    for (;;) {
+      if (!waitAndPoll(DDS_MSECS(50), shutdown)) {
+        return false;
+      }
+      std::uint32_t up = 0;
+      std::uint32_t ready = 0;
+      for (const auto& a : agents) {
+        up += a.alive ? 1 : 0;
+        ready += (a.alive && route && a.route_version == route->version) ? 1 : 0;
+      }
+      const auto now = Clock::now();
+      if (ready == agents.size()) {
+        log->info("all {} agents are up with route {:#010x}: starting", ready, route->version);
+        break;
+      }
+      if (now >= deadline) {
+        log->warn("start timeout ({:.1f} s): {} of {} agents up, {} with the route{}", opt.start_timeout_s, up,
+                  agents.size(), ready, route ? "" : " (no route was published)");
+        break;
+      }
+      if (now >= next_status) {
+        publishStatus(swarmnet_msg_RUN_WAITING, false);
+        next_status = now + std::chrono::milliseconds(500);
+      }
+      if (now >= next_log) {
+        log->info("waiting: {} of {} agents up, {} with the route, route {}", up, agents.size(), ready,
+                  route ? "published" : "not yet published");
+        next_log = now + std::chrono::seconds(2);
+      }
+    }
+    for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
+      if (agents[id - 1].alive) {
+        sim.activate(id);
+      } else {
+        sim.markAbsent(id);
+        log->warn("UAV {}: its agent never came; reported absent", id);
+      }
+    }
+    return true;
+  }
+
+  /// Lock-step: waits until every flying UAV's command for the current tick is in.
+  bool collectCommands(ShutdownSignal& shutdown) {
+    const auto tick = static_cast<std::int64_t>(sim.tick());
+    for (;;) {
+      bool complete = true;
+      for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
+        if (sim.flying(id) && cmd_tick[id - 1] != tick) {
+          complete = false;
+          break;
+        }
+      }
+      if (complete) {
+        return true;
+      }
+      if (!waitAndPoll(DDS_MSECS(100), shutdown)) {
+        return false;
+      }
+      if (status_dirty) {
+        publishStatus(swarmnet_msg_RUN_RUNNING, false); // the set of UAVs to wait for changed
+      }
+    }
+  }
+
+  int run(ShutdownSignal& shutdown) {
+    shutdown.onSignal([this](int) {
+      try {
+        g_stop.set(true);
+      } catch (...) {
+      }
+    });
+    const auto wall_start = Clock::now();
+    for (const auto& w : scenario.warnings) {
+      log->warn("{}: {}", scenario.source, w);
+    }
+    publishMission();
+    std::string end_reason;
+    bool interrupted = !waitForAgents(shutdown);
+    const auto flight_start = Clock::now();
+    if (!interrupted && sim.flyingIds().empty()) {
+      end_reason = "no agent came";
+    }
+    running = true;
+    const bool lockstep = scenario.clock == ClockMode::Lockstep;
+    double next_progress = 0.0;
+    auto next_tick_time = Clock::now();
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scenario.world.dt));
+    while (!interrupted && end_reason.empty()) {
+      publishStatus(swarmnet_msg_RUN_RUNNING, false);
+      publishStates();
+      if (lockstep) {
+        interrupted = !collectCommands(shutdown);
+      } else {
+        next_tick_time += period;
+        for (auto now = Clock::now(); now < next_tick_time && !interrupted; now = Clock::now()) {
+          interrupted = !waitAndPoll(std::chrono::duration_cast<std::chrono::nanoseconds>(next_tick_time - now).count(), shutdown);
+        }
+      }
+      if (interrupted) {
+        break;
+      }
+      publishHits(sim.step());
+      if (sim.time() + 1e-9 >= next_progress) {
+        log->info("t = {:5.1f} s | arrived {}/{} | lost {} | threat entries {} | collisions {}", sim.time(),
+                  sim.arrivedCount(), sim.uavCount(), sim.lostCount(), sim.threatEntries(), sim.collisions());
+        next_progress += opt.progress_interval_s;
+      }
+      if (sim.flyingIds().empty()) {
+        end_reason = "every agent is gone";
+      } else if (sim.finished()) {
+        end_reason = "all arrived";
+      } else if (sim.timeUp()) {
+        end_reason = "time limit";
+      }
+    }
+    if (interrupted) {
+      end_reason = "interrupted";
+    }
+    publishStates();
+    RunReport report = sim.report();
+    report.wall_time_s = std::chrono::duration<double>(Clock::now() - flight_start).count();
+    report.end_reason = end_reason;
+    report.faults = faults;
+    if (route) {
+      report.route.present = true;
+      report.route.waypoints = route->waypoints;
+      report.route.cost = route->cost;
+      report.route.length = route->length;
+      report.route.threat_cost = route->threat_cost;
+      report.route.k = route->k;
+      report.route.mode = route->mode;
+      report.route.version = route->version;
+    }
+    publishStatus(swarmnet_msg_RUN_FINISHED, report.success);
+    log->info("mission {} ({}): {}/{} arrived, {} threat entries, {} collisions, {:.2f} s simulated in {:.2f} s wall "
+              "({:.2f} s in all)",
+              report.success ? "SUCCEEDED" : "FAILED", end_reason, report.arrived_count, report.uav_count,
+              report.threat_entries_total, report.collisions, report.mission_time_s, report.wall_time_s,
+              std::chrono::duration<double>(Clock::now() - wall_start).count());
+    if (!opt.out_dir.empty()) {
+      SceneGeometry g;
+      g.threats = scenario.threats;
+      g.target = scenario.target;
+      g.starts = scenario.uavs;
+      if (route) {
+        g.voronoi_edges = route->voronoi_edges;
+        g.route = route->waypoints;
+      }
+      writeRunOutputs(opt.out_dir, report, g, sim.samples(), defaultSnapshotTimes(report.mission_time_s));
+      log->info("report, trajectories and pictures written to {}", opt.out_dir);
+    }
+    if (interrupted) {
+      return kInterrupted;
+    }
+    return report.success ? kMissionSucceeded : kMissionFailed;
+  }
+};
+
+namespace {
+Scenario withClock(Scenario s, const std::optional<ClockMode>& clock) {
+  if (clock) {
+    s.clock = *clock;
+  }
+  return s;
+}
+} // namespace
+
+WorldApp::WorldApp(WorldOptions options, Scenario scenario, std::shared_ptr<spdlog::logger> log)
+    : impl_(std::make_unique<Impl>(options, withClock(std::move(scenario), options.clock), std::move(log))) {}
+WorldApp::~WorldApp() = default;
+int WorldApp::run(ShutdownSignal& shutdown) { return impl_->run(shutdown); }
+
+} // namespace swarmnet::world

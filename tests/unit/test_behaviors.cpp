@@ -1,1 +1,668 @@
-// placeholder
+// Unit tests of the bottom-level behaviours (agent/src/behaviors.cpp), plus an offline swarm check.
+#include "swarmnet/agent/behaviors.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <vector>
+
+using namespace swarmnet;
+using namespace swarmnet::agent;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Neighbour nb(std::uint32_t id, double x, double y, double vx = 0.0, double vy = 0.0) {
+  Neighbour n;
+  n.id = id;
+  n.position = Vec2(x, y);
+  n.velocity = Vec2(vx, vy);
+  return n;
+}
+
+Kinematics kin(double x, double y, double vx = 0.0, double vy = 0.0) {
+  Kinematics k;
+  k.position = Vec2(x, y);
+  k.velocity = Vec2(vx, vy);
+  return k;
+}
+
+bool finite(const BehaviorTerms& t) {
+  return isFinite(t.neighbour) && isFinite(t.threat) && isFinite(t.migration) && isFinite(t.path) &&
+         isFinite(t.desired_velocity) && isFinite(t.acceleration);
+}
+
+bool bitEqual(const Vec2& a, const Vec2& b) { return a.x() == b.x() && a.y() == b.y(); }
+
+bool bitEqual(const BehaviorTerms& a, const BehaviorTerms& b) {
+  return bitEqual(a.neighbour, b.neighbour) && bitEqual(a.threat, b.threat) && bitEqual(a.migration, b.migration) &&
+         bitEqual(a.path, b.path) && bitEqual(a.desired_velocity, b.desired_velocity) &&
+         bitEqual(a.acceleration, b.acceleration);
+}
+
+} // namespace
+
+// =============================================================================================
+TEST_CASE("neighbour term: spacing error along the line of sight", "[behaviors]") {
+  const BehaviorParams p; // d = 8, r = 20
+  const double d = p.desired_distance;
+  const Vec2 self(1.0, 2.0);
+
+  SECTION("no neighbours: zero") { CHECK(neighbourTerm(1, self, {}, p).norm() == 0.0); }
+
+  SECTION("neighbour exactly at d: zero") {
+    const Vec2 t = neighbourTerm(1, self, {nb(2, 1.0 + d, 2.0)}, p);
+    CHECK(t.norm() == Approx(0.0).margin(1e-12));
+  }
+
+  SECTION("one neighbour at 2d along +x: +x with magnitude d") {
+    const Vec2 t = neighbourTerm(1, self, {nb(2, 1.0 + 2.0 * d, 2.0)}, p);
+    CHECK(t.x() == Approx(d));
+    CHECK(t.y() == Approx(0.0).margin(1e-12));
+  }
+
+  SECTION("one neighbour at d/2 along +y: pushed to -y with magnitude d/2") {
+    const Vec2 t = neighbourTerm(1, self, {nb(2, 1.0, 2.0 + 0.5 * d)}, p);
+    CHECK(t.x() == Approx(0.0).margin(1e-12));
+    CHECK(t.y() == Approx(-0.5 * d));
+  }
+
+  SECTION("two neighbours: the mean of the two contributions") {
+    // (+12, 0): dist 12 -> +x * 4 ; (0, -4): dist 4 -> -y * (4 - 8) = +y * 4 ; mean (2, 2).
+    const Vec2 t = neighbourTerm(1, self, {nb(2, 13.0, 2.0), nb(3, 1.0, -2.0)}, p);
+    CHECK(t.x() == Approx(2.0));
+    CHECK(t.y() == Approx(2.0));
+  }
+
+  SECTION("outside r (and exactly at r): ignored, also not counted in the mean") {
+    const Vec2 t = neighbourTerm(1, self, {nb(2, 1.0 + 2.0 * d, 2.0), nb(3, 1.0 + p.sense_radius, 2.0),
+                                           nb(4, 1.0, 2.0 + p.sense_radius + 5.0)},
+                                 p);
+    CHECK(t.x() == Approx(d));
+    CHECK(t.y() == Approx(0.0).margin(1e-12));
+  }
+
+  SECTION("own id ignored") {
+    const Vec2 t = neighbourTerm(7, self, {nb(7, 1.0 + 3.0, 2.0), nb(2, 1.0 + 2.0 * d, 2.0)}, p);
+    CHECK(t.x() == Approx(d));
+    CHECK(t.y() == Approx(0.0).margin(1e-12));
+  }
+
+  SECTION("non-finite neighbours dropped") {
+    const Vec2 t = neighbourTerm(1, self, {nb(2, kNaN, 2.0), nb(3, kInf, 0.0), nb(4, 1.0 + 2.0 * d, 2.0)}, p);
+    CHECK(t.x() == Approx(d));
+    CHECK(t.y() == Approx(0.0).margin(1e-12));
+  }
+
+  SECTION("neighbour exactly on top: finite, magnitude d, opposite for the pair") {
+    const Vec2 a = neighbourTerm(3, self, {nb(8, 1.0, 2.0)}, p);
+    const Vec2 b = neighbourTerm(8, self, {nb(3, 1.0, 2.0)}, p);
+    REQUIRE(isFinite(a));
+    REQUIRE(isFinite(b));
+    CHECK(a.norm() == Approx(d));
+    CHECK(b.norm() == Approx(d));
+    CHECK(a.x() == -b.x());
+    CHECK(a.y() == -b.y());
+    // Deterministic, and different pairs get (in general) different directions.
+    CHECK(bitEqual(a, neighbourTerm(3, self, {nb(8, 1.0, 2.0)}, p)));
+    const Vec2 c = neighbourTerm(3, self, {nb(9, 1.0, 2.0)}, p);
+    CHECK((a - c).norm() > 1e-6);
+    CHECK(bitEqual(onTopDirection(3, 8), Vec2(-onTopDirection(8, 3))));
+    CHECK(onTopDirection(3, 8).norm() == Approx(1.0));
+  }
+
+  SECTION("bit-identical whatever the order of the neighbours") {
+    std::vector<Neighbour> o = {nb(5, 3.3, -1.7), nb(2, 10.1, 7.9), nb(9, -4.2, 3.3), nb(4, 1.0, 2.0),
+                                nb(6, 0.123, 9.87), nb(3, -7.7, -7.1)};
+    const Vec2 ref = neighbourTerm(1, self, o, p);
+    std::mt19937 rng(42);
+    for (int k = 0; k < 20; ++k) {
+      std::shuffle(o.begin(), o.end(), rng);
+      CHECK(bitEqual(neighbourTerm(1, self, o, p), ref));
+    }
+  }
+}
+
+// =============================================================================================
+TEST_CASE("threat term: push out of radius + margin, saturated", "[behaviors]") {
+  const BehaviorParams p; // l = 10, gain 3 1/s, push_max 20 m/s
+  const Threat t1{Vec2(0.0, 0.0), 15.0};
+  const double margin = t1.radius + p.safety_margin; // 25 m
+
+  SECTION("outside the margin (and exactly on it): zero") {
+    CHECK(threatTerm(Vec2(margin + 0.01, 0.0), Vec2::Zero(), {t1}, p).norm() == 0.0);
+    CHECK(threatTerm(Vec2(0.0, -margin), Vec2::Zero(), {t1}, p).norm() == Approx(0.0).margin(1e-12));
+    CHECK(threatTerm(Vec2(100.0, 100.0), Vec2::Zero(), {t1}, p).norm() == 0.0);
+  }
+
+  SECTION("inside the margin: threat_gain * (R + l - dist), away from the centre") {
+    // dist 20: 3 * (25 - 20) = 15 m/s along +y.
+    const Vec2 a = threatTerm(Vec2(0.0, 20.0), Vec2::Zero(), {t1}, p);
+    CHECK(a.x() == Approx(0.0).margin(1e-12));
+    CHECK(a.y() == Approx(15.0));
+    // dist 24 along the diagonal (-1,-1): 3 m/s.
+    const Vec2 q = Vec2(-1.0, -1.0).normalized() * 24.0;
+    const Vec2 b = threatTerm(q, Vec2::Zero(), {t1}, p);
+    CHECK(b.norm() == Approx(3.0));
+    CHECK(b.normalized().dot(Vec2(-1.0, -1.0).normalized()) == Approx(1.0));
+  }
+
+  SECTION("saturation at threat_push_max") {
+    // dist 10: 3 * 15 = 45 -> 20 m/s.
+    const Vec2 a = threatTerm(Vec2(10.0, 0.0), Vec2::Zero(), {t1}, p);
+    CHECK(a.x() == Approx(p.threat_push_max));
+    CHECK(a.y() == Approx(0.0).margin(1e-12));
+    BehaviorParams q = p;
+    q.threat_push_max = 5.0;
+    CHECK(threatTerm(Vec2(0.0, 23.0), Vec2::Zero(), {t1}, q).norm() == Approx(5.0)); // 6 -> 5
+  }
+
+  SECTION("two threats: the sum") {
+    const Threat t2{Vec2(40.0, 0.0), 12.0}; // margin 22
+    // At (22, 0): t1 dist 22 -> +x * 9 ; t2 dist 18 -> -x * 12 ; sum -x * 3.
+    const Vec2 a = threatTerm(Vec2(22.0, 0.0), Vec2::Zero(), {t1, t2}, p);
+    CHECK(a.x() == Approx(-3.0));
+    CHECK(a.y() == Approx(0.0).margin(1e-12));
+    // At (20, 5): t1 dist sqrt(425), t2 dist sqrt(425) -> equal magnitudes, x cancels, y adds.
+    const Vec2 b = threatTerm(Vec2(20.0, 5.0), Vec2::Zero(), {t1, t2}, p);
+    const double dist = std::sqrt(425.0);
+    const double m1 = std::min(3.0 * (25.0 - dist), 20.0);
+    const double m2 = std::min(3.0 * (22.0 - dist), 20.0);
+    REQUIRE(m2 > 0.0);
+    CHECK(b.x() == Approx(m1 * 20.0 / dist - m2 * 20.0 / dist));
+    CHECK(b.y() == Approx((m1 + m2) * 5.0 / dist));
+  }
+
+  SECTION("exactly at a centre: finite, |push| = threat_push_max, opposite the velocity, else +x") {
+    const Vec2 still = threatTerm(Vec2::Zero(), Vec2::Zero(), {t1}, p);
+    REQUIRE(isFinite(still));
+    CHECK(still.x() == Approx(p.threat_push_max));
+    CHECK(still.y() == 0.0);
+    const Vec2 moving = threatTerm(Vec2::Zero(), Vec2(0.0, 4.0), {t1}, p);
+    REQUIRE(isFinite(moving));
+    CHECK(moving.norm() == Approx(p.threat_push_max));
+    CHECK(moving.y() == Approx(-p.threat_push_max));
+    const Vec2 nan_vel = threatTerm(Vec2::Zero(), Vec2(kNaN, 1.0), {t1}, p);
+    CHECK(isFinite(nan_vel));
+    CHECK(nan_vel.norm() == Approx(p.threat_push_max));
+  }
+
+  SECTION("invalid threats ignored") {
+    const Vec2 a = threatTerm(Vec2(0.0, 20.0), Vec2::Zero(),
+                              {t1, Threat{Vec2(kNaN, 0.0), 5.0}, Threat{Vec2(0.0, 20.0), kInf},
+                               Threat{Vec2(0.0, 20.0), -3.0}},
+                              p);
+    CHECK(a.y() == Approx(15.0));
+  }
+}
+
+// =============================================================================================
+TEST_CASE("migration term: v toward the goal, slowing inside arrival_radius", "[behaviors]") {
+  const BehaviorParams p; // v = 15, arrival_radius = 25
+  const Vec2 target(90.0, 10.0);
+
+  SECTION("far from the target: magnitude v toward the goal") {
+    const Vec2 a = migrationTerm(Vec2(0.0, 10.0), target, target, p);
+    CHECK(a.x() == Approx(p.migration_speed));
+    CHECK(a.y() == Approx(0.0).margin(1e-12));
+    // A goal on the route (not the target): direction to the goal, full speed (target far).
+    const Vec2 b = migrationTerm(Vec2(0.0, 0.0), Vec2(3.0, 4.0), target, p);
+    CHECK(b.x() == Approx(0.6 * p.migration_speed));
+    CHECK(b.y() == Approx(0.8 * p.migration_speed));
+  }
+
+  SECTION("linear slow-down inside arrival_radius") {
+    for (double dist : {25.0, 20.0, 10.0, 2.5, 0.1}) {
+      const Vec2 a = migrationTerm(target - Vec2(0.0, dist), target, target, p);
+      CHECK(a.norm() == Approx(p.migration_speed * dist / p.arrival_radius));
+      CHECK(a.y() > 0.0);
+    }
+    // Scaling follows the distance to the FINAL target, also when the goal is elsewhere.
+    const Vec2 b = migrationTerm(target + Vec2(5.0, 0.0), Vec2(0.0, 0.0), target, p);
+    CHECK(b.norm() == Approx(p.migration_speed * 5.0 / 25.0));
+    CHECK(b.x() < 0.0);
+  }
+
+  SECTION("zero at the goal, finite always") {
+    CHECK(migrationTerm(target, target, target, p).norm() == 0.0);
+    CHECK(migrationTerm(Vec2(1.0, 1.0), Vec2(1.0, 1.0), target, p).norm() == 0.0);
+    BehaviorParams q = p;
+    q.arrival_radius = 0.0; // no slow-down
+    CHECK(migrationTerm(target - Vec2(1.0, 0.0), target, target, q).norm() == Approx(p.migration_speed));
+    CHECK(isFinite(migrationTerm(Vec2(kNaN, 0.0), target, target, p)));
+    CHECK(isFinite(migrationTerm(Vec2(1e308, -1e308), Vec2(-1e308, 1e308), target, p)));
+  }
+}
+
+// =============================================================================================
+TEST_CASE("path following (Reynolds 1999)", "[behaviors]") {
+  const BehaviorParams p; // path_radius 4, predict 0.5 s, lookahead 10, v 15
+  const Polyline route({Vec2(0.0, 0.0), Vec2(100.0, 0.0), Vec2(100.0, 100.0)});
+
+  SECTION("predicted position within path_radius: zero") {
+    CHECK(pathFollowTerm(kin(30.0, 2.0, 10.0, 0.0), route, p).norm() == 0.0);
+    CHECK(pathFollowTerm(kin(30.0, -3.9, 0.0, 0.0), route, p).norm() == 0.0);
+    // On the route but the prediction leaves it (moving off at 20 m/s, 10 m in 0.5 s): active.
+    CHECK(pathFollowTerm(kin(30.0, 0.0, 0.0, 20.0), route, p).norm() == Approx(p.migration_speed));
+  }
+
+  SECTION("off the path: back toward the route and ahead along it") {
+    // At (30, 20), still: projection s = 30, seek (40, 0): direction (10, -20)/|.|.
+    const Vec2 a = pathFollowTerm(kin(30.0, 20.0), route, p);
+    CHECK(a.norm() == Approx(p.migration_speed));
+    const Vec2 expect = Vec2(10.0, -20.0).normalized() * p.migration_speed;
+    CHECK(a.x() == Approx(expect.x()));
+    CHECK(a.y() == Approx(expect.y()));
+    CHECK(a.x() > 0.0); // ahead
+    CHECK(a.y() < 0.0); // back toward
+    // Moving away from the path: the prediction (30+5, 20+5) projects at s = 35, seek (45, 0).
+    const Vec2 b = pathFollowTerm(kin(30.0, 20.0, 10.0, 10.0), route, p);
+    const Vec2 expect_b = Vec2(15.0, -20.0).normalized() * p.migration_speed;
+    CHECK(b.x() == Approx(expect_b.x()));
+    CHECK(b.y() == Approx(expect_b.y()));
+    // Near the corner: the seek point turns the corner.
+    const Vec2 c = pathFollowTerm(kin(95.0, -10.0), route, p); // proj s = 95, seek s = 105 = (100, 5)
+    const Vec2 expect_c = Vec2(5.0, 15.0).normalized() * p.migration_speed;
+    CHECK(c.x() == Approx(expect_c.x()));
+    CHECK(c.y() == Approx(expect_c.y()));
+  }
+
+  SECTION("windowed projection does not jump to another part of the route") {
+    // Hairpin: out along y=0, back along y=10. At (50, 6) the closest point globally is on the
+    // way back (s = 10 + 50 + 50... ), but with the window [40, 70] it is on the way out.
+    const Polyline hairpin({Vec2(0.0, 0.0), Vec2(100.0, 0.0), Vec2(100.0, 10.0), Vec2(0.0, 10.0)});
+    const auto global = projectOnWindow(hairpin, Vec2(50.0, 6.0), 0.0, hairpin.length());
+    CHECK(global.s == Approx(160.0));
+    const auto local = projectOnWindow(hairpin, Vec2(50.0, 6.0), 40.0, 70.0);
+    CHECK(local.s == Approx(50.0));
+    CHECK(local.distance == Approx(6.0));
+    // Window entirely ahead of the point: its start.
+    const auto ahead = projectOnWindow(hairpin, Vec2(10.0, 0.0), 30.0, 60.0);
+    CHECK(ahead.s == Approx(30.0));
+    CHECK(ahead.point.x() == Approx(30.0));
+  }
+
+  SECTION("empty route: zero; one-point route: toward the point; never NaN") {
+    CHECK(pathFollowTerm(kin(3.0, 4.0), Polyline(), p).norm() == 0.0);
+    const Polyline one({Vec2(10.0, 0.0)});
+    const Vec2 a = pathFollowTerm(kin(0.0, 0.0), one, p);
+    CHECK(a.x() == Approx(p.migration_speed));
+    CHECK(pathFollowTerm(kin(10.0, 0.0), one, p).norm() == 0.0);
+    const Polyline dup({Vec2(0.0, 0.0), Vec2(0.0, 0.0), Vec2(0.0, 0.0)});
+    CHECK(isFinite(pathFollowTerm(kin(5.0, 5.0, 1.0, 1.0), dup, p)));
+    CHECK(isFinite(pathFollowTerm(kin(5.0, 5.0, kNaN, kInf), route, p)));
+    CHECK(isFinite(pathFollowTerm(kin(1e308, -1e308, 1e308, 1e308), route, p)));
+  }
+}
+
+// =============================================================================================
+namespace {
+
+SwarmBehavior makeBehavior(const BehaviorParams& p, std::vector<Vec2> route) {
+  SwarmBehavior b;
+  b.setParams(p);
+  b.setThreats({Threat{Vec2(0.0, 30.0), 10.0}});
+  b.setTarget(Vec2(200.0, 0.0));
+  b.setRoute(std::move(route));
+  return b;
+}
+
+} // namespace
+
+TEST_CASE("SwarmBehavior: limits, order independence, progress, no route", "[behaviors]") {
+  const BehaviorParams p;
+
+  SECTION("acceleration limited to max_accel") {
+    SwarmBehavior b = makeBehavior(p, {});
+    const BehaviorTerms t = b.update(1, kin(0.0, 0.0, -20.0, 0.0), {}); // wants +15 along x, flying -20
+    CHECK(t.acceleration.norm() == Approx(p.max_accel));
+    CHECK(t.acceleration.x() > 0.0);
+    // Small correction: the unclamped first-order law (desired - v) / response_time.
+    const BehaviorTerms u = b.update(1, kin(0.0, 0.0, 14.0, 0.0), {});
+    CHECK(u.desired_velocity.x() == Approx(p.migration_speed));
+    CHECK(u.acceleration.x() == Approx((p.migration_speed - 14.0) / p.response_time));
+  }
+
+  SECTION("desired velocity limited to max_speed") {
+    SwarmBehavior b = makeBehavior(p, {Vec2(0.0, 0.0), Vec2(200.0, 0.0)});
+    // Off the route (path term 15 m/s) and migrating (15 m/s), roughly the same way: sum > 20.
+    const BehaviorTerms t = b.update(1, kin(0.0, -30.0), {});
+    CHECK((p.w_migration * t.migration + p.w_path * t.path).norm() > p.max_speed);
+    CHECK(t.desired_velocity.norm() == Approx(p.max_speed));
+    // Weighted sum: direction kept.
+    const Vec2 sum = t.neighbour + t.threat + t.migration + t.path;
+    CHECK(t.desired_velocity.normalized().dot(sum.normalized()) == Approx(1.0));
+  }
+
+  SECTION("terms are the unweighted behaviours, weights act on the sum only") {
+    BehaviorParams q = p;
+    q.w_migration = 0.5;
+    q.w_neighbour = 2.0;
+    SwarmBehavior b = makeBehavior(q, {});
+    const BehaviorTerms t = b.update(1, kin(0.0, 0.0), {nb(2, 12.0, 0.0)});
+    CHECK(t.migration.x() == Approx(q.migration_speed));
+    CHECK(t.neighbour.x() == Approx(4.0));
+    CHECK(t.desired_velocity.x() == Approx(0.5 * 15.0 + 2.0 * 4.0));
+  }
+
+  SECTION("bit-identical whatever the order of `others`") {
+    SwarmBehavior b = makeBehavior(p, {Vec2(-10.0, 0.0), Vec2(50.0, 10.0), Vec2(200.0, 0.0)});
+    std::vector<Neighbour> o = {nb(4, 3.1, 2.9, 1.0, 2.0),   nb(1, 0.0, 0.0),     nb(9, -5.5, 7.25, 3.0, 0.0),
+                                nb(2, 0.0, 0.0, 1.0, 1.0),   nb(3, 11.0, -6.0),   nb(7, kNaN, 1.0),
+                                nb(12, 2.0, -2.0, kInf, 0.0), nb(5, 300.0, 300.0), nb(6, 1.0, -4.0, -2.0, 1.0)};
+    const Kinematics self = kin(0.0, 0.0, 3.0, -1.0);
+    SwarmBehavior ref_b = b;
+    const BehaviorTerms ref = ref_b.update(1, self, o);
+    REQUIRE(finite(ref));
+    std::mt19937 rng(7);
+    for (int k = 0; k < 50; ++k) {
+      std::shuffle(o.begin(), o.end(), rng);
+      SwarmBehavior c = b;
+      CHECK(bitEqual(c.update(1, self, o), ref));
+    }
+  }
+
+  SECTION("no route: migrates straight to the target") {
+    SwarmBehavior b = makeBehavior(p, {});
+    CHECK_FALSE(b.hasRoute());
+    const BehaviorTerms t = b.update(1, kin(0.0, -50.0), {});
+    const Vec2 expect = (Vec2(200.0, 0.0) - Vec2(0.0, -50.0)).normalized() * p.migration_speed;
+    CHECK(t.migration.x() == Approx(expect.x()));
+    CHECK(t.migration.y() == Approx(expect.y()));
+    CHECK(t.path.norm() == 0.0);
+    CHECK(b.migrationGoal() == Vec2(200.0, 0.0));
+    CHECK(b.progress() == 0.0);
+  }
+
+  SECTION("route: migration goal migration_lookahead beyond the progress") {
+    SwarmBehavior b = makeBehavior(p, {Vec2(0.0, 0.0), Vec2(100.0, 0.0), Vec2(100.0, 100.0)});
+    REQUIRE(b.hasRoute());
+    b.update(1, kin(5.0, 3.0), {});
+    CHECK(b.progress() == Approx(5.0));
+    CHECK(b.migrationGoal().x() == Approx(5.0 + p.migration_lookahead));
+    CHECK(b.migrationGoal().y() == Approx(0.0));
+    // Route of one point: the goal is that point, progress stays 0.
+    SwarmBehavior one = makeBehavior(p, {Vec2(10.0, 10.0)});
+    const BehaviorTerms t = one.update(1, kin(0.0, 10.0), {});
+    CHECK(one.migrationGoal() == Vec2(10.0, 10.0));
+    CHECK(one.progress() == 0.0);
+    CHECK(finite(t));
+  }
+
+  SECTION("progress is monotonic along a sample route, and does not jump across a hairpin") {
+    // Hairpin: out along y = 0 to x = 100, back along y = 12.
+    const std::vector<Vec2> wp = {Vec2(0.0, 0.0), Vec2(100.0, 0.0), Vec2(100.0, 12.0), Vec2(0.0, 12.0)};
+    SwarmBehavior b = makeBehavior(p, wp);
+    const Polyline route(wp);
+    double last = 0.0;
+    // Fly the route at 1 m per update with a wobble toward the other leg (up to 5 m off the path),
+    // then a few steps backwards at the end: progress never decreases and stays on the right leg.
+    for (int k = 0; k <= 2 * 112; ++k) {
+      const double s = std::min(static_cast<double>(k), route.length());
+      const Vec2 on = route.pointAt(s);
+      const Vec2 q = on + Vec2(0.0, s < 90.0 ? 5.0 * std::abs(std::sin(0.2 * k)) : 0.0);
+      b.update(1, kin(q.x(), q.y(), 1.0, 0.0), {});
+      CHECK(b.progress() >= last);
+      CHECK(b.progress() <= s + 5.0 + 1e-9);
+      CHECK(b.progress() >= s - 5.0 - 1e-9);
+      last = b.progress();
+    }
+    const double end = b.progress();
+    b.update(1, kin(50.0, 12.0), {}); // jumped back along the return leg: no regression
+    CHECK(b.progress() == end);
+    b.update(1, kin(100.0, 0.0), {});
+    CHECK(b.progress() == end);
+    // setRoute resets progress.
+    b.setRoute(wp);
+    CHECK(b.progress() == 0.0);
+  }
+
+  SECTION("non-finite own state: all zero; invalid setters ignored") {
+    SwarmBehavior b = makeBehavior(p, {Vec2(0.0, 0.0), Vec2(kNaN, 3.0), Vec2(100.0, 0.0)});
+    CHECK(b.route().points().size() == 2);
+    b.setTarget(Vec2(kNaN, 0.0));
+    CHECK(b.target() == Vec2(200.0, 0.0));
+    const BehaviorTerms t = b.update(1, kin(kNaN, 0.0, 1.0, 1.0), {nb(2, 1.0, 1.0)});
+    CHECK(finite(t));
+    CHECK(t.acceleration.norm() == 0.0);
+    const BehaviorTerms u = b.update(1, kin(0.0, 0.0, kInf, 1.0), {nb(2, 1.0, 1.0)});
+    CHECK(finite(u));
+  }
+}
+
+// =============================================================================================
+TEST_CASE("property: random and degenerate inputs always give finite, limited commands", "[behaviors]") {
+  std::mt19937_64 rng(20120101);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, 99);
+  const double specials[] = {0.0, -0.0, 1e-300, -1e-300, 1e-12, 1e300, -1e300, 1.7e308, -1.7e308, kNaN, kInf, -kInf};
+
+  // A coordinate: usually moderate, sometimes huge, tiny, special, or on a shared grid point.
+  auto coord = [&](double scale) {
+    const int k = pick(rng);
+    if (k < 70) return scale * uni(rng);
+    if (k < 80) return std::round(uni(rng) * 2.0) * 5.0; // grid: frequent exact coincidences
+    if (k < 90) return specials[static_cast<std::size_t>(pick(rng)) % 9]; // finite specials
+    return specials[static_cast<std::size_t>(pick(rng)) % 12];
+  };
+  auto vec = [&](double scale) { return Vec2(coord(scale), coord(scale)); };
+
+  int checked = 0;
+  for (int iter = 0; iter < 3000; ++iter) {
+    BehaviorParams p;
+    if (iter % 3 == 1) { // random valid parameters
+      p.desired_distance = 1.0 + 10.0 * std::abs(uni(rng));
+      p.sense_radius = p.desired_distance + 20.0 * std::abs(uni(rng)) + 0.1;
+      p.safety_margin = 20.0 * std::abs(uni(rng));
+      p.migration_speed = 0.1 + 30.0 * std::abs(uni(rng));
+      p.max_speed = 0.1 + 30.0 * std::abs(uni(rng));
+      p.max_accel = 0.1 + 30.0 * std::abs(uni(rng));
+      p.threat_push_max = 30.0 * std::abs(uni(rng));
+      p.threat_gain = 10.0 * std::abs(uni(rng));
+      p.path_radius = 10.0 * std::abs(uni(rng));
+      p.path_predict_time = 2.0 * std::abs(uni(rng));
+      p.path_lookahead = 30.0 * std::abs(uni(rng));
+      p.migration_lookahead = 50.0 * std::abs(uni(rng));
+      p.arrival_radius = pick(rng) < 10 ? 0.0 : 50.0 * std::abs(uni(rng));
+      p.response_time = 0.01 + 2.0 * std::abs(uni(rng));
+      p.w_neighbour = 3.0 * std::abs(uni(rng));
+      p.w_threat = 3.0 * std::abs(uni(rng));
+      p.w_migration = 3.0 * std::abs(uni(rng));
+      p.w_path = 3.0 * std::abs(uni(rng));
+    }
+    SwarmBehavior b;
+    b.setParams(p);
+    std::vector<Threat> threats;
+    for (int k = pick(rng) % 5; k > 0; --k) {
+      threats.push_back(Threat{vec(100.0), pick(rng) < 90 ? 20.0 * std::abs(uni(rng)) : coord(10.0)});
+    }
+    b.setThreats(threats);
+    b.setTarget(vec(200.0));
+    std::vector<Vec2> route;
+    for (int k = pick(rng) % 6; k > 0; --k) { // 0..5 points: empty and one-point routes included
+      route.push_back(pick(rng) < 20 && !route.empty() ? route.back() : vec(150.0));
+    }
+    b.setRoute(route);
+
+    std::vector<Neighbour> others;
+    const std::uint32_t self_id = static_cast<std::uint32_t>(pick(rng) % 8);
+    for (int k = pick(rng) % 10; k > 0; --k) {
+      Neighbour n;
+      n.id = static_cast<std::uint32_t>(pick(rng) % 8);
+      n.position = vec(30.0);
+      n.velocity = vec(20.0);
+      others.push_back(n);
+    }
+    // Several consecutive steps of the same UAV (progress state carried over).
+    for (int step = 0; step < 4; ++step) {
+      Kinematics self;
+      self.position = pick(rng) < 15 && !others.empty() ? others[0].position : vec(100.0);
+      if (pick(rng) < 15 && !threats.empty()) self.position = threats[0].center; // on a centre
+      self.velocity = pick(rng) < 20 ? Vec2::Zero() : vec(20.0);
+      const double before = b.progress();
+      const BehaviorTerms t = b.update(self_id, self, others);
+      INFO("iter " << iter << " step " << step);
+      REQUIRE(finite(t));
+      REQUIRE(t.acceleration.norm() <= p.max_accel + 1e-12);
+      REQUIRE(t.desired_velocity.norm() <= p.max_speed + 1e-12);
+      REQUIRE(std::isfinite(b.progress()));
+      REQUIRE(b.progress() >= before);
+      REQUIRE(isFinite(b.migrationGoal()));
+      ++checked;
+    }
+    // The free functions on their own, with raw (unfiltered) data.
+    const Vec2 q = vec(50.0);
+    REQUIRE(isFinite(neighbourTerm(self_id, q, others, p)));
+    REQUIRE(isFinite(threatTerm(q, vec(10.0), threats, p)));
+    REQUIRE(isFinite(migrationTerm(q, vec(50.0), vec(50.0), p)));
+    REQUIRE(isFinite(pathFollowTerm(Kinematics{q, vec(10.0)}, Polyline(route), p)));
+  }
+  CHECK(checked == 12000);
+}
+
+// =============================================================================================
+// Offline swarm check: 10 UAVs of the paper's section IV (scenarios/paper2012.yaml) along a
+// hand-made route, flown with a plain integrator. No DDS, no world process.
+namespace {
+
+struct SwarmRun {
+  double all_arrived_time = -1.0;  ///< [s] when the last UAV first came within 15 m of the target
+  int arrived = 0;
+  int inside_at_end = 0;           ///< UAVs within 15 m of the target at the end
+  double min_separation = 1e9;     ///< [m] over all pairs and steps
+  double min_clearance = 1e9;      ///< [m] min(dist - radius) over threats, once out of every disc
+  double uav1_exit_time = -1.0;    ///< [s] UAV 1 (starts on T1's centre) out of every disc
+  bool reentered = false;          ///< a UAV entered a disc after being outside every disc
+};
+
+const std::vector<Threat>& paperThreats() {
+  static const std::vector<Threat> t = {
+      {Vec2(-50, -80), 15}, {Vec2(-75, -10), 10}, {Vec2(-60, 50), 15}, {Vec2(-25, -40), 10}, {Vec2(-30, 20), 10},
+      {Vec2(-5, 60), 15},   {Vec2(25, -70), 10},  {Vec2(25, 0), 10},   {Vec2(60, -40), 15},  {Vec2(50, 50), 15}};
+  return t;
+}
+
+const std::vector<Vec2>& paperUavs() {
+  static const std::vector<Vec2> u = {Vec2(-50, -80), Vec2(-93, -80), Vec2(-70, -75), Vec2(-95, -95),
+                                      Vec2(-82, -90), Vec2(-84, -75), Vec2(-90, -65), Vec2(-78, -70),
+                                      Vec2(-90, -90), Vec2(-77, -80)};
+  return u;
+}
+
+const Vec2 kPaperTarget(90.0, 10.0);
+
+/// Hand-made route from the start centroid (-80.9, -80) to the target, north of T1 and T4, then
+/// east through the gap between T8 and T9. Checked below: >= 10 m from every threat disc.
+const std::vector<Vec2>& handRoute() {
+  static const std::vector<Vec2> r = {Vec2(-80.9, -80), Vec2(-62, -45), Vec2(-45, -15), Vec2(0, -25),
+                                      Vec2(30, -25),    Vec2(41, -18),  Vec2(90, 10)};
+  return r;
+}
+
+SwarmRun flySwarm(const BehaviorParams& p, double duration) {
+  const double dt = 0.05; // [s]
+  const auto& threats = paperThreats();
+  const auto& starts = paperUavs();
+  const std::size_t n = starts.size();
+
+  std::vector<SwarmBehavior> core(n);
+  std::vector<Kinematics> state(n);
+  std::vector<bool> left(n, false);    // has been outside every disc
+  std::vector<bool> arrived(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    core[i].setParams(p);
+    core[i].setThreats(threats);
+    core[i].setTarget(kPaperTarget);
+    core[i].setRoute(handRoute());
+    state[i].position = starts[i];
+  }
+
+  SwarmRun run;
+  auto observe = [&](double time) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        run.min_separation = std::min(run.min_separation, (state[i].position - state[j].position).norm());
+      }
+      double clearance = 1e9;
+      for (const Threat& t : threats) {
+        clearance = std::min(clearance, (state[i].position - t.center).norm() - t.radius);
+      }
+      const bool inside = clearance < 0.0;
+      if (!inside && !left[i]) {
+        left[i] = true;
+        if (i == 0) run.uav1_exit_time = time;
+      }
+      if (left[i]) {
+        run.min_clearance = std::min(run.min_clearance, clearance);
+        if (inside) run.reentered = true;
+      }
+      if (!arrived[i] && (state[i].position - kPaperTarget).norm() <= 15.0) {
+        arrived[i] = true;
+        if (++run.arrived == static_cast<int>(n)) run.all_arrived_time = time;
+      }
+    }
+  };
+
+  observe(0.0);
+  const int steps = static_cast<int>(std::lround(duration / dt));
+  std::vector<Neighbour> all(n);
+  std::vector<Vec2> accel(n);
+  for (int k = 1; k <= steps; ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      all[i] = Neighbour{static_cast<std::uint32_t>(i + 1), state[i].position, state[i].velocity};
+    }
+    for (std::size_t i = 0; i < n; ++i) { // synchronous: everyone sees the same snapshot
+      accel[i] = core[i].update(static_cast<std::uint32_t>(i + 1), state[i], all).acceleration;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      state[i].velocity = clampNorm(state[i].velocity + accel[i] * dt, p.max_speed);
+      state[i].position += state[i].velocity * dt;
+    }
+    observe(k * dt);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((state[i].position - kPaperTarget).norm() <= 15.0) ++run.inside_at_end;
+  }
+  return run;
+}
+
+} // namespace
+
+TEST_CASE("offline swarm check: paper section IV along a hand-made route", "[behaviors][swarm]") {
+  // The route is clear of every threat disc by at least 5 m (in fact 10 m).
+  const auto& route = handRoute();
+  REQUIRE(route.front().isApprox(Vec2(-80.9, -80.0)));
+  Vec2 centroid = Vec2::Zero();
+  for (const Vec2& u : paperUavs()) centroid += u;
+  centroid /= static_cast<double>(paperUavs().size());
+  CHECK(centroid.x() == Approx(-80.9));
+  CHECK(centroid.y() == Approx(-80.0));
+  REQUIRE(route.back() == kPaperTarget);
+  double route_clearance = 1e9;
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    for (const Threat& t : paperThreats()) {
+      route_clearance = std::min(route_clearance, pointSegmentDistance(t.center, route[i], route[i + 1]) - t.radius);
+    }
+  }
+  CHECK(route_clearance >= 5.0);
+
+  const BehaviorParams p; // defaults
+  const SwarmRun run = flySwarm(p, 60.0);
+  std::printf("[swarm] route %.1f m, clearance %.2f m; arrived %d/10, all by %.2f s, within 15 m at 60 s: %d/10; "
+              "min separation %.3f m; UAV1 out of T1 at %.2f s; min threat clearance after exit %.3f m; re-entry %s\n",
+              Polyline(route).length(), route_clearance, run.arrived, run.all_arrived_time, run.inside_at_end,
+              run.min_separation, run.uav1_exit_time, run.min_clearance, run.reentered ? "YES" : "no");
+  CHECK(run.arrived == 10);
+  CHECK(run.all_arrived_time >= 0.0);
+  CHECK(run.all_arrived_time <= 60.0);
+  CHECK(run.min_separation >= 1.0);
+  CHECK(run.uav1_exit_time >= 0.0);
+  CHECK_FALSE(run.reentered);
+  CHECK(run.min_clearance >= 0.0);
+}

@@ -1,1 +1,496 @@
-// placeholder
+// The run report: JSON keys and types, CSV round trip, SVG structure, output directory.
+#include "swarmnet/world/report.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using swarmnet::Threat;
+using swarmnet::Vec2;
+using namespace swarmnet::world;
+using nlohmann::json;
+
+namespace {
+
+RunReport sampleReport() {
+  RunReport r;
+  r.scenario = "paper2012";
+  r.scenario_source = "scenarios/paper2012.yaml";
+  r.mode = "lockstep";
+  r.uav_count = 2;
+  r.arrived_count = 1;
+  r.mission_time_s = 15.25;
+  r.wall_time_s = 0.5;
+  r.threat_entries_total = 1;
+  r.collisions = 0;
+  r.min_separation = 4.5;
+  r.min_threat_clearance = -0.25;
+  for (double v : {0.9, 0.95, 1.0}) {
+    r.order.add(v);
+    r.safety.add(1.0);
+    r.union_.add(1.0);
+  }
+  // connectivity left empty: its min/mean/final are null.
+  r.route.present = true;
+  r.route.waypoints = {{-75.0, -80.0}, {-40.0, -20.0}, {90.0, 10.0}};
+  r.route.cost = 123.5;
+  r.route.length = 210.0;
+  r.route.threat_cost = 1e-4;
+  r.route.k = 0.5;
+  r.route.mode = "safe";
+  r.route.version = 1;
+  r.uavs.push_back({1, "arrived", true, 14.5, 220.0, 1, -1.0});
+  r.uavs.push_back({2, "lost", false, -1.0, 80.0, 0, 6.0});
+  r.hits.push_back({"threat_entry", 1, 1, 0.0, Vec2(-50.0, -80.0), 15.0});
+  r.faults.push_back({"silence", 2, 5.0, -1.0, "lost"});
+  r.success = false;
+  r.end_reason = "time_limit";
+  r.warnings = {"U1 starts inside T1"};
+  return r;
+}
+
+/// The threats of scenarios/paper2012.yaml, T1..T10.
+std::vector<Threat> paperThreats() {
+  return {{Vec2(-50, -80), 15}, {Vec2(-75, -10), 10}, {Vec2(-60, 50), 15}, {Vec2(-25, -40), 10},
+          {Vec2(-30, 20), 10},  {Vec2(-5, 60), 15},   {Vec2(25, -70), 10}, {Vec2(25, 0), 10},
+          {Vec2(60, -40), 15},  {Vec2(50, 50), 15}};
+}
+
+/// A small synthetic run: `n` UAVs flying along the route at 15 m/s for `duration` s.
+std::vector<TrajectorySample> syntheticRun(const SceneGeometry& scene, std::size_t n,
+                                           double duration, double dt) {
+  const swarmnet::Polyline route(scene.route);
+  std::vector<TrajectorySample> out;
+  for (int k = 0; k * dt <= duration + 1e-9; ++k) {
+    const double t = k * dt;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double s = 15.0 * t;
+      const Vec2 offset(4.0 * std::cos(0.7 * static_cast<double>(i)),
+                        4.0 * std::sin(0.7 * static_cast<double>(i)));
+      const Vec2 blend = scene.starts[i] * std::max(0.0, 1.0 - t / 3.0) +
+                         (route.pointAt(s) + offset) * std::min(1.0, t / 3.0);
+      const Vec2 next = route.pointAt(s + 15.0 * dt) + offset;
+      out.push_back({t, static_cast<std::uint32_t>(i + 1), blend, (next - blend) / dt});
+    }
+  }
+  return out;
+}
+
+SceneGeometry paperScene() {
+  SceneGeometry g;
+  g.threats = paperThreats();
+  g.target = Vec2(90.0, 10.0);
+  g.starts = {{-50, -80}, {-93, -80}, {-70, -75}, {-95, -95}, {-82, -90},
+              {-84, -75}, {-90, -65}, {-78, -70}, {-90, -90}, {-77, -80}};
+  g.route = {{-80.9, -80.0}, {-48.0, -52.0}, {-45.0, -12.0}, {0.0, -22.0},
+             {45.0, -10.0}, {70.0, 0.0}, {90.0, 10.0}};
+  g.voronoi_edges = {{Vec2(-48.0, -52.0), Vec2(-45.0, -12.0)},
+                     {Vec2(-45.0, -12.0), Vec2(0.0, -22.0)},
+                     {Vec2(0.0, -22.0), Vec2(45.0, -10.0)},
+                     {Vec2(-45.0, -12.0), Vec2(-55.0, 25.0)},
+                     {Vec2(0.0, -22.0), Vec2(2.0, -55.0)}};
+  return g;
+}
+
+std::size_t countOf(const std::string& hay, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t p = hay.find(needle); p != std::string::npos; p = hay.find(needle, p + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+/// Elements <tag ...> whose attributes include class="cls" (and `extra`, when given).
+std::size_t countElements(const std::string& svg, const std::string& tag, const std::string& cls,
+                          const std::string& extra = "") {
+  std::size_t n = 0;
+  const std::string open = "<" + tag + " ";
+  for (std::size_t p = svg.find(open); p != std::string::npos; p = svg.find(open, p + 1)) {
+    const std::string element = svg.substr(p, svg.find('>', p) - p);
+    if (element.find("class=\"" + cls + "\"") != std::string::npos &&
+        (extra.empty() || element.find(extra) != std::string::npos)) {
+      ++n;
+    }
+  }
+  return n;
+}
+
+/// True when the tags nest properly (enough of XML for our own output: no CDATA, no comments
+/// containing '>', '<' never in text because text is escaped).
+bool tagsBalanced(const std::string& xml, std::string& why) {
+  std::vector<std::string> stack;
+  std::size_t p = 0;
+  while ((p = xml.find('<', p)) != std::string::npos) {
+    const std::size_t e = xml.find('>', p);
+    if (e == std::string::npos) {
+      why = "unterminated tag";
+      return false;
+    }
+    const std::string tag = xml.substr(p + 1, e - p - 1);
+    p = e + 1;
+    if (tag.empty() || tag[0] == '?' || tag[0] == '!') {
+      continue;
+    }
+    if (tag[0] == '/') {
+      const std::string name = tag.substr(1);
+      if (stack.empty() || stack.back() != name) {
+        why = "unexpected </" + name + ">";
+        return false;
+      }
+      stack.pop_back();
+      continue;
+    }
+    if (tag.back() == '/') {
+      continue;
+    }
+    stack.push_back(tag.substr(0, tag.find_first_of(" \t\n")));
+  }
+  if (!stack.empty()) {
+    why = "unclosed <" + stack.back() + ">";
+    return false;
+  }
+  return true;
+}
+
+bool hasNonFiniteText(const std::string& s) {
+  for (const char* bad : {"nan", "NaN", "inf", "Infinity"}) {
+    if (s.find(bad) != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::filesystem::path scratchDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("swarmnet_test_report_" + std::to_string(::getpid()) + "_" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+} // namespace
+
+TEST_CASE("reportJson has every key with the right type", "[report]") {
+  const std::string text = reportJson(sampleReport());
+  CHECK_FALSE(hasNonFiniteText(text));
+  const json j = json::parse(text);
+
+  const std::vector<std::string> keys = {
+      "scenario",     "scenario_source",      "mode",           "uav_count",
+      "arrived_count", "mission_time_s",      "wall_time_s",    "threat_entries_total",
+      "collisions",   "min_separation",       "min_threat_clearance", "metrics",
+      "route",        "uavs",                 "hits",           "faults",
+      "success",      "end_reason",           "warnings"};
+  REQUIRE(j.is_object());
+  CHECK(j.size() == keys.size());
+  for (const auto& k : keys) {
+    INFO(k);
+    CHECK(j.contains(k));
+  }
+  // The keys come in the documented order.
+  const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(text);
+  std::size_t i = 0;
+  for (auto it = ordered.begin(); it != ordered.end() && i < keys.size(); ++it, ++i) {
+    CHECK(it.key() == keys[i]);
+  }
+
+  CHECK(j["scenario"] == "paper2012");
+  CHECK(j["scenario_source"].is_string());
+  CHECK(j["mode"] == "lockstep");
+  CHECK(j["uav_count"].is_number_unsigned());
+  CHECK(j["uav_count"] == 2);
+  CHECK(j["arrived_count"] == 1);
+  CHECK(j["mission_time_s"].get<double>() == 15.25);
+  CHECK(j["wall_time_s"].is_number());
+  CHECK(j["threat_entries_total"].is_number_unsigned());
+  CHECK(j["collisions"].is_number_unsigned());
+  CHECK(j["min_separation"].get<double>() == 4.5);
+  CHECK(j["min_threat_clearance"].get<double>() == -0.25);
+
+  const json& m = j["metrics"];
+  for (const char* name : {"order", "safety", "union", "algebraic_connectivity"}) {
+    INFO(name);
+    REQUIRE(m.contains(name));
+    CHECK(m[name].size() == 3);
+    for (const char* field : {"min", "mean", "final"}) {
+      REQUIRE(m[name].contains(field));
+    }
+  }
+  CHECK(m["order"]["min"].get<double>() == 0.9);
+  CHECK(m["order"]["mean"].get<double>() == Approx(0.95));
+  CHECK(m["order"]["final"].get<double>() == 1.0);
+  CHECK(m["algebraic_connectivity"]["min"].is_null());
+  CHECK(m["algebraic_connectivity"]["mean"].is_null());
+  CHECK(m["algebraic_connectivity"]["final"].is_null());
+
+  const json& route = j["route"];
+  REQUIRE(route.is_object());
+  for (const char* field : {"waypoints", "cost", "length", "threat_cost", "k", "mode", "version"}) {
+    CHECK(route.contains(field));
+  }
+  REQUIRE(route["waypoints"].is_array());
+  REQUIRE(route["waypoints"].size() == 3);
+  CHECK(route["waypoints"][2] == json::array({90.0, 10.0}));
+  CHECK(route["mode"] == "safe");
+  CHECK(route["version"] == 1);
+  CHECK(route["k"].get<double>() == 0.5);
+
+  REQUIRE(j["uavs"].size() == 2);
+  const json& u1 = j["uavs"][0];
+  for (const char* field : {"id", "status", "arrived", "arrival_time_s", "path_length",
+                            "threat_entries", "lost_time_s"}) {
+    CHECK(u1.contains(field));
+  }
+  CHECK(u1["id"] == 1);
+  CHECK(u1["status"] == "arrived");
+  CHECK(u1["arrived"] == true);
+  CHECK(u1["arrival_time_s"].get<double>() == 14.5);
+  CHECK(u1["lost_time_s"].is_null());
+  const json& u2 = j["uavs"][1];
+  CHECK(u2["arrived"] == false);
+  CHECK(u2["arrival_time_s"].is_null()); // never arrived
+  CHECK(u2["lost_time_s"].get<double>() == 6.0);
+
+  REQUIRE(j["hits"].size() == 1);
+  const json& h = j["hits"][0];
+  CHECK(h["kind"] == "threat_entry");
+  CHECK(h["uav_id"] == 1);
+  CHECK(h["other_id"] == 1);
+  CHECK(h["t"].is_number());
+  CHECK(h["position"] == json::array({-50.0, -80.0}));
+  CHECK(h["depth"].get<double>() == 15.0);
+
+  REQUIRE(j["faults"].size() == 1);
+  CHECK(j["faults"][0]["kind"] == "silence");
+  CHECK(j["faults"][0]["t_injected"].get<double>() == 5.0);
+  CHECK(j["faults"][0]["t_detected"].is_null());
+  CHECK(j["faults"][0]["outcome"] == "lost");
+
+  CHECK(j["success"].is_boolean());
+  CHECK(j["end_reason"] == "time_limit");
+  CHECK(j["warnings"] == json::array({"U1 starts inside T1"}));
+}
+
+TEST_CASE("reportJson writes null for values that do not exist", "[report]") {
+  RunReport r; // nothing measured, no route
+  r.mission_time_s = std::numeric_limits<double>::quiet_NaN();
+  r.uavs.push_back({1, "active", false, -1.0, std::numeric_limits<double>::infinity(), 0, -1.0});
+  const std::string text = reportJson(r);
+  CHECK_FALSE(hasNonFiniteText(text));
+  const json j = json::parse(text);
+  CHECK(j["route"].is_null());
+  CHECK(j["min_separation"].is_null());
+  CHECK(j["min_threat_clearance"].is_null());
+  CHECK(j["mission_time_s"].is_null());
+  CHECK(j["metrics"]["order"]["mean"].is_null());
+  CHECK(j["uavs"][0]["arrival_time_s"].is_null());
+  CHECK(j["uavs"][0]["path_length"].is_null());
+  CHECK(j["uavs"][0]["lost_time_s"].is_null());
+  CHECK(j["hits"].is_array());
+  CHECK(j["hits"].empty());
+  CHECK(j["faults"].empty());
+  CHECK(j["warnings"].empty());
+  // Pretty, indent 2.
+  CHECK(text.rfind("{\n  \"scenario\": ", 0) == 0);
+}
+
+TEST_CASE("trajectory CSV round trip is exact and byte-identical", "[report]") {
+  const std::vector<TrajectorySample> samples = {
+      {0.0, 1, Vec2(0.1, -0.2), Vec2(1.0 / 3.0, 2.0 / 3.0)},
+      {0.05, 2, Vec2(-93.0, -80.0), Vec2(1e-300, -1e300)},
+      {0.1 + 0.2, 10, Vec2(123456.789012345678, -5e-324), Vec2(-0.0, 15.000000000000002)},
+      {14.6, 4294967295u, Vec2(3.14159265358979311600, 2.71828182845904509080), Vec2(0, 0)}};
+  std::ostringstream a, b;
+  writeTrajectoriesCsv(a, samples);
+  writeTrajectoriesCsv(b, samples);
+  CHECK(a.str() == b.str());
+
+  std::istringstream in(a.str());
+  std::string line;
+  REQUIRE(std::getline(in, line));
+  CHECK(line == "t,id,x,y,vx,vy");
+  std::size_t row = 0;
+  while (std::getline(in, line)) {
+    REQUIRE(row < samples.size());
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) {
+      f.push_back(cell);
+    }
+    REQUIRE(f.size() == 6);
+    const TrajectorySample& s = samples[row];
+    CHECK(std::strtod(f[0].c_str(), nullptr) == s.t);
+    CHECK(std::strtoul(f[1].c_str(), nullptr, 10) == s.id);
+    CHECK(std::strtod(f[2].c_str(), nullptr) == s.position.x());
+    CHECK(std::strtod(f[3].c_str(), nullptr) == s.position.y());
+    CHECK(std::strtod(f[4].c_str(), nullptr) == s.velocity.x());
+    CHECK(std::strtod(f[5].c_str(), nullptr) == s.velocity.y());
+    ++row;
+  }
+  CHECK(row == samples.size());
+  // Numbers are exactly printf's %.17g.
+  const auto g = [](double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  std::string expected = "t,id,x,y,vx,vy\n";
+  for (const auto& s : samples) {
+    expected += g(s.t) + "," + std::to_string(s.id) + "," + g(s.position.x()) + "," +
+                g(s.position.y()) + "," + g(s.velocity.x()) + "," + g(s.velocity.y()) + "\n";
+  }
+  CHECK(a.str() == expected);
+  CHECK(a.str().find("\n0,1,0.10000000000000001,-0.20000000000000001,") != std::string::npos);
+}
+
+TEST_CASE("trajectory CSV leaves non-finite numbers empty", "[report]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::ostringstream out;
+  writeTrajectoriesCsv(out, {{1.0, 3, Vec2(nan, 2.0), Vec2(std::numeric_limits<double>::infinity(), 0.0)}});
+  CHECK(out.str() == "t,id,x,y,vx,vy\n1,3,,2,,0\n");
+}
+
+TEST_CASE("trajectory SVG is well formed and draws every threat and UAV", "[report]") {
+  const SceneGeometry scene = paperScene();
+  const auto samples = syntheticRun(scene, scene.starts.size(), 15.0, 0.1);
+  const std::string svg = trajectorySvg(scene, samples, "paper2012 <fig. 3> & co");
+  CHECK(svg.rfind("<svg", 0) == 0);
+  CHECK(countOf(svg, "<svg") == countOf(svg, "</svg>"));
+  std::string why;
+  const bool balanced = tagsBalanced(svg, why);
+  INFO(why);
+  CHECK(balanced);
+  CHECK_FALSE(hasNonFiniteText(svg));
+  CHECK(countElements(svg, "circle", "threat") == scene.threats.size());
+  CHECK(countElements(svg, "polyline", "trajectory") == scene.starts.size());
+  for (std::size_t i = 1; i <= scene.threats.size(); ++i) {
+    CHECK(svg.find(">T" + std::to_string(i) + "<") != std::string::npos);
+  }
+  for (std::size_t i = 1; i <= scene.starts.size(); ++i) {
+    CHECK(svg.find(">U" + std::to_string(i) + "<") != std::string::npos);
+    CHECK(svg.find("data-uav=\"" + std::to_string(i) + "\"") != std::string::npos);
+  }
+  CHECK(svg.find("Target (90, 10)") != std::string::npos);
+  CHECK(svg.find("paper2012 &lt;fig. 3&gt; &amp; co") != std::string::npos); // escaped title
+  CHECK(svg.find("x [m]") != std::string::npos);
+  CHECK(svg.find("stroke-dasharray") != std::string::npos); // Voronoi edges
+}
+
+TEST_CASE("trajectory SVG of an empty run is still a picture", "[report]") {
+  const std::string svg = trajectorySvg(SceneGeometry{}, {}, "");
+  CHECK(svg.rfind("<svg", 0) == 0);
+  std::string why;
+  CHECK(tagsBalanced(svg, why));
+  CHECK_FALSE(hasNonFiniteText(svg));
+}
+
+TEST_CASE("snapshot SVG has one panel per time with the time written", "[report]") {
+  const SceneGeometry scene = paperScene();
+  const auto samples = syntheticRun(scene, scene.starts.size(), 15.0, 0.1);
+  const std::vector<double> times = {5.4, 9.7, 14.6};
+  const std::string svg = snapshotsSvg(scene, samples, times, "snapshots");
+  CHECK(svg.rfind("<svg", 0) == 0);
+  std::string why;
+  const bool balanced = tagsBalanced(svg, why);
+  INFO(why);
+  CHECK(balanced);
+  CHECK_FALSE(hasNonFiniteText(svg));
+  CHECK(countOf(svg, "id=\"panel-") == times.size());
+  CHECK(svg.find("t = 5.4 s") != std::string::npos);
+  CHECK(svg.find("t = 9.7 s") != std::string::npos);
+  CHECK(svg.find("t = 14.6 s") != std::string::npos);
+  CHECK(countElements(svg, "circle", "threat") == times.size() * scene.threats.size());
+  CHECK(countElements(svg, "circle", "uav") == times.size() * scene.starts.size());
+  CHECK(countElements(svg, "polyline", "trail") == times.size() * scene.starts.size());
+
+  SECTION("a UAV with no sample near the panel time is not drawn; no data is said") {
+    std::vector<TrajectorySample> early;
+    for (const auto& s : samples) {
+      if (s.id != 3 || s.t <= 4.0) {
+        early.push_back(s);
+      }
+    }
+    const std::string svg2 = snapshotsSvg(scene, early, {9.7, 100.0}, "lost U3");
+    CHECK(countElements(svg2, "circle", "uav", "data-uav=\"3\"") == 0);
+    CHECK(svg2.find("t = 15.0 s (asked 100.0 s)") != std::string::npos);
+    const std::string svg3 = snapshotsSvg(scene, {}, {5.4}, "empty");
+    CHECK(svg3.find("(no data)") != std::string::npos);
+  }
+}
+
+TEST_CASE("default snapshot times", "[report]") {
+  using V = std::vector<double>;
+  CHECK(defaultSnapshotTimes(20.0) == V{5.4, 9.7, 14.6, 20.0});
+  CHECK(defaultSnapshotTimes(15.0) == V{5.4, 9.7, 14.6});
+  CHECK(defaultSnapshotTimes(14.6) == V{5.4, 9.7, 14.6});
+  CHECK(defaultSnapshotTimes(12.0) == V{5.4, 9.7, 12.0});
+  CHECK(defaultSnapshotTimes(8.0) == V{2.0, 4.0, 6.0, 8.0});
+  CHECK(defaultSnapshotTimes(0.0).empty());
+  CHECK(defaultSnapshotTimes(-1.0).empty());
+  CHECK(defaultSnapshotTimes(std::numeric_limits<double>::quiet_NaN()).empty());
+}
+
+TEST_CASE("writeRunOutputs writes the four files", "[report]") {
+  const auto root = scratchDir("ok");
+  const auto dir = root / "nested" / "run";
+  const SceneGeometry scene = paperScene();
+  const auto samples = syntheticRun(scene, 3, 4.0, 0.5);
+  writeRunOutputs(dir.string(), sampleReport(), scene, samples, defaultSnapshotTimes(4.0));
+  for (const char* name : {"report.json", "trajectories.csv", "trajectories.svg", "snapshots.svg"}) {
+    INFO(name);
+    CHECK(std::filesystem::is_regular_file(dir / name));
+  }
+  CHECK(json::parse(slurp(dir / "report.json"))["scenario"] == "paper2012");
+  std::ostringstream csv;
+  writeTrajectoriesCsv(csv, samples);
+  CHECK(slurp(dir / "trajectories.csv") == csv.str());
+  CHECK(slurp(dir / "snapshots.svg").rfind("<svg", 0) == 0);
+  // Writing again into the existing directory works and gives the same bytes.
+  const std::string first = slurp(dir / "trajectories.svg");
+  writeRunOutputs(dir.string(), sampleReport(), scene, samples, defaultSnapshotTimes(4.0));
+  CHECK(slurp(dir / "trajectories.svg") == first);
+  std::filesystem::remove_all(root);
+}
+
+TEST_CASE("writeRunOutputs throws naming a path it cannot create", "[report]") {
+  const auto root = scratchDir("fail");
+  std::filesystem::create_directories(root);
+  const auto blocker = root / "a_file";
+  { std::ofstream(blocker) << "not a directory\n"; }
+  const std::string dir = (blocker / "sub").string();
+  try {
+    writeRunOutputs(dir, sampleReport(), paperScene(), {}, {});
+    FAIL("no exception");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()).find(dir) != std::string::npos);
+  }
+  // The directory exists but a file inside cannot be opened: report.json is a directory.
+  const auto dir2 = root / "d";
+  std::filesystem::create_directories(dir2 / "report.json");
+  try {
+    writeRunOutputs(dir2.string(), sampleReport(), paperScene(), {}, {});
+    FAIL("no exception");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()).find((dir2 / "report.json").string()) != std::string::npos);
+  }
+  std::filesystem::remove_all(root);
+}

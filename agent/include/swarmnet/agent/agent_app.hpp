@@ -1,0 +1,32 @@
+#pragma once
+// AgentApp: the glue of swarm-agent for one UAV. Mission, route, the world's state of its UAV,
+// the neighbours' states and the swarm status in; its own state and steering command out.
+#include "swarmnet/dds.hpp"
+#include "swarmnet/logging.hpp"
+#include "swarmnet/shutdown.hpp"
+
+#include <cstdint>
+#include <memory>
+
+namespace swarmnet::agent {
+
+struct AgentOptions {
+  std::uint32_t id = 0;         ///< UAV id, 1..N
+  dds::DomainOptions dds;
+  double lease_s = 1.0;         ///< [s] liveliness lease of the agent's writers
+  bool persist = false;         ///< stay up after the run finishes and join the next one
+};
+
+class AgentApp {
+ public:
+  AgentApp(AgentOptions options, std::shared_ptr<spdlog::logger> log);
+  ~AgentApp();
+  /// Flies until the run finishes (or for ever with `persist`) or a signal; returns the exit code.
+  int run(ShutdownSignal& shutdown);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace swarmnet::agent

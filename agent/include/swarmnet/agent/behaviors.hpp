@@ -1,0 +1,157 @@
+#pragma once
+// Bottom level of Dong, Zhu, Long (2012), section 2 of docs/method.md: the behaviours of one UAV
+// (neighbour, threat, migration, Reynolds path following), each a desired-velocity contribution,
+// scaled, summed and turned into one steering acceleration. No DDS, no clock, no globals: the
+// caller feeds states and gets an acceleration back (PX4-like: setters, then update()).
+//
+// Robustness contract: every function returns finite values for every input, including
+// degenerate ones (UAV exactly on a threat centre, two UAVs on one point, zero velocity, empty
+// route, one-point route, non-finite or astronomically large neighbour data, NaN parameters).
+#include "swarmnet/geometry.hpp"
+#include "swarmnet/scenario.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace swarmnet::agent {
+
+struct Kinematics {
+  Vec2 position = Vec2::Zero(); ///< [m]
+  Vec2 velocity = Vec2::Zero(); ///< [m/s]
+};
+
+struct Neighbour {
+  std::uint32_t id = 0;
+  Vec2 position = Vec2::Zero(); ///< [m]
+  Vec2 velocity = Vec2::Zero(); ///< [m/s]
+};
+
+struct BehaviorTerms {
+  // Each the UNWEIGHTED term, a desired-velocity contribution [m/s].
+  Vec2 neighbour = Vec2::Zero();
+  Vec2 threat = Vec2::Zero();
+  Vec2 migration = Vec2::Zero();
+  Vec2 path = Vec2::Zero();
+  Vec2 desired_velocity = Vec2::Zero(); ///< [m/s] weighted sum, clamped to max_speed
+  Vec2 acceleration = Vec2::Zero();     ///< [m/s^2] (desired - velocity) / response_time, clamped to max_accel
+};
+
+/// Below this distance [m] two points count as coincident (no direction between them).
+inline constexpr double kCoincidentEps = 1e-9;
+
+/// Neighbour behaviour (paper eq. for V_neighbour, divisor read as "number of neighbours"):
+/// mean over neighbours j (id != self_id, finite position, |qj - qi| < r) of
+/// unit(qj - qi) * (|qj - qi| - d) [m/s per m of spacing error, i.e. gain 1 1/s].
+/// Zero with no neighbours. Sorted by (id, x, y) before summing: bit-identical whatever the order
+/// of `others`. A neighbour closer than kCoincidentEps uses onTopDirection(self_id, id) as
+/// unit(qj - qi), so the pair is pushed apart in opposite directions with magnitude d.
+Vec2 neighbourTerm(std::uint32_t self_id, const Vec2& self, const std::vector<Neighbour>& others,
+                   const BehaviorParams& p);
+
+/// Unit vector used as "direction from UAV self_id to UAV other_id" when the two are on the same
+/// point: derived from a hash of the unordered id pair, negated for the larger id, so
+/// onTopDirection(a, b) == -onTopDirection(b, a) exactly. Deterministic, never NaN.
+Vec2 onTopDirection(std::uint32_t self_id, std::uint32_t other_id);
+
+/// Threat behaviour: sum over threats k with |q - T_k| <= radius_k + l of
+/// unit(q - T_k) * min(threat_gain * (radius_k + l - |q - T_k|), threat_push_max) [m/s].
+/// Zero outside every margin (and exactly on the margin's edge). Threats with a non-finite centre
+/// or radius, or a negative radius, are ignored.
+/// Exactly at a centre (closer than kCoincidentEps) the direction is opposite the velocity when
+/// |velocity| > kCoincidentEps (the side the UAV came from: the limit of the field along its
+/// approach), else +x. Its magnitude is min(threat_gain * (radius + l), threat_push_max), which is
+/// the saturation threat_push_max whenever threat_gain * (radius + l) >= threat_push_max (always
+/// with the default parameters and any threat of radius >= 0).
+Vec2 threatTerm(const Vec2& self, const Vec2& velocity, const std::vector<Threat>& threats,
+                const BehaviorParams& p);
+
+/// Arrival factor [-]: min(1, |final_target - q| / arrival_radius); 1 when arrival_radius <= 0.
+double arrivalScale(const Vec2& self, const Vec2& final_target, const BehaviorParams& p);
+
+/// Migration: v * unit(goal - q) * arrivalScale(q, final_target) [m/s]; zero at the goal.
+Vec2 migrationTerm(const Vec2& self, const Vec2& goal, const Vec2& final_target, const BehaviorParams& p);
+
+/// Closest point of `route` to `q` among the points with arc length in [s_min, s_max]
+/// (clamped to [0, length]; ties: smallest arc length). Empty route: a default Projection with
+/// distance = +inf. A non-finite `q` gives the window start with distance = +inf.
+Polyline::Projection projectOnWindow(const Polyline& route, const Vec2& q, double s_min, double s_max);
+
+/// Reynolds (1999) path following over the whole route: predicted = q + velocity * path_predict_time;
+/// project it on the route; within path_radius of the route: zero; otherwise seek the route point
+/// at (projection s + path_lookahead): v * unit(seek - q) [m/s]. Empty route: zero.
+Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const BehaviorParams& p);
+
+/// Same, with the projection searched only in the arc-length window [s_min, s_max] [m].
+Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const BehaviorParams& p, double s_min,
+                    double s_max);
+
+/// Weighted sum of the four terms, clamped to max_speed, and the acceleration toward it,
+/// (desired - velocity) / response_time clamped to max_accel. Fills desired_velocity and
+/// acceleration of `terms` from its four term fields.
+void combineTerms(BehaviorTerms& terms, const Vec2& velocity, const BehaviorParams& p);
+
+/// The behaviour core of one UAV.
+///
+/// Route progress [m]: the arc length the UAV has reached along the route. Each update() projects
+/// the UAV's current position on the route window [progress, progress + progressWindow()] and
+/// moves progress to that projection when it is larger: it never moves backwards, and it moves at
+/// most progressWindow() per update, so a route passing near itself (a hairpin) does not make the
+/// UAV jump to the other leg. Default window: 30 m (more than a UAV at 20 m/s flies in one update
+/// at >= 1 Hz, plus the 10 m Reynolds prediction at 20 m/s * 0.5 s; far less than the arc length
+/// between the two legs of any route the planner makes). The Reynolds projection of the predicted
+/// position uses the same window, so the seek point is never behind the UAV's progress.
+///
+/// Migration goal: route point at progress + migration_lookahead (the "target on the swarm
+/// path"), or the target when there is no route. Arrival: the migration term AND the path
+/// following term are scaled by arrivalScale(q, target), so the UAVs slow into the target
+/// instead of being pulled onto the route's end point at full speed (see the .cpp).
+class SwarmBehavior {
+ public:
+  static constexpr double kDefaultProgressWindow = 30.0; ///< [m]
+
+  void setParams(const BehaviorParams& p) { params_ = p; }
+  const BehaviorParams& params() const { return params_; }
+
+  /// Threats with a non-finite centre or radius, or a negative radius, are dropped.
+  void setThreats(std::vector<Threat> threats);
+  const std::vector<Threat>& threats() const { return threats_; }
+
+  /// Final target [m]. A non-finite target is ignored (the previous one is kept).
+  void setTarget(const Vec2& target);
+  const Vec2& target() const { return target_; }
+
+  /// Route waypoints [m]; non-finite waypoints are dropped. Empty: no route (migrate straight to
+  /// the target, no path following). Resets progress to 0.
+  void setRoute(std::vector<Vec2> waypoints);
+  bool hasRoute() const { return !route_.empty(); }
+  const Polyline& route() const { return route_; }
+
+  /// Window [m] of the progress search (>= 0; non-finite or negative values are ignored).
+  void setProgressWindow(double window);
+  double progressWindow() const { return window_; }
+
+  /// Sets progress [m] (e.g. after a replan, from a global projection), clamped to [0, length].
+  void setProgress(double s);
+  double progress() const { return progress_; } ///< [m]
+
+  /// Migration goal of the last update() [m].
+  const Vec2& migrationGoal() const { return goal_; }
+
+  /// One control step of UAV self_id. `others` may contain self_id (skipped), far UAVs (filtered
+  /// by r) and entries with a non-finite position or velocity (dropped). Neighbours are summed in
+  /// ascending id order: bit-identical whatever the order of `others`. A non-finite own position
+  /// or velocity gives all-zero terms and acceleration (and leaves progress unchanged).
+  BehaviorTerms update(std::uint32_t self_id, const Kinematics& self, const std::vector<Neighbour>& others);
+
+ private:
+  BehaviorParams params_;
+  std::vector<Threat> threats_;
+  Vec2 target_ = Vec2::Zero();
+  Polyline route_;
+  double window_ = kDefaultProgressWindow;
+  double progress_ = 0.0;
+  Vec2 goal_ = Vec2::Zero();
+  std::vector<Neighbour> scratch_; ///< filtered neighbours, reused between updates
+};
+
+} // namespace swarmnet::agent

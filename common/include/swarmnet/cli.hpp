@@ -1,0 +1,74 @@
+#pragma once
+// What every process's main.cpp shares: the DDS and logging options, and one place that turns
+// every failure into a clear message and a non-zero exit.
+#include "swarmnet/dds.hpp"
+#include "swarmnet/scenario.hpp"
+
+#include <boost/program_options.hpp>
+
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+#include <string>
+
+namespace swarmnet::cli {
+
+namespace po = boost::program_options;
+
+/// Exit code for bad options or bad input files.
+constexpr int kUsageError = 2;
+
+struct CommonOptions {
+  dds::DomainOptions dds;
+  std::string log_level = "info";
+};
+
+inline void addCommonOptions(po::options_description& desc, CommonOptions& o) {
+  desc.add_options()
+      ("help,h", "print this help and exit")
+      ("domain", po::value<std::uint32_t>(&o.dds.domain_id)->default_value(0), "DDS domain id (0..232)")
+      ("dds-config", po::value<std::string>(&o.dds.config),
+       "Cyclone DDS configuration (XML or file:// URI); default: $CYCLONEDDS_URI if set, else loopback only")
+      ("log-level", po::value<std::string>(&o.log_level)->default_value("info"),
+       "trace, debug, info, warn, error, critical or off");
+}
+
+/// Parses argv into the variables bound in `desc`. Returns -1 to go on, else the exit code
+/// (0 after --help, kUsageError with a usage message on bad options).
+inline int parse(const char* program, const std::string& synopsis, const po::options_description& desc, int argc,
+                 char** argv, const CommonOptions& common) {
+  try {
+    po::variables_map vm;
+    po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
+    if (vm.count("help") != 0) {
+      std::cout << "usage: " << program << " " << synopsis << "\n\n" << desc << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    if (common.dds.domain_id > 232) {
+      throw po::error("option '--domain' must be 0..232, got " + std::to_string(common.dds.domain_id));
+    }
+  } catch (const po::error& e) {
+    std::cerr << program << ": error: " << e.what() << "\nusage: " << program << " " << synopsis << "\n"
+              << "(" << program << " --help lists the options)\n";
+    return kUsageError;
+  }
+  return -1;
+}
+
+/// Runs `body`, turning every escaping exception into "<program>: error: <what>" and exit 2.
+template <typename F>
+int guarded(const char* program, F&& body) {
+  try {
+    return body();
+  } catch (const ScenarioError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << program << ": error: unknown exception\n";
+  }
+  return kUsageError;
+}
+
+} // namespace swarmnet::cli

@@ -1,0 +1,66 @@
+#pragma once
+// IDL <-> core conversions. A *Message class owns the storage its C struct points into, so the
+// struct stays valid for dds_write while the object lives.
+#include "swarmnet/scenario.hpp"
+#include "swarmnet/topics.hpp"
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace swarmnet {
+
+inline Vec2 toVec2(const swarmnet_msg_Vec2& v) { return {v.x, v.y}; }
+inline swarmnet_msg_Vec2 toMsg(const Vec2& v) { return swarmnet_msg_Vec2{v.x(), v.y()}; }
+
+class MissionMessage {
+ public:
+  MissionMessage(const Scenario& s, std::uint64_t run_id);
+  MissionMessage(const MissionMessage&) = delete;
+  MissionMessage& operator=(const MissionMessage&) = delete;
+  const swarmnet_msg_Mission& msg() const { return msg_; }
+
+ private:
+  std::string name_;
+  std::vector<swarmnet_msg_Threat> threats_;
+  std::vector<swarmnet_msg_Vec2> slots_;
+  swarmnet_msg_Mission msg_{};
+};
+
+/// The mission as a scenario, validated; throws ScenarioError ("mission topic: key ...: problem").
+Scenario scenarioFromMission(const swarmnet_msg_Mission& m);
+
+/// The route as the agents and the world use it.
+struct RouteData {
+  std::uint64_t run_id = 0;
+  std::uint32_t version = 0;
+  std::vector<Vec2> waypoints;
+  double cost = 0.0, length = 0.0, threat_cost = 0.0, k = 0.0;
+  std::string mode;
+  std::vector<std::pair<Vec2, Vec2>> voronoi_edges;
+};
+
+class RouteMessage {
+ public:
+  explicit RouteMessage(const RouteData& r);
+  RouteMessage(const RouteMessage&) = delete;
+  RouteMessage& operator=(const RouteMessage&) = delete;
+  const swarmnet_msg_Route& msg() const { return msg_; }
+
+ private:
+  std::string mode_;
+  std::vector<swarmnet_msg_Vec2> waypoints_;
+  std::vector<swarmnet_msg_Segment2> edges_;
+  swarmnet_msg_Route msg_{};
+};
+
+/// The route, or nullopt with `why` set when a value is not finite or there are no waypoints.
+std::optional<RouteData> routeFromMsg(const swarmnet_msg_Route& m, std::string* why);
+
+/// Wire checks: false (with `why`) for a sample that must be dropped.
+bool checkUavState(const swarmnet_msg_UavState& s, std::uint32_t uav_count, double max_speed, std::string* why);
+bool checkWorldState(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_count, double max_speed, std::string* why);
+bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count, double max_accel, std::string* why);
+
+} // namespace swarmnet

@@ -1,0 +1,217 @@
+#pragma once
+// A thin RAII layer over the Cyclone DDS C API: move-only handles, one error check that throws
+// with dds_strretcode, a QoS value builder, typed topics, writers and readers, waitsets.
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace swarmnet::dds {
+
+/// A failed Cyclone call: what() is "<what>: <dds_strretcode>".
+class Error : public std::runtime_error {
+ public:
+  Error(const std::string& what, dds_return_t code);
+  dds_return_t code() const { return code_; }
+
+ private:
+  dds_return_t code_;
+};
+
+/// Throws Error when rc < 0 (also for entity handles, which are negative on failure); returns rc.
+dds_return_t check(dds_return_t rc, const char* what);
+
+/// A move-only owner of one DDS entity handle; deleting it deletes its children.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) : handle_(handle) {}
+  ~Entity() { reset(); }
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept {
+    if (this != &other) {
+      reset();
+      handle_ = std::exchange(other.handle_, 0);
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+
+  dds_entity_t get() const { return handle_; }
+  explicit operator bool() const { return handle_ > 0; }
+  void reset();
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+/// A QoS value builder: `Qos().reliable().transientLocal().keepLast(1)`.
+class Qos {
+ public:
+  Qos();
+  ~Qos();
+  Qos(const Qos& other);
+  Qos& operator=(const Qos& other);
+  Qos(Qos&& other) noexcept : qos_(std::exchange(other.qos_, nullptr)) {}
+  Qos& operator=(Qos&& other) noexcept;
+
+  Qos& reliable(dds_duration_t max_blocking = DDS_MSECS(100));
+  Qos& bestEffort();
+  Qos& volatileDurability();
+  Qos& transientLocal();
+  Qos& keepLast(std::int32_t depth);
+  Qos& keepAll();
+  Qos& livelinessAutomatic(dds_duration_t lease);
+  Qos& livelinessManualByParticipant(dds_duration_t lease);
+  Qos& ownershipExclusive(std::int32_t strength);
+  Qos& resourceLimits(std::int32_t max_samples, std::int32_t max_instances, std::int32_t max_samples_per_instance);
+  Qos& autodispose(bool on);
+
+  const dds_qos_t* get() const { return qos_; }
+
+ private:
+  dds_qos_t* qos_;
+};
+
+/// Where and how to join DDS.
+struct DomainOptions {
+  std::uint32_t domain_id = 0;
+  /// Cyclone configuration (XML text, or file:// URIs, as CYCLONEDDS_URI takes). Empty: the
+  /// environment's CYCLONEDDS_URI when set, else loopbackConfig().
+  std::string config;
+};
+
+/// The shipped default: all traffic on the loopback interface, multicast on.
+std::string loopbackConfig();
+/// The configuration DomainOptions resolves to (for logging).
+std::string resolvedConfig(const DomainOptions& options);
+
+/// A domain participant, with the domain created from the chosen configuration.
+class Participant {
+ public:
+  explicit Participant(const DomainOptions& options);
+  dds_entity_t get() const { return participant_.get(); }
+
+ private:
+  Entity domain_;      // deleted after the participant
+  Entity participant_;
+};
+
+/// Maps a generated C type to its descriptor; specialised in topics.hpp.
+template <typename T>
+struct TopicTraits;
+
+template <typename T>
+class Topic {
+ public:
+  Topic(const Participant& pp, const Qos& qos)
+      : entity_(check(dds_create_topic(pp.get(), TopicTraits<T>::descriptor(), TopicTraits<T>::name(), qos.get(), nullptr),
+                      TopicTraits<T>::name())) {}
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+template <typename T>
+class Writer {
+ public:
+  Writer(const Participant& pp, const Topic<T>& topic, const Qos& qos)
+      : entity_(check(dds_create_writer(pp.get(), topic.get(), qos.get(), nullptr), "dds_create_writer")) {}
+  void write(const T& sample) { check(dds_write(entity_.get(), &sample), "dds_write"); }
+  void dispose(const T& key_sample) { check(dds_dispose(entity_.get(), &key_sample), "dds_dispose"); }
+  void unregister(const T& key_sample) { check(dds_unregister_instance(entity_.get(), &key_sample), "dds_unregister_instance"); }
+  /// Readers currently matched.
+  std::uint32_t matchedReaders() const {
+    dds_publication_matched_status_t st;
+    check(dds_get_publication_matched_status(entity_.get(), &st), "dds_get_publication_matched_status");
+    return st.current_count;
+  }
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+template <typename T>
+class Reader {
+ public:
+  Reader(const Participant& pp, const Topic<T>& topic, const Qos& qos)
+      : entity_(check(dds_create_reader(pp.get(), topic.get(), qos.get(), nullptr), "dds_create_reader")) {}
+
+  /// Takes every available sample, calling f(const T&, const dds_sample_info_t&) for each,
+  /// including invalid samples (info.valid_data false) that carry instance-state changes.
+  /// Returns the number of samples taken.
+  template <typename F>
+  std::size_t take(F&& f) {
+    constexpr std::size_t kBatch = 64;
+    std::size_t total = 0;
+    for (;;) {
+      void* samples[kBatch] = {nullptr};
+      dds_sample_info_t infos[kBatch];
+      const dds_return_t n = check(dds_take(entity_.get(), samples, infos, kBatch, kBatch), "dds_take");
+      LoanGuard guard{entity_.get(), samples, n};
+      for (dds_return_t i = 0; i < n; ++i) {
+        f(*static_cast<const T*>(samples[i]), infos[i]);
+      }
+      total += static_cast<std::size_t>(n);
+      if (static_cast<std::size_t>(n) < kBatch) {
+        return total;
+      }
+    }
+  }
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  struct LoanGuard {
+    dds_entity_t reader;
+    void** samples;
+    dds_return_t n;
+    ~LoanGuard() {
+      if (n > 0) {
+        dds_return_loan(reader, samples, n);
+      }
+    }
+  };
+  Entity entity_;
+};
+
+/// A read condition on any sample, view and instance state (so disposals wake the waitset too).
+class ReadCondition {
+ public:
+  explicit ReadCondition(dds_entity_t reader, std::uint32_t mask = DDS_ANY_STATE)
+      : entity_(check(dds_create_readcondition(reader, mask), "dds_create_readcondition")) {}
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+class GuardCondition {
+ public:
+  explicit GuardCondition(const Participant& pp)
+      : entity_(check(dds_create_guardcondition(pp.get()), "dds_create_guardcondition")) {}
+  void set(bool triggered) { check(dds_set_guardcondition(entity_.get(), triggered), "dds_set_guardcondition"); }
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& pp) : entity_(check(dds_create_waitset(pp.get()), "dds_create_waitset")) {}
+  void attach(dds_entity_t e, dds_attach_t token) { check(dds_waitset_attach(entity_.get(), e, token), "dds_waitset_attach"); }
+  void detach(dds_entity_t e) { check(dds_waitset_detach(entity_.get(), e), "dds_waitset_detach"); }
+  /// Waits up to `timeout` (DDS_INFINITY for ever); returns the tokens of the triggered entities.
+  std::vector<dds_attach_t> wait(dds_duration_t timeout);
+
+ private:
+  Entity entity_;
+};
+
+} // namespace swarmnet::dds

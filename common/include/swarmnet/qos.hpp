@@ -1,0 +1,23 @@
+#pragma once
+// The named QoS of each topic class. Why each is so: docs/architecture.md and the IDL comments.
+#include "swarmnet/dds.hpp"
+
+namespace swarmnet::qos {
+
+/// Default liveliness lease of the state and command writers: a killed agent is noticed within it.
+constexpr dds_duration_t kDefaultLease = DDS_SECS(1);
+
+/// Mission: reliable, transient-local, keep-last 1.
+dds::Qos mission();
+/// Route: reliable, transient-local, keep-last 1.
+dds::Qos route();
+/// UAV states (agent's and world's): reliable, volatile, keep-last 1 per UAV, automatic liveliness `lease`.
+dds::Qos state(dds_duration_t lease = kDefaultLease);
+/// Steering commands: reliable, volatile, keep-last 1 per UAV, automatic liveliness `lease`.
+dds::Qos command(dds_duration_t lease = kDefaultLease);
+/// Hazard events: reliable, transient-local, keep-all.
+dds::Qos event();
+/// Swarm status: reliable, transient-local, keep-last 1.
+dds::Qos status();
+
+} // namespace swarmnet::qos

@@ -1,0 +1,31 @@
+#pragma once
+// PlannerApp: the glue of swarm-planner. Mission in, swarm route out.
+#include "swarmnet/dds.hpp"
+#include "swarmnet/logging.hpp"
+#include "swarmnet/scenario.hpp"
+#include "swarmnet/shutdown.hpp"
+
+#include <memory>
+#include <optional>
+
+namespace swarmnet::planner {
+
+struct PlannerOptions {
+  dds::DomainOptions dds;
+  std::optional<CostMode> cost; ///< overrides the mission's cost mode
+  std::optional<double> k;      ///< overrides the mission's k
+  bool persist = false;         ///< stay up after the run finishes and plan the next mission
+};
+
+class PlannerApp {
+ public:
+  PlannerApp(PlannerOptions options, std::shared_ptr<spdlog::logger> log);
+  ~PlannerApp();
+  int run(ShutdownSignal& shutdown);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace swarmnet::planner

@@ -1,0 +1,36 @@
+# Shared shell helpers of the scripts (sourced, not run).
+
+# swarmnet_root: the repository root.
+swarmnet_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
+
+# swarmnet_build DIR: configure (once) and build the tree into DIR.
+swarmnet_build() {
+  local root build
+  root=$(swarmnet_root)
+  build=$1
+  if [ ! -f "$build/CMakeCache.txt" ]; then
+    local gen=()
+    command -v ninja >/dev/null 2>&1 && gen=(-G Ninja)
+    cmake -S "$root" -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null || return 1
+  fi
+  cmake --build "$build" --parallel "$(nproc)" >/dev/null || { cmake --build "$build" 2>&1 | tail -30; return 1; }
+}
+
+# swarmnet_lease_domain VAR: picks a DDS domain id no other run on this machine holds, and keeps
+# it (an flock on a file under /tmp) for as long as this shell lives. Sets VAR to the id.
+swarmnet_lease_domain() {
+  local var=$1 dir=/tmp/swarmnet-domains start i d
+  mkdir -p "$dir"
+  start=$(( ($$ % 200) + 20 ))
+  for ((i = 0; i < 200; i++)); do
+    d=$(( (start - 20 + i) % 200 + 20 ))
+    exec {fd}>"$dir/$d.lock"
+    if flock -n "$fd"; then
+      printf -v "$var" '%s' "$d"
+      return 0
+    fi
+    exec {fd}>&-
+  done
+  echo "no free DDS domain id in 20..219" >&2
+  return 1
+}

@@ -1,0 +1,157 @@
+#pragma once
+// The run record and its writers: report.json, trajectories.csv, and SVG pictures in the manner of
+// the paper's figures 3 (route and trajectories) and 6 (snapshots). Plain C++, no DDS.
+//
+// Output never holds NaN or infinity: in JSON a value that does not exist (or is not finite) is
+// null; in the CSV a non-finite number is an empty field; in the SVG non-finite points are skipped.
+#include "swarmnet/geometry.hpp"
+#include "swarmnet/scenario.hpp"
+#include "swarmnet/world/metrics.hpp"
+
+#include <cstdint>
+#include <limits>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace swarmnet::world {
+
+/// One UAV's state at one instant.
+struct TrajectorySample {
+  double t = 0.0;                ///< [s] simulation time
+  std::uint32_t id = 0;          ///< UAV id (1-based, U1 = 1)
+  Vec2 position = Vec2::Zero();  ///< [m]
+  Vec2 velocity = Vec2::Zero();  ///< [m/s]
+};
+
+/// A hazard event.
+struct HitRecord {
+  std::string kind;              ///< "threat_entry" or "collision"
+  std::uint32_t uav_id = 0;      ///< the UAV concerned
+  /// threat_entry: the threat's number (1-based, T1 = 1); collision: the other UAV's id.
+  std::uint32_t other_id = 0;
+  double t = 0.0;                ///< [s] time of the event
+  Vec2 position = Vec2::Zero();  ///< [m] the UAV's position at the event
+  /// [m] how deep: threat_entry: radius - distance to the centre; collision: 2 x collision
+  /// radius - separation.
+  double depth = 0.0;
+};
+
+/// One UAV's outcome.
+struct UavRecord {
+  std::uint32_t id = 0;
+  std::string status = "absent";     ///< "arrived", "active", "lost" or "absent"
+  bool arrived = false;
+  double arrival_time_s = -1.0;      ///< [s] < 0: never arrived (JSON null)
+  double path_length = 0.0;          ///< [m] length flown
+  std::uint32_t threat_entries = 0;
+  double lost_time_s = -1.0;         ///< [s] < 0: never lost (JSON null)
+};
+
+/// An injected fault (for later fault-injection runs; the list may be empty).
+struct FaultRecord {
+  std::string kind;
+  std::uint32_t uav_id = 0;
+  double t_injected = 0.0;           ///< [s]
+  double t_detected = -1.0;          ///< [s] < 0: never detected (JSON null)
+  std::string outcome;
+};
+
+/// The planned swarm route.
+struct RouteRecord {
+  std::vector<Vec2> waypoints;       ///< [m] start, Voronoi nodes..., target
+  double cost = 0.0;                 ///< [-] eq. 6 total
+  double length = 0.0;               ///< [m]
+  double threat_cost = 0.0;          ///< [1/m^3] eq. 4 sum
+  double k = 0.0;                    ///< [-] threat weight of eq. 6
+  std::string mode;                  ///< "paper" or "safe"
+  std::uint32_t version = 0;
+  bool present = false;              ///< false: no route was received (JSON null)
+};
+
+/// Everything report.json holds.
+struct RunReport {
+  std::string scenario;
+  std::string scenario_source;
+  std::string mode = "lockstep";     ///< "lockstep" or "realtime"
+  std::uint32_t uav_count = 0;
+  std::uint32_t arrived_count = 0;
+  double mission_time_s = 0.0;       ///< [s] simulation time at the end
+  double wall_time_s = 0.0;          ///< [s] wall-clock duration
+  std::uint32_t threat_entries_total = 0;
+  std::uint32_t collisions = 0;
+  /// [m] over the run; +infinity (JSON null) when never measured (fewer than 2 UAVs).
+  double min_separation = std::numeric_limits<double>::infinity();
+  /// [m] over the run, negative inside a threat; +infinity (JSON null) when never measured.
+  double min_threat_clearance = std::numeric_limits<double>::infinity();
+  MetricSeries order, safety, union_, connectivity;
+  RouteRecord route;
+  std::vector<UavRecord> uavs;
+  std::vector<HitRecord> hits;
+  std::vector<FaultRecord> faults;
+  bool success = false;
+  std::string end_reason;
+  std::vector<std::string> warnings;
+};
+
+/// The pretty JSON (indent 2, keys in the order below, ends with a newline) of a run:
+///   scenario, scenario_source, mode, uav_count, arrived_count, mission_time_s, wall_time_s,
+///   threat_entries_total, collisions, min_separation, min_threat_clearance,
+///   metrics {order, safety, union, algebraic_connectivity: {min, mean, final}},
+///   route {waypoints [[x, y]...], cost, length, threat_cost, k, mode, version} or null,
+///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s}],
+///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
+///   faults [{kind, uav_id, t_injected, t_detected, outcome}],
+///   success, end_reason, warnings [string...].
+/// Null: an empty metric series' min/mean/final, an infinite min_separation or
+/// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected, and any other
+/// non-finite number.
+std::string reportJson(const RunReport& report);
+
+/// CSV with header `t,id,x,y,vx,vy`, one row per sample in the given order, numbers as %.17g
+/// (locale independent, exact round trip), "\n" line ends: identical runs give identical bytes.
+void writeTrajectoriesCsv(std::ostream& out, const std::vector<TrajectorySample>& samples);
+
+/// What the pictures draw besides the trajectories.
+struct SceneGeometry {
+  std::vector<Threat> threats;                        ///< T1..Tn in order
+  Vec2 target = Vec2::Zero();                         ///< [m]
+  std::vector<Vec2> starts;                           ///< [m] UAV start positions, id = index + 1
+  std::vector<std::pair<Vec2, Vec2>> voronoi_edges;   ///< [m] finite edges (clipped to the view)
+  std::vector<Vec2> route;                            ///< [m] planned route, may be empty
+};
+
+/// Figure-3 style picture: threat discs with radii and labels, Voronoi edges, the route with
+/// numbered waypoints, one coloured trajectory per UAV, starts, target, metre axes, legend, title.
+/// Equal aspect ratio, north up. Samples of one UAV are drawn in time order.
+std::string trajectorySvg(const SceneGeometry& scene, const std::vector<TrajectorySample>& samples,
+                          const std::string& title);
+
+/// [s] each panel's trail: the samples of the last kSnapshotTrail seconds before the panel time.
+inline constexpr double kSnapshotTrail = 2.0;
+/// [s] a UAV is drawn in a panel only when it has a sample this close to the panel time (a lost
+/// UAV disappears instead of being frozen at its last position).
+inline constexpr double kSnapshotTolerance = 1.0;
+
+/// Figure-6 style picture: one panel per requested time (1x1..1x3, then 2x2, then rows of 3),
+/// each with threats, route, target, the UAVs at the sample time nearest the requested time and
+/// their trails, and that time written in the panel. All panels share one scale.
+std::string snapshotsSvg(const SceneGeometry& scene, const std::vector<TrajectorySample>& samples,
+                         const std::vector<double>& times, const std::string& title);
+
+/// [s] the snapshot times for a run of T = mission_time_s: the paper's 5.4, 9.7 and 14.6 s that
+/// are <= T, then T itself when it is more than 1 s after the last of those. When that gives fewer
+/// than 3 times, the four times T/4, T/2, 3T/4, T instead. E.g. T = 20: {5.4, 9.7, 14.6, 20};
+/// T = 15: {5.4, 9.7, 14.6}; T = 12: {5.4, 9.7, 12}; T = 8: {2, 4, 6, 8}. Empty for T <= 0 or
+/// non-finite T.
+std::vector<double> defaultSnapshotTimes(double mission_time_s);
+
+/// Creates `dir` (with parents) if needed and writes report.json, trajectories.csv,
+/// trajectories.svg and snapshots.svg into it. Throws std::runtime_error naming the path that
+/// could not be created or written.
+void writeRunOutputs(const std::string& dir, const RunReport& report, const SceneGeometry& scene,
+                     const std::vector<TrajectorySample>& samples,
+                     const std::vector<double>& snapshot_times);
+
+} // namespace swarmnet::world

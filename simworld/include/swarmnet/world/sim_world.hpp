@@ -1,0 +1,81 @@
+#pragma once
+// SimWorld: the world's core. It owns every UAV's body and status, integrates the commands one
+// tick at a time, detects arrivals and hazards, and records what the report needs. No DDS: the
+// glue (WorldApp) feeds it commands and decides when to step.
+#include "swarmnet/scenario.hpp"
+#include "swarmnet/world/dynamics.hpp"
+#include "swarmnet/world/metrics.hpp"
+#include "swarmnet/world/report.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace swarmnet::world {
+
+enum class UavStatus { Waiting, Active, Arrived, Lost, Absent };
+const char* toString(UavStatus s);
+
+class SimWorld {
+ public:
+  explicit SimWorld(const Scenario& scenario);
+
+  std::uint32_t uavCount() const { return static_cast<std::uint32_t>(bodies_.size()); }
+  std::uint64_t tick() const { return tick_; }
+  double time() const { return static_cast<double>(tick_) * scenario_.world.dt; }
+  const Scenario& scenario() const { return scenario_; }
+
+  const Body& body(std::uint32_t id) const { return bodies_.at(id - 1); }
+  UavStatus status(std::uint32_t id) const { return status_.at(id - 1); }
+  /// Under an agent's control: Active or Arrived.
+  bool flying(std::uint32_t id) const;
+  std::vector<std::uint32_t> flyingIds() const;
+  std::uint32_t arrivedCount() const;
+  std::uint32_t lostCount() const;
+
+  /// The UAV's agent is there: Waiting -> Active (records the first sample at the current time).
+  void activate(std::uint32_t id);
+  /// The UAV's agent is gone: it stops flying (the airframe is removed from the world).
+  void markLost(std::uint32_t id);
+  /// The UAV's agent never came.
+  void markAbsent(std::uint32_t id);
+  /// The acceleration demand for the next step (held until replaced).
+  void setCommand(std::uint32_t id, const Vec2& accel);
+
+  /// Advances one tick: integrates every flying UAV, detects arrivals and hazards, records samples.
+  std::vector<Hazard> step();
+
+  /// Every UAV still flying has arrived (and at least one flies), or none flies any more.
+  bool finished() const;
+  bool timeUp() const { return time() >= scenario_.world.duration - 1e-9; }
+
+  std::uint32_t threatEntries() const { return threat_entries_; }
+  std::uint32_t collisions() const { return collisions_; }
+  const std::vector<TrajectorySample>& samples() const { return samples_; }
+
+  /// The report of the run so far (route, wall time, mode and faults are the caller's to fill).
+  RunReport report() const;
+
+ private:
+  void record();
+
+  Scenario scenario_;
+  Limits limits_;
+  std::vector<Body> bodies_;
+  std::vector<Vec2> commands_;
+  std::vector<UavStatus> status_;
+  std::vector<double> arrival_time_;
+  std::vector<double> lost_time_;
+  std::vector<double> path_length_;
+  std::vector<std::uint32_t> entries_per_uav_;
+  HazardMonitor hazards_;
+  std::vector<HitRecord> hits_;
+  std::uint32_t threat_entries_ = 0;
+  std::uint32_t collisions_ = 0;
+  std::uint64_t tick_ = 0;
+  double min_separation_;
+  double min_clearance_;
+  MetricSeries order_, safety_, union_, connectivity_;
+  std::vector<TrajectorySample> samples_;
+};
+
+} // namespace swarmnet::world

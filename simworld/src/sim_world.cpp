@@ -1,0 +1,214 @@
+#include "swarmnet/world/sim_world.hpp"
+
+#include <limits>
+
+namespace swarmnet::world {
+
+const char* toString(UavStatus s) {
+  switch (s) {
+    case UavStatus::Waiting: return "waiting";
+    case UavStatus::Active: return "active";
+    case UavStatus::Arrived: return "arrived";
+    case UavStatus::Lost: return "lost";
+    case UavStatus::Absent: return "absent";
+  }
+  return "unknown";
+}
+
+SimWorld::SimWorld(const Scenario& scenario)
+    : scenario_(scenario),
+      limits_{scenario.behavior.max_speed, scenario.behavior.max_accel},
+      bodies_(scenario.uavs.size()),
+      commands_(scenario.uavs.size(), Vec2::Zero()),
+      status_(scenario.uavs.size(), UavStatus::Waiting),
+      arrival_time_(scenario.uavs.size(), -1.0),
+      lost_time_(scenario.uavs.size(), -1.0),
+      path_length_(scenario.uavs.size(), 0.0),
+      entries_per_uav_(scenario.uavs.size(), 0),
+      hazards_(scenario.threats, scenario.world.collision_radius, scenario.uavs),
+      min_separation_(std::numeric_limits<double>::infinity()),
+      min_clearance_(std::numeric_limits<double>::infinity()) {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    bodies_[i].position = scenario.uavs[i];
+  }
+}
+
+bool SimWorld::flying(std::uint32_t id) const {
+  const auto s = status_.at(id - 1);
+  return s == UavStatus::Active || s == UavStatus::Arrived;
+}
+
+std::vector<std::uint32_t> SimWorld::flyingIds() const {
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    if (flying(id)) {
+      ids.push_back(id);
+    }
+  }
+  return ids;
+}
+
+std::uint32_t SimWorld::arrivedCount() const {
+  std::uint32_t n = 0;
+  for (double t : arrival_time_) {
+    n += t >= 0.0 ? 1 : 0;
+  }
+  return n;
+}
+
+std::uint32_t SimWorld::lostCount() const {
+  std::uint32_t n = 0;
+  for (auto s : status_) {
+    n += (s == UavStatus::Lost || s == UavStatus::Absent) ? 1 : 0;
+  }
+  return n;
+}
+
+void SimWorld::activate(std::uint32_t id) {
+  auto& s = status_.at(id - 1);
+  if (s == UavStatus::Waiting) {
+    s = UavStatus::Active;
+  }
+}
+
+void SimWorld::markLost(std::uint32_t id) {
+  auto& s = status_.at(id - 1);
+  if (s == UavStatus::Active || s == UavStatus::Arrived) {
+    s = UavStatus::Lost;
+    lost_time_[id - 1] = time();
+  }
+}
+
+void SimWorld::markAbsent(std::uint32_t id) {
+  auto& s = status_.at(id - 1);
+  if (s == UavStatus::Waiting) {
+    s = UavStatus::Absent;
+  }
+}
+
+void SimWorld::setCommand(std::uint32_t id, const Vec2& accel) {
+  commands_.at(id - 1) = isFinite(accel) ? accel : Vec2(Vec2::Zero());
+}
+
+void SimWorld::record() {
+  std::vector<Vec2> pos;
+  std::vector<Vec2> vel;
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    if (!flying(id)) {
+      continue;
+    }
+    const auto& b = bodies_[id - 1];
+    samples_.push_back(TrajectorySample{time(), id, b.position, b.velocity});
+    pos.push_back(b.position);
+    vel.push_back(b.velocity);
+  }
+  if (pos.empty()) {
+    return;
+  }
+  const auto m = computeMetrics(pos, vel, scenario_.behavior.sense_radius, scenario_.world.collision_radius);
+  order_.add(m.order);
+  safety_.add(m.safety);
+  union_.add(m.union_);
+  connectivity_.add(m.connectivity);
+  min_separation_ = std::min(min_separation_, minSeparation(pos));
+  // Clearance counts from the first step on: UAV 1 of the paper's scenario starts inside T1.
+  if (tick_ > 0) {
+    min_clearance_ = std::min(min_clearance_, minThreatClearance(pos, scenario_.threats));
+  }
+}
+
+std::vector<Hazard> SimWorld::step() {
+  if (tick_ == 0 && samples_.empty()) {
+    record();
+  }
+  const double dt = scenario_.world.dt;
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    if (!flying(id)) {
+      continue;
+    }
+    auto& b = bodies_[id - 1];
+    const Body next = world::step(b, commands_[id - 1], dt, limits_);
+    path_length_[id - 1] += (next.position - b.position).norm();
+    b = next;
+  }
+  ++tick_;
+  std::vector<Vec2> pos(uavCount());
+  std::vector<bool> present(uavCount());
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    pos[id - 1] = bodies_[id - 1].position;
+    present[id - 1] = flying(id);
+    if (present[id - 1] && arrival_time_[id - 1] < 0.0 &&
+        (pos[id - 1] - scenario_.target).norm() <= scenario_.world.target_radius) {
+      arrival_time_[id - 1] = time();
+      status_[id - 1] = UavStatus::Arrived;
+    }
+  }
+  auto events = hazards_.update(pos, present);
+  for (const auto& e : events) {
+    HitRecord h;
+    h.kind = e.kind == Hazard::Kind::ThreatEntry ? "threat_entry" : "collision";
+    h.uav_id = e.uav_id;
+    h.other_id = e.other_id;
+    h.t = time();
+    h.position = e.position;
+    h.depth = e.depth;
+    hits_.push_back(h);
+    if (e.kind == Hazard::Kind::ThreatEntry) {
+      ++threat_entries_;
+      ++entries_per_uav_[e.uav_id - 1];
+    } else {
+      ++collisions_;
+    }
+  }
+  record();
+  return events;
+}
+
+bool SimWorld::finished() const {
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    if (status_[id - 1] == UavStatus::Waiting) {
+      return false;
+    }
+    if (flying(id)) {
+      if (arrival_time_[id - 1] < 0.0) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+RunReport SimWorld::report() const {
+  RunReport r;
+  r.scenario = scenario_.name;
+  r.scenario_source = scenario_.source;
+  r.mode = toString(scenario_.clock);
+  r.uav_count = uavCount();
+  r.arrived_count = arrivedCount();
+  r.mission_time_s = time();
+  r.threat_entries_total = threat_entries_;
+  r.collisions = collisions_;
+  r.min_separation = min_separation_;
+  r.min_threat_clearance = min_clearance_;
+  r.order = order_;
+  r.safety = safety_;
+  r.union_ = union_;
+  r.connectivity = connectivity_;
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    UavRecord u;
+    u.id = id;
+    u.status = toString(status_[id - 1]);
+    u.arrived = arrival_time_[id - 1] >= 0.0;
+    u.arrival_time_s = arrival_time_[id - 1];
+    u.path_length = path_length_[id - 1];
+    u.threat_entries = entries_per_uav_[id - 1];
+    u.lost_time_s = lost_time_[id - 1];
+    r.uavs.push_back(u);
+  }
+  r.hits = hits_;
+  r.warnings = scenario_.warnings;
+  r.success = arrivedCount() == uavCount() && threat_entries_ == 0 && collisions_ == 0;
+  return r;
+}
+
+} // namespace swarmnet::world
