@@ -328,9 +328,9 @@ void drawThreats(Svg& svg, const Frame& f, const std::vector<Threat>& threats, b
     svg.circle(cx, cy, r,
                std::string("class=\"threat\" fill=\"") + kThreatFill + "\" fill-opacity=\"0.22\" stroke=\"" +
                    kThreatStroke + "\" stroke-width=\"1.2\"");
-    svg.circle(cx, cy, 1.6, std::string("fill=\"") + kThreatStroke + "\"");
     const std::string label = "T" + std::to_string(i + 1);
     if (radii) {
+      svg.circle(cx, cy, 1.6, std::string("fill=\"") + kThreatStroke + "\"");
       // Radius drawn toward the north-east with its value, the label at the centre.
       const double a = kPi / 4.0;
       svg.line(cx, cy, cx + r * std::cos(a), cy - r * std::sin(a),
@@ -701,11 +701,11 @@ std::string trajectorySvg(const SceneGeometry& scene, const std::vector<Trajecto
 
 std::string snapshotsSvg(const SceneGeometry& scene, const std::vector<TrajectorySample>& samples,
                          const std::vector<double>& times, const std::string& title) {
-  constexpr double kPanelPx = 400.0;  // [px] longer side of one panel's plot area
+  constexpr double kPanelPx = 440.0;  // [px] longer side of one panel's plot area
   constexpr double kPanelLeft = 58.0; // [px] room for the y labels
   constexpr double kPanelTop = 12.0;  // [px]
   constexpr double kPanelBottom = 54.0; // [px] room for the x labels
-  constexpr double kPanelRight = 16.0;  // [px]
+  constexpr double kPanelRight = 30.0;  // [px] room for the last x label
   constexpr double kTitleH = 48.0;    // [px]
   constexpr double kLegendH = 40.0;   // [px]
   constexpr int kFont = 11;           // [px]

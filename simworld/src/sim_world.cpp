@@ -28,8 +28,14 @@ SimWorld::SimWorld(const Scenario& scenario)
       hazards_(scenario.threats, scenario.world.collision_radius, scenario.uavs),
       min_separation_(std::numeric_limits<double>::infinity()),
       min_clearance_(std::numeric_limits<double>::infinity()) {
+  const std::size_t nt = scenario.threats.size();
+  leaving_start_threat_.assign(bodies_.size() * nt, 0);
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     bodies_[i].position = scenario.uavs[i];
+    for (std::size_t k = 0; k < nt; ++k) {
+      const auto& th = scenario.threats[k];
+      leaving_start_threat_[i * nt + k] = (scenario.uavs[i] - th.center).norm() < th.radius;
+    }
   }
 }
 
@@ -111,9 +117,24 @@ void SimWorld::record() {
   union_.add(m.union_);
   connectivity_.add(m.connectivity);
   min_separation_ = std::min(min_separation_, minSeparation(pos));
-  // Clearance counts from the first step on: UAV 1 of the paper's scenario starts inside T1.
-  if (tick_ > 0) {
-    min_clearance_ = std::min(min_clearance_, minThreatClearance(pos, scenario_.threats));
+  // Clearance to every threat, except one a UAV started inside and has not left yet (UAV 1 of the
+  // paper's scenario starts at the centre of T1): that is the start, not a threat entry.
+  const std::size_t nt = scenario_.threats.size();
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    if (!flying(id)) {
+      continue;
+    }
+    for (std::size_t k = 0; k < nt; ++k) {
+      const auto& th = scenario_.threats[k];
+      const double clearance = (bodies_[id - 1].position - th.center).norm() - th.radius;
+      char& leaving = leaving_start_threat_[(id - 1) * nt + k];
+      if (leaving && clearance >= 0.0) {
+        leaving = 0;
+      }
+      if (!leaving) {
+        min_clearance_ = std::min(min_clearance_, clearance);
+      }
+    }
   }
 }
 

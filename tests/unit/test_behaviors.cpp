@@ -536,7 +536,9 @@ struct SwarmRun {
   int arrived = 0;
   int inside_at_end = 0;           ///< UAVs within 15 m of the target at the end
   double min_separation = 1e9;     ///< [m] over all pairs and steps
-  double min_clearance = 1e9;      ///< [m] min(dist - radius) over threats, once out of every disc
+  double min_clearance = 1e9;      ///< [m] min(dist - radius) over threats and steps, for each UAV once it has
+                                   ///< been 5 m clear of every disc (UAV 1 starts on T1's centre; the others
+                                   ///< start more than 5 m clear, so for them this covers the whole flight)
   double uav1_exit_time = -1.0;    ///< [s] UAV 1 (starts on T1's centre) out of every disc
   bool reentered = false;          ///< a UAV entered a disc after being outside every disc
 };
@@ -565,15 +567,33 @@ const std::vector<Vec2>& handRoute() {
   return r;
 }
 
-SwarmRun flySwarm(const BehaviorParams& p, double duration) {
-  const double dt = 0.05; // [s]
+/// The parameters this check is run with: the defaults of BehaviorParams except the five below
+/// (the defaults let the swarm contract to ~2 m spacing and pairs come within 0.3 m, see the report).
+BehaviorParams recommendedParams() {
+  BehaviorParams p;
+  p.desired_distance = 12.0; // [m] d
+  p.sense_radius = 15.0;     // [m] r = 1.25 d: only the first ring of neighbours enters the mean
+  p.w_neighbour = 4.0;       // [-]
+  p.path_radius = 12.0;      // [m] about the half-width of a 10-UAV swarm at d = 12
+  p.w_path = 0.5;            // [-]
+  return p;
+}
+
+/// jitter_seed != 0: UAVs 2..10 start up to 1.5 m (per axis) off their paper positions.
+SwarmRun flySwarm(const BehaviorParams& p, double duration, double dt = 0.05, unsigned jitter_seed = 0) {
   const auto& threats = paperThreats();
-  const auto& starts = paperUavs();
+  std::vector<Vec2> starts = paperUavs();
+  if (jitter_seed != 0) {
+    std::mt19937 rng(jitter_seed);
+    std::uniform_real_distribution<double> jitter(-1.5, 1.5);
+    for (std::size_t i = 1; i < starts.size(); ++i) starts[i] += Vec2(jitter(rng), jitter(rng));
+  }
   const std::size_t n = starts.size();
 
   std::vector<SwarmBehavior> core(n);
   std::vector<Kinematics> state(n);
   std::vector<bool> left(n, false);    // has been outside every disc
+  std::vector<bool> clear5(n, false);  // has been 5 m clear of every disc
   std::vector<bool> arrived(n, false);
   for (std::size_t i = 0; i < n; ++i) {
     core[i].setParams(p);
@@ -598,10 +618,9 @@ SwarmRun flySwarm(const BehaviorParams& p, double duration) {
         left[i] = true;
         if (i == 0) run.uav1_exit_time = time;
       }
-      if (left[i]) {
-        run.min_clearance = std::min(run.min_clearance, clearance);
-        if (inside) run.reentered = true;
-      }
+      if (left[i] && inside) run.reentered = true;
+      if (clearance >= 5.0) clear5[i] = true;
+      if (clear5[i]) run.min_clearance = std::min(run.min_clearance, clearance);
       if (!arrived[i] && (state[i].position - kPaperTarget).norm() <= 15.0) {
         arrived[i] = true;
         if (++run.arrived == static_cast<int>(n)) run.all_arrived_time = time;
@@ -652,17 +671,40 @@ TEST_CASE("offline swarm check: paper section IV along a hand-made route", "[beh
   }
   CHECK(route_clearance >= 5.0);
 
-  const BehaviorParams p; // defaults
+  auto report = [&](const char* label, const SwarmRun& run) {
+    std::printf("[swarm] %s: arrived %d/10, all by %.2f s, within 15 m at 60 s: %d/10; min separation %.3f m; "
+                "UAV1 out of T1 at %.2f s; re-entry %s; min threat clearance (once 5 m clear) %.3f m\n",
+                label, run.arrived, run.all_arrived_time, run.inside_at_end, run.min_separation, run.uav1_exit_time,
+                run.reentered ? "YES" : "no", run.min_clearance);
+  };
+  std::printf("[swarm] route %.1f m, clearance to every threat disc >= %.2f m\n", Polyline(route).length(),
+              route_clearance);
+
+  // The defaults, for information only: they arrive, but the swarm contracts (mean of all
+  // neighbours within r = 20 m balanced at d = 8 m puts the nearest ones ~2 m away) and pairs
+  // come closer than 1 m. Not asserted; the check below uses recommendedParams().
+  report("defaults   ", flySwarm(BehaviorParams{}, 60.0));
+
+  const BehaviorParams p = recommendedParams();
   const SwarmRun run = flySwarm(p, 60.0);
-  std::printf("[swarm] route %.1f m, clearance %.2f m; arrived %d/10, all by %.2f s, within 15 m at 60 s: %d/10; "
-              "min separation %.3f m; UAV1 out of T1 at %.2f s; min threat clearance after exit %.3f m; re-entry %s\n",
-              Polyline(route).length(), route_clearance, run.arrived, run.all_arrived_time, run.inside_at_end,
-              run.min_separation, run.uav1_exit_time, run.min_clearance, run.reentered ? "YES" : "no");
+  report("recommended", run);
   CHECK(run.arrived == 10);
   CHECK(run.all_arrived_time >= 0.0);
   CHECK(run.all_arrived_time <= 60.0);
+  CHECK(run.inside_at_end == 10);
   CHECK(run.min_separation >= 1.0);
   CHECK(run.uav1_exit_time >= 0.0);
   CHECK_FALSE(run.reentered);
   CHECK(run.min_clearance >= 0.0);
+
+  // Not tuned to one trajectory: jittered starts and other time steps.
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    for (double dt : {0.02, 0.1}) {
+      const SwarmRun r = flySwarm(p, 60.0, dt, seed);
+      INFO("seed " << seed << " dt " << dt);
+      CHECK(r.arrived == 10);
+      CHECK(r.min_separation >= 1.0);
+      CHECK_FALSE(r.reentered);
+    }
+  }
 }

@@ -757,9 +757,12 @@ TEST_CASE("degenerate inputs: no NaN, a route is found", "[planner]") {
     const std::vector<Threat> two{{Vec2(0, 10), 5}, {Vec2(0, -10), 5}};
     const Graph g = buildGraph(two, s, t, PlannerConfig{});
     CHECK(g.voronoiSegments().size() == 1);
-    const Route r = run(two, s, t);
-    CHECK(r.min_clearance == Approx(5.0).epsilon(1e-12)); // along y = 0
-    CHECK(r.intrusion == 0.0);
+    const Route safe = run(two, s, t);
+    CHECK(safe.min_clearance >= 10.0); // y = 0 is within radius + clearance: around by the box sides
+    CHECK(safe.penalty == 0.0);
+    const Route paper = plan(two, s, t, config(CostMode::Paper));
+    CHECK(paper.min_clearance == Approx(5.0).epsilon(1e-12)); // along y = 0
+    CHECK(paper.intrusion == 0.0);
   }
   SECTION("three collinear threats: two parallel bisectors") {
     const std::vector<Threat> three{{Vec2(-30, 0), 5}, {Vec2(0, 0), 5}, {Vec2(30, 0), 5}};

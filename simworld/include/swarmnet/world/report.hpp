@@ -33,8 +33,8 @@ struct HitRecord {
   std::uint32_t other_id = 0;
   double t = 0.0;                ///< [s] time of the event
   Vec2 position = Vec2::Zero();  ///< [m] the UAV's position at the event
-  /// [m] how deep: threat_entry: radius - distance to the centre; collision: 2 x collision
-  /// radius - separation.
+  /// [m] how deep: threat_entry: radius - distance to the centre; collision: the hazard
+  /// detector's collision distance - separation.
   double depth = 0.0;
 };
 

@@ -67,6 +67,9 @@ class SimWorld {
   std::vector<double> lost_time_;
   std::vector<double> path_length_;
   std::vector<std::uint32_t> entries_per_uav_;
+  /// [uav * threats + threat]: the UAV started inside this threat and has not left it yet
+  /// (its clearance to that threat is not counted until it is out).
+  std::vector<char> leaving_start_threat_;
   HazardMonitor hazards_;
   std::vector<HitRecord> hits_;
   std::uint32_t threat_entries_ = 0;

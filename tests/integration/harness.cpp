@@ -1,0 +1,126 @@
+#include "harness.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cstdio>
+#include <dirent.h>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace swarmnet::test {
+
+DomainLease::DomainLease() {
+  std::filesystem::create_directories("/tmp/swarmnet-domains");
+  const int start = static_cast<int>(getpid() % 200);
+  for (int i = 0; i < 200; ++i) {
+    const int d = (start + i) % 200 + 20;
+    const std::string path = "/tmp/swarmnet-domains/" + std::to_string(d) + ".lock";
+    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) {
+      continue;
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      id_ = d;
+      fd_ = fd;
+      return;
+    }
+    ::close(fd);
+  }
+  throw std::runtime_error("no free DDS domain id in 20..219");
+}
+
+DomainLease::~DomainLease() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+  }
+}
+
+std::string freshDir(const std::string& name) {
+  const auto dir = std::filesystem::path(SWARMNET_BUILD_DIR) / "test-output" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+CommandResult run(const std::string& command_line) {
+  CommandResult r;
+  const std::string full = "cd '" SWARMNET_SOURCE_DIR "' && " + command_line + " 2>&1";
+  FILE* p = ::popen(full.c_str(), "r");
+  if (p == nullptr) {
+    throw std::runtime_error("popen failed for: " + command_line);
+  }
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) {
+    r.output.append(buf.data(), n);
+  }
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+CommandResult runSwarm(const std::string& scenario, const std::string& out, int domain, const std::string& extra) {
+  return run("scripts/run_swarm.sh '" + scenario + "' --out '" + out + "' --build-dir '" SWARMNET_BUILD_DIR
+             "' --no-build --domain " + std::to_string(domain) + " " + extra);
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw std::runtime_error("cannot read " + path);
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(readFile(path)); }
+
+std::vector<int> processesOnDomain(int domain) {
+  std::vector<int> pids;
+  DIR* d = ::opendir("/proc");
+  if (d == nullptr) {
+    return pids;
+  }
+  const std::string needle = std::string("--domain") + '\0' + std::to_string(domain) + '\0';
+  while (dirent* e = ::readdir(d)) {
+    const int pid = std::atoi(e->d_name);
+    if (pid <= 0 || pid == getpid()) {
+      continue;
+    }
+    std::ifstream in("/proc/" + std::string(e->d_name) + "/cmdline", std::ios::binary);
+    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (cmd.find(needle) == std::string::npos) {
+      continue;
+    }
+    // A zombie is already dead; only count processes that still run.
+    std::ifstream st("/proc/" + std::string(e->d_name) + "/stat");
+    std::string stat_line;
+    std::getline(st, stat_line);
+    const auto close = stat_line.rfind(')');
+    if (close != std::string::npos && close + 2 < stat_line.size() && stat_line[close + 2] == 'Z') {
+      continue;
+    }
+    pids.push_back(pid);
+  }
+  ::closedir(d);
+  return pids;
+}
+
+std::vector<Disc> threatsOf(const std::string& scenario_path) {
+  std::vector<Disc> out;
+  const YAML::Node root = YAML::LoadFile(scenario_path);
+  for (const auto& t : root["threats"]) {
+    out.push_back(Disc{{t[0].as<double>(), t[1].as<double>()}, t[2].as<double>()});
+  }
+  return out;
+}
+
+} // namespace swarmnet::test

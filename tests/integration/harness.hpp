@@ -1,0 +1,53 @@
+#pragma once
+// What the integration tests share: a leased DDS domain, running commands, reading outputs,
+// and finding processes left behind.
+#include "swarmnet/geometry.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace swarmnet::test {
+
+/// A DDS domain id no other test run on this machine holds (flock under /tmp/swarmnet-domains).
+class DomainLease {
+ public:
+  DomainLease();
+  ~DomainLease();
+  DomainLease(const DomainLease&) = delete;
+  DomainLease& operator=(const DomainLease&) = delete;
+  int id() const { return id_; }
+
+ private:
+  int id_ = -1;
+  int fd_ = -1;
+};
+
+/// A fresh, empty folder under the build tree's test-output/ for one test.
+std::string freshDir(const std::string& name);
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output; ///< stdout and stderr together
+};
+/// Runs a shell command line from the source root; returns its exit code and output.
+CommandResult run(const std::string& command_line);
+
+/// scripts/run_swarm.sh with the test's build tree, no rebuild, the given domain and extra options.
+CommandResult runSwarm(const std::string& scenario, const std::string& out, int domain, const std::string& extra = "");
+
+nlohmann::json readJson(const std::string& path);
+std::string readFile(const std::string& path);
+
+/// PIDs of live processes whose command line has `--domain N` (processes of that run).
+std::vector<int> processesOnDomain(int domain);
+
+struct Disc {
+  Vec2 center;
+  double radius;
+};
+/// The threats of a scenario file, read independently of the project's loader.
+std::vector<Disc> threatsOf(const std::string& scenario_path);
+
+} // namespace swarmnet::test

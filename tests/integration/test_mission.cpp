@@ -1,0 +1,184 @@
+// The paper's scenario flown by the real processes over DDS: outcome, determinism, realtime,
+// the planner's command-line route, and that no process is left behind.
+#include "harness.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace swarmnet;
+using namespace swarmnet::test;
+
+namespace {
+
+const std::string kPaper = "scenarios/paper2012.yaml";
+
+double segmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+
+std::vector<Vec2> waypointsOf(const nlohmann::json& j) {
+  std::vector<Vec2> w;
+  for (const auto& p : j) {
+    w.emplace_back(p[0].get<double>(), p[1].get<double>());
+  }
+  return w;
+}
+
+/// Smallest distance from the route polyline to a threat disc's edge (negative: inside), recomputed here.
+double routeClearance(const std::vector<Vec2>& w, const std::vector<Disc>& threats) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    for (const auto& t : threats) {
+      best = std::min(best, segmentDistance(t.center, w[i], w[i + 1]) - t.radius);
+    }
+  }
+  return best;
+}
+
+void checkSuccessfulMission(const nlohmann::json& r, const std::string& mode) {
+  CHECK(r["mode"] == mode);
+  CHECK(r["uav_count"] == 10);
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  CHECK(r["success"] == true);
+  CHECK(r["min_threat_clearance"].get<double>() >= 0.0);
+  CHECK(r["min_separation"].get<double>() >= 1.0); // the scenario's collision radius
+  REQUIRE(r["uavs"].size() == 10);
+  for (const auto& u : r["uavs"]) {
+    CHECK(u["arrived"] == true);
+    CHECK(u["threat_entries"] == 0);
+    CHECK(u["arrival_time_s"].get<double>() > 0.0);
+    CHECK(u["arrival_time_s"].get<double>() <= r["mission_time_s"].get<double>());
+    // Start to target is at least ~150 m for every UAV; a path much longer than the route means wandering.
+    CHECK(u["path_length"].get<double>() > 150.0);
+    CHECK(u["path_length"].get<double>() < 400.0);
+  }
+  // The route the swarm flew keeps clear of every threat disc (recomputed from the waypoints).
+  REQUIRE(r["route"].is_object());
+  CHECK(routeClearance(waypointsOf(r["route"]["waypoints"]), threatsOf(std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper)) >= 0.0);
+}
+
+/// Arrival times and final positions of the trajectory file, for a plausibility check.
+std::size_t csvRows(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) {
+    n += c == '\n' ? 1 : 0;
+  }
+  return n == 0 ? 0 : n - 1; // minus the header
+}
+
+} // namespace
+
+TEST_CASE("paper scenario in lock-step: all arrive, no threat entry, no collision", "[integration][mission]") {
+  DomainLease domain;
+  const auto out = freshDir("paper-lockstep");
+  const auto res = runSwarm(kPaper, out, domain.id());
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto report = readJson(out + "/report.json");
+  checkSuccessfulMission(report, "lockstep");
+  // Every UAV's trajectory is in the CSV, one row per UAV per tick.
+  const auto csv = readFile(out + "/trajectories.csv");
+  CHECK(csv.rfind("t,id,x,y,vx,vy\n", 0) == 0);
+  const double dt = 0.05;
+  const auto ticks = static_cast<std::size_t>(std::lround(report["mission_time_s"].get<double>() / dt)) + 1;
+  CHECK(csvRows(csv) == 10 * ticks);
+  for (const char* svg : {"/trajectories.svg", "/snapshots.svg"}) {
+    const auto text = readFile(out + svg);
+    CHECK(text.find("<svg") != std::string::npos);
+    CHECK(text.find("</svg>") != std::string::npos);
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("lock-step is deterministic whatever the start order", "[integration][determinism]") {
+  DomainLease domain;
+  const auto a = freshDir("determinism-a");
+  const auto b = freshDir("determinism-b");
+  const auto ra = runSwarm(kPaper, a, domain.id(), "--start-order normal");
+  INFO(ra.output);
+  REQUIRE(ra.exit_code == 0);
+  const auto rb = runSwarm(kPaper, b, domain.id(), "--start-order reverse");
+  INFO(rb.output);
+  REQUIRE(rb.exit_code == 0);
+  const auto ta = readFile(a + "/trajectories.csv");
+  const auto tb = readFile(b + "/trajectories.csv");
+  CHECK(csvRows(ta) > 100);
+  CHECK(ta == tb);
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("paper scenario in realtime: the mission completes", "[integration][realtime]") {
+  DomainLease domain;
+  const auto out = freshDir("paper-realtime");
+  const auto res = runSwarm(kPaper, out, domain.id(), "--mode realtime");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto report = readJson(out + "/report.json");
+  checkSuccessfulMission(report, "realtime");
+  // Realtime: the wall time follows the simulated time.
+  CHECK(report["wall_time_s"].get<double>() >= 0.8 * report["mission_time_s"].get<double>());
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("swarm-planner --plan-only prints the route as JSON", "[integration][planner]") {
+  const auto threats = threatsOf(std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper);
+  SECTION("default mode keeps out of every threat disc") {
+    const auto res = run(SWARMNET_BUILD_DIR "/bin/swarm-planner --plan-only --scenario " + kPaper);
+    REQUIRE(res.exit_code == 0);
+    const auto j = nlohmann::json::parse(res.output);
+    CHECK(j["mode"] == "safe");
+    const auto w = waypointsOf(j["waypoints"]);
+    REQUIRE(w.size() >= 3);
+    CHECK(w.front().isApprox(Vec2(-80.9, -80.0), 1e-12)); // centroid of the UAVs' starts
+    CHECK(w.back() == Vec2(90.0, 10.0));
+    CHECK(routeClearance(w, threats) >= 0.0);
+  }
+  SECTION("paper mode: cost and length equal a recomputation from the waypoints") {
+    const auto res = run(SWARMNET_BUILD_DIR "/bin/swarm-planner --plan-only --cost paper --scenario " + kPaper);
+    REQUIRE(res.exit_code == 0);
+    const auto j = nlohmann::json::parse(res.output);
+    CHECK(j["mode"] == "paper");
+    const double k = j["k"].get<double>();
+    CHECK(k == 0.5);
+    const auto w = waypointsOf(j["waypoints"]);
+    double length = 0.0;
+    double threat = 0.0;
+    for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+      const double L = (w[i + 1] - w[i]).norm();
+      double sum = 0.0;
+      for (const auto& t : threats) {
+        for (double f : {1.0 / 6.0, 0.5, 5.0 / 6.0}) {
+          const double d = (w[i] + f * (w[i + 1] - w[i]) - t.center).norm();
+          sum += 1.0 / std::pow(d, 4);
+        }
+      }
+      length += L;
+      threat += L / 10.0 * sum;
+    }
+    CHECK(j["length"].get<double>() == Approx(length).epsilon(1e-9));
+    CHECK(j["threat_cost"].get<double>() == Approx(threat).epsilon(1e-9));
+    CHECK(j["cost"].get<double>() == Approx(k * threat + (1 - k) * length).epsilon(1e-9));
+    // The verbatim paper cost is blind to the discs: its route cuts through T1, which is why the default differs.
+    CHECK(routeClearance(w, threats) < 0.0);
+  }
+}
+
+TEST_CASE("bad options and a missing scenario give a clear error and exit 2", "[integration][cli]") {
+  const auto a = run(SWARMNET_BUILD_DIR "/bin/swarm-world --scenario does-not-exist.yaml --check");
+  CHECK(a.exit_code == 2);
+  CHECK(a.output.find("does-not-exist.yaml") != std::string::npos);
+  const auto b = run(SWARMNET_BUILD_DIR "/bin/swarm-agent --id 1 --bogus");
+  CHECK(b.exit_code == 2);
+  CHECK(b.output.find("bogus") != std::string::npos);
+  const auto c = run(SWARMNET_BUILD_DIR "/bin/swarm-planner --plan-only");
+  CHECK(c.exit_code == 2);
+  CHECK(c.output.find("--scenario") != std::string::npos);
+  const auto d = run("scripts/run_swarm.sh " + kPaper + " --mode sideways --no-build --build-dir " SWARMNET_BUILD_DIR);
+  CHECK(d.exit_code == 2);
+  CHECK(d.output.find("--mode") != std::string::npos);
+}
