@@ -100,7 +100,7 @@ struct PlannerApp::Impl {
         }
         try {
           plan(m);
-        } catch (const ScenarioError& e) {
+        } catch (const std::exception& e) { // a bad mission (ScenarioError) or one the planner cannot use
           std::uint64_t held = 0;
           if (bad_limiter.allow(held)) {
             log->warn("dropped a bad mission: {}", e.what());

@@ -126,7 +126,7 @@ Route plan(const std::vector<Threat>& threats, const Vec2& start, const Vec2& ta
 
 /// One line of JSON: {"waypoints":[[x,y],...],"cost":..,"length":..,"threat_cost":..,"k":..,
 /// "mode":"paper"|"safe","found":..,"penalty":..,"intrusion":..,"min_clearance":..,
-/// "closest_threat":..}. Doubles round-trip exactly.
+/// "closest_threat":..} (nlohmann writes the keys in alphabetical order). Doubles round-trip exactly.
 std::string toJson(const Route& route);
 
 /// 32-bit FNV-1a over the bit patterns of all inputs (threat count, centres, radii, start, target,
