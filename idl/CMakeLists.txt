@@ -8,7 +8,9 @@ set(SWARMNET_IDL_FILES
   SteeringCommand.idl
   WorldUavState.idl
   HitEvent.idl
-  SwarmStatus.idl)
+  SwarmStatus.idl
+  Slot.idl
+  FaultEvent.idl)
 list(TRANSFORM SWARMNET_IDL_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 
 idlc_generate(TARGET swarmnet_idl_gen FILES ${SWARMNET_IDL_FILES}

@@ -37,14 +37,15 @@ planner:
   cost: safe            # safe (default) or paper (eq. 3-6 verbatim)
   clearance: 10.0       # [m] safe mode: extra distance kept from each threat radius
 behavior:
-  d: 8.0                # [m] desired neighbour distance
-  r: 20.0               # [m] sense radius
+  d: 12.0               # [m] desired neighbour distance
+  r: 15.0               # [m] sense radius: 1.25 d, so the mean covers the first ring of neighbours
   l: 10.0               # [m] safety margin beyond each threat radius
   v: 15.0               # [m/s] migration speed
   max_speed: 20.0       # [m/s]
   max_accel: 10.0       # [m/s^2]
+  path_radius: 12.0     # [m] about the half-width of the swarm
   weights:
-    neighbour: 1.0
+    neighbour: 4.0
     threat: 1.0
     migration: 1.0
-    path: 1.0
+    path: 0.5

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <map>
 #include <optional>
+#include <random>
 
 namespace swarmnet::agent {
 
@@ -40,22 +41,32 @@ struct AgentApp::Impl {
         t_cmd(pp, qos::command(lease)),
         t_world(pp, qos::state(lease)),
         t_status(pp, qos::status()),
+        t_req(pp, qos::claim(lease)),
+        t_grant(pp, qos::grant()),
         w_state(pp, t_agent, qos::state(lease)),
         w_cmd(pp, t_cmd, qos::command(lease)),
+        w_req(pp, t_req, qos::claim(lease)),
         r_mission(pp, t_mission, qos::mission()),
         r_route(pp, t_route, qos::route()),
         r_peer(pp, t_agent, qos::state(lease)),
         r_world(pp, t_world, qos::state(lease)),
         r_status(pp, t_status, qos::status()),
+        r_grant(pp, t_grant, qos::grant()),
         c_mission(r_mission.get()),
         c_route(r_route.get()),
         c_peer(r_peer.get()),
         c_world(r_world.get()),
         c_status(r_status.get()),
+        c_grant(r_grant.get()),
         g_stop(pp),
         ws(pp) {
     ws.attach(g_stop.get(), kStop);
-    for (auto e : {c_mission.get(), c_route.get(), c_peer.get(), c_world.get(), c_status.get()}) {
+    std::random_device rd;
+    nonce = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
+            static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+    nonce = nonce == 0 ? 1 : nonce;
+    requested_id = opt.id;
+    for (auto e : {c_mission.get(), c_route.get(), c_peer.get(), c_world.get(), c_status.get(), c_grant.get()}) {
       ws.attach(e, kData);
     }
   }
@@ -70,18 +81,33 @@ struct AgentApp::Impl {
   dds::Topic<swarmnet_msg_SteeringCommand> t_cmd;
   dds::Topic<swarmnet_msg_WorldUavState> t_world;
   dds::Topic<swarmnet_msg_SwarmStatus> t_status;
+  dds::Topic<swarmnet_msg_SlotRequest> t_req;
+  dds::Topic<swarmnet_msg_SlotGrant> t_grant;
   dds::Writer<swarmnet_msg_UavState> w_state;
   dds::Writer<swarmnet_msg_SteeringCommand> w_cmd;
+  dds::Writer<swarmnet_msg_SlotRequest> w_req;
   dds::Reader<swarmnet_msg_Mission> r_mission;
   dds::Reader<swarmnet_msg_Route> r_route;
   dds::Reader<swarmnet_msg_UavState> r_peer;
   dds::Reader<swarmnet_msg_WorldUavState> r_world;
   dds::Reader<swarmnet_msg_SwarmStatus> r_status;
-  dds::ReadCondition c_mission, c_route, c_peer, c_world, c_status;
+  dds::Reader<swarmnet_msg_SlotGrant> r_grant;
+  dds::ReadCondition c_mission, c_route, c_peer, c_world, c_status, c_grant;
   dds::GuardCondition g_stop;
   dds::WaitSet ws;
 
+  // Slot
+  std::uint64_t nonce = 0;           ///< this agent process
+  std::uint32_t requested_id = 0;    ///< 0: any free slot
+  std::uint32_t attempt = 0;
+  std::uint32_t id = 0;              ///< granted UAV id (0: none yet)
+  std::uint64_t grant_run_id = 0;    ///< run of the world that granted it
+  std::optional<Clock::time_point> first_refusal;
+  std::string refusal;               ///< set when the agent must give up
+  bool world_gone_logged = false;
   // Mission state
+  std::optional<Scenario> offered;   ///< newest mission seen, not yet flown
+  std::uint64_t offered_run_id = 0;
   std::optional<Scenario> mission;
   std::uint64_t run_id = 0;
   SwarmBehavior behavior;
@@ -111,21 +137,34 @@ struct AgentApp::Impl {
   std::uint32_t uavCount() const { return mission ? static_cast<std::uint32_t>(mission->uavs.size()) : 0; }
 
   void applyRoute(const RouteData& r) {
-    behavior.setRoute(r.waypoints);
-    if (route_version != r.version) {
-      log->info("route {:#010x}: {} waypoints, {:.1f} m", r.version, r.waypoints.size(), r.length);
+    if (route_version == r.version) {
+      return; // the same route again (a restarted planner): keep the progress along it
     }
+    behavior.setRoute(r.waypoints);
+    if (flying) {
+      // A route that arrives mid-flight (no planner at the start, or a replan): start from where the UAV is.
+      behavior.setProgress(Polyline(r.waypoints).project(position).s);
+    }
+    log->info("route {:#010x}: {} waypoints, {:.1f} m", r.version, r.waypoints.size(), r.length);
     route_version = r.version;
   }
 
-  void startMission(const swarmnet_msg_Mission& m) {
-    Scenario s = scenarioFromMission(m); // throws ScenarioError on a bad mission: caller drops it
-    if (opt.id > s.uavs.size()) {
-      throw std::runtime_error("UAV id " + std::to_string(opt.id) + " is not in the mission (it has UAVs 1.." +
-                               std::to_string(s.uavs.size()) + ")");
+  void sendRequest() {
+    swarmnet_msg_SlotRequest q{};
+    q.agent_nonce = nonce;
+    q.requested_id = id != 0 ? id : requested_id;
+    q.attempt = attempt;
+    w_req.write(q);
+  }
+
+  /// Flies the offered mission once the world that published it has granted a slot.
+  void maybeStart() {
+    if (!offered || id == 0 || grant_run_id != offered_run_id || offered_run_id == run_id) {
+      return;
     }
-    mission = std::move(s);
-    run_id = m.run_id;
+    mission = std::move(*offered);
+    offered.reset();
+    run_id = offered_run_id;
     behavior = SwarmBehavior();
     behavior.setParams(mission->behavior);
     behavior.setThreats(mission->threats);
@@ -137,10 +176,11 @@ struct AgentApp::Impl {
     last_commanded = -1;
     peers.clear();
     status.reset();
-    position = mission->uavs[opt.id - 1];
+    position = mission->uavs[id - 1];
     velocity = Vec2::Zero();
     t = 0.0;
-    log->info("mission '{}' (run {:#018x}): UAV {} of {}, start ({:.1f}, {:.1f})", mission->name, run_id, opt.id,
+    world_gone_logged = false;
+    log->info("mission '{}' (run {:#018x}): UAV {} of {}, start ({:.1f}, {:.1f})", mission->name, run_id, id,
               mission->uavs.size(), position.x(), position.y());
     if (pending_route && pending_route->run_id == run_id) {
       applyRoute(*pending_route);
@@ -154,10 +194,41 @@ struct AgentApp::Impl {
         return;
       }
       try {
-        startMission(m);
+        offered = scenarioFromMission(m);
+        offered_run_id = m.run_id;
       } catch (const ScenarioError& e) {
         dropSample(std::string("mission: ") + e.what());
       }
+    });
+    r_grant.take([&](const swarmnet_msg_SlotGrant& g, const dds_sample_info_t& info) {
+      if (!info.valid_data || g.agent_nonce != nonce) {
+        return;
+      }
+      if (g.granted) {
+        if (id != g.id || grant_run_id != g.run_id) {
+          log->info("UAV {} granted by the world (run {:#018x})", g.id, g.run_id);
+        }
+        id = g.id;
+        grant_run_id = g.run_id;
+        first_refusal.reset();
+        return;
+      }
+      const std::string reason = g.reason != nullptr ? g.reason : "refused";
+      const bool held = reason.find("held by a live agent") != std::string::npos;
+      if (held && requested_id != 0) {
+        // The holder may be a killed agent whose lease has not run out yet: ask again for a while.
+        const auto now = Clock::now();
+        if (!first_refusal) {
+          first_refusal = now;
+          log->warn("{}; asking again until the holder's lease runs out", reason);
+        }
+        const auto patience = std::chrono::duration<double>(2.0 * opt.lease_s + 2.0);
+        if (now - *first_refusal > patience) {
+          refusal = reason;
+        }
+        return;
+      }
+      refusal = reason;
     });
     r_route.take([&](const swarmnet_msg_Route& m, const dds_sample_info_t& info) {
       if (!info.valid_data) {
@@ -176,7 +247,13 @@ struct AgentApp::Impl {
       }
     });
     r_status.take([&](const swarmnet_msg_SwarmStatus& m, const dds_sample_info_t& info) {
-      if (!info.valid_data || !mission || m.run_id != run_id) {
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished) {
+          worldGone();
+        }
+        return;
+      }
+      if (!mission || m.run_id != run_id) {
         return;
       }
       Status s;
@@ -189,7 +266,13 @@ struct AgentApp::Impl {
       status = std::move(s);
     });
     r_world.take([&](const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
-      if (!info.valid_data || !mission || m.id != opt.id) {
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished && m.id == id) {
+          worldGone(); // the world's state writer lost its liveliness (or the world left)
+        }
+        return;
+      }
+      if (!mission || m.id != id) {
         return;
       }
       std::string why;
@@ -215,7 +298,7 @@ struct AgentApp::Impl {
       publishState();
     });
     r_peer.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
-      if (!mission || m.id == opt.id) {
+      if (!mission || m.id == id) {
         return;
       }
       if (!info.valid_data) {
@@ -238,7 +321,8 @@ struct AgentApp::Impl {
 
   void publishState() {
     swarmnet_msg_UavState s{};
-    s.id = opt.id;
+    s.id = id;
+    s.agent_nonce = nonce;
     s.run_id = run_id;
     s.tick = own_tick.value_or(0);
     s.t = t;
@@ -262,11 +346,11 @@ struct AgentApp::Impl {
     if (lockstep && status->tick != k) {
       return;
     }
-    for (std::uint32_t id : status->active) {
-      if (id == opt.id) {
+    for (std::uint32_t other : status->active) {
+      if (other == id) {
         continue;
       }
-      const auto it = peers.find(id);
+      const auto it = peers.find(other);
       if (lockstep) {
         if (it == peers.end() || it->second.tick != k) {
           return; // not every neighbour's state of tick k is in yet
@@ -274,11 +358,12 @@ struct AgentApp::Impl {
       } else if (it == peers.end()) {
         continue;
       }
-      others.push_back(Neighbour{id, it->second.position, it->second.velocity});
+      others.push_back(Neighbour{other, it->second.position, it->second.velocity});
     }
-    const BehaviorTerms terms = behavior.update(opt.id, Kinematics{position, velocity}, others);
+    const BehaviorTerms terms = behavior.update(id, Kinematics{position, velocity}, others);
     swarmnet_msg_SteeringCommand c{};
-    c.id = opt.id;
+    c.id = id;
+    c.agent_nonce = nonce;
     c.run_id = run_id;
     c.tick = k;
     c.ax = terms.acceleration.x();
@@ -288,6 +373,19 @@ struct AgentApp::Impl {
     own_tick.reset();
   }
 
+  /// The world is gone mid-run: hold still (no command: the airframe is the world's), say so once,
+  /// and join the next run when a world publishes a new mission.
+  void worldGone() {
+    if (!world_gone_logged) {
+      log->warn("the world is gone (run {:#018x}): holding still until a world starts a new run", run_id);
+      world_gone_logged = true;
+    }
+    flying = false;
+    own_tick.reset();
+    mission.reset();
+    id = requested_id != 0 ? requested_id : id; // ask the next world for the same UAV
+  }
+
   int run(ShutdownSignal& shutdown) {
     shutdown.onSignal([this](int) {
       try {
@@ -295,24 +393,47 @@ struct AgentApp::Impl {
       } catch (...) {
       }
     });
-    log->info("UAV {} agent up on domain {}", opt.id, opt.dds.domain_id);
+    if (requested_id != 0) {
+      log->info("agent up on domain {}, asking the world for UAV {}", opt.dds.domain_id, requested_id);
+    } else {
+      log->info("agent up on domain {}, asking the world for any free UAV slot", opt.dds.domain_id);
+    }
     auto next_hello = Clock::now();
+    auto next_request = Clock::now();
+    auto next_wait_log = Clock::now() + std::chrono::seconds(5);
     while (!shutdown.requested()) {
       ws.wait(DDS_MSECS(100));
       poll();
+      if (!refusal.empty()) {
+        log->error("the world refused a UAV slot: {}", refusal);
+        return kRefused;
+      }
+      maybeStart();
       maybeCommand();
+      const auto now = Clock::now();
+      if (now >= next_request) {
+        // A heartbeat, and how a world that (re)starts or a healed partition learns of this agent.
+        if (first_refusal) {
+          ++attempt;
+        }
+        sendRequest();
+        next_request = now + (first_refusal ? std::chrono::milliseconds(500) : std::chrono::seconds(1));
+      }
+      if (!mission && now >= next_wait_log) {
+        log->info("waiting for {}", id == 0 ? "a world to grant a UAV slot" : "the world's mission");
+        next_wait_log = now + std::chrono::seconds(5);
+      }
       if (finished) {
         log->info("run finished");
         if (!opt.persist) {
           return 0;
         }
         mission.reset();
-        run_id = 0;
         flying = false;
         finished = false;
       }
       // While waiting, say so a few times a second: the world counts agents that are up and hold the route.
-      if (!flying && Clock::now() >= next_hello) {
+      if (mission && !flying && Clock::now() >= next_hello) {
         publishState();
         next_hello = Clock::now() + std::chrono::milliseconds(200);
       }

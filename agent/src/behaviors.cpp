@@ -58,6 +58,23 @@ std::uint64_t mix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+/// A route the geometry code can handle: non-empty, every point finite, finite length.
+/// (Polyline::pointAt reads out of bounds for a NaN arc length, which non-finite points produce.)
+bool usableRoute(const Polyline& route) {
+  if (route.empty() || !std::isfinite(route.length())) {
+    return false;
+  }
+  return std::all_of(route.points().begin(), route.points().end(), [](const Vec2& w) { return isFinite(w); });
+}
+
+/// route.pointAt(s) for a usable route, with s forced finite (NaN reads as 0, +-inf clamps).
+Vec2 pointAtSafe(const Polyline& route, double s) {
+  if (std::isnan(s)) {
+    s = 0.0;
+  }
+  return route.pointAt(std::clamp(s, 0.0, route.length()));
+}
+
 bool neighbourLess(const Neighbour& a, const Neighbour& b) {
   if (a.id != b.id) {
     return a.id < b.id;
@@ -169,7 +186,7 @@ Polyline::Projection projectOnWindow(const Polyline& route, const Vec2& q, doubl
   Polyline::Projection best;
   best.distance = kInf;
   const auto& pts = route.points();
-  if (pts.empty()) {
+  if (!usableRoute(route)) {
     return best;
   }
   const double len = route.length();
@@ -179,7 +196,7 @@ Polyline::Projection projectOnWindow(const Polyline& route, const Vec2& q, doubl
     hi = lo;
   }
   best.s = lo;
-  best.point = route.pointAt(lo);
+  best.point = pointAtSafe(route, lo);
   if (!isFinite(q)) {
     return best;
   }
@@ -222,7 +239,7 @@ Polyline::Projection projectOnWindow(const Polyline& route, const Vec2& q, doubl
 
 Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const BehaviorParams& p, double s_min,
                     double s_max) {
-  if (route.empty() || !isFinite(self.position)) {
+  if (!usableRoute(route) || !isFinite(self.position)) {
     return Vec2::Zero();
   }
   Vec2 predicted = self.position + self.velocity * nonNeg(p.path_predict_time);
@@ -233,7 +250,7 @@ Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const Behavio
   if (proj.distance <= nonNeg(p.path_radius)) {
     return Vec2::Zero(); // on the path (within its radius): nothing to correct
   }
-  const Vec2 seek = route.pointAt(proj.s + nonNeg(p.path_lookahead));
+  const Vec2 seek = pointAtSafe(route, proj.s + nonNeg(p.path_lookahead));
   return finiteOr0(unitOr(seek - self.position, Vec2::Zero()) * nonNeg(p.migration_speed));
 }
 
@@ -284,8 +301,11 @@ void SwarmBehavior::setTarget(const Vec2& target) {
 void SwarmBehavior::setRoute(std::vector<Vec2> waypoints) {
   waypoints.erase(std::remove_if(waypoints.begin(), waypoints.end(), [](const Vec2& w) { return !isFinite(w); }),
                   waypoints.end());
+  if (waypoints == route_.points()) {
+    return; // the same route delivered again: keep the progress
+  }
   route_ = Polyline(std::move(waypoints));
-  if (!std::isfinite(route_.length())) { // waypoints so far apart the length overflows: unusable
+  if (!usableRoute(route_)) { // waypoints so far apart the length overflows: unusable
     route_ = Polyline();
   }
   progress_ = 0.0;
@@ -327,7 +347,7 @@ BehaviorTerms SwarmBehavior::update(std::uint32_t self_id, const Kinematics& sel
     if (proj.s > progress_) {
       progress_ = proj.s;
     }
-    goal_ = route_.pointAt(progress_ + nonNeg(params_.migration_lookahead));
+    goal_ = pointAtSafe(route_, progress_ + nonNeg(params_.migration_lookahead));
     // Reynolds projection in the same window. Scaled by the arrival factor: at the route's end the
     // path degenerates to its end point, and an unscaled seek (v toward the end point from anyone
     // outside path_radius) would squeeze the whole swarm onto the target at full speed.

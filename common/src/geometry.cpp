@@ -102,7 +102,7 @@ Vec2 Polyline::pointAt(double s) const {
   if (points_.empty()) {
     return Vec2::Zero();
   }
-  if (s <= 0.0) {
+  if (!(s > 0.0)) { // also NaN
     return points_.front();
   }
   if (s >= length()) {

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
         ("start-timeout", po::value<double>(&opt.start_timeout_s)->default_value(30.0),
          "[s] wait this long for every agent before starting without the missing ones")
         ("lease", po::value<double>(&opt.lease_s)->default_value(1.0), "[s] liveliness lease of the world's writers")
+        ("grace", po::value<double>(&opt.grace_s)->default_value(5.0),
+         "[s] simulated time a lost UAV's airframe is kept (braked to a hover) for a restarted agent")
         ("progress", po::value<double>(&opt.progress_interval_s)->default_value(1.0),
          "[s] simulated time between progress lines");
     swarmnet::cli::addCommonOptions(desc, common);
@@ -39,8 +41,8 @@ int main(int argc, char** argv) {
         return swarmnet::cli::kUsageError;
       }
     }
-    if (!(opt.start_timeout_s > 0.0) || !(opt.lease_s > 0.0) || !(opt.progress_interval_s > 0.0)) {
-      std::cerr << "swarm-world: error: --start-timeout, --lease and --progress must be > 0\n";
+    if (!(opt.start_timeout_s > 0.0) || !(opt.lease_s > 0.0) || !(opt.progress_interval_s > 0.0) || !(opt.grace_s >= 0.0)) {
+      std::cerr << "swarm-world: error: --start-timeout, --lease and --progress must be > 0, --grace >= 0\n";
       return swarmnet::cli::kUsageError;
     }
     opt.dds = common.dds;

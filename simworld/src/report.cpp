@@ -527,10 +527,12 @@ std::string reportJson(const RunReport& r) {
     jf["uav_id"] = fr.uav_id;
     jf["t_injected"] = number(fr.t_injected);
     jf["t_detected"] = timeOrNull(fr.t_detected);
+    jf["detection_delay_s"] = timeOrNull(fr.detection_delay_s);
     jf["outcome"] = fr.outcome;
     faults.push_back(std::move(jf));
   }
   j["faults"] = std::move(faults);
+  j["dropped_samples"] = r.dropped_samples;
 
   j["success"] = r.success;
   j["end_reason"] = r.end_reason;

@@ -72,9 +72,22 @@ std::uint32_t SimWorld::lostCount() const {
 
 void SimWorld::activate(std::uint32_t id) {
   auto& s = status_.at(id - 1);
-  if (s == UavStatus::Waiting) {
+  if (s == UavStatus::Waiting || s == UavStatus::Absent) {
     s = UavStatus::Active;
   }
+}
+
+bool SimWorld::reclaimable(std::uint32_t id) const {
+  return status_.at(id - 1) == UavStatus::Lost && time() - lost_time_[id - 1] <= grace_s_ + 1e-9;
+}
+
+bool SimWorld::reclaim(std::uint32_t id) {
+  if (!reclaimable(id)) {
+    return false;
+  }
+  status_[id - 1] = arrival_time_[id - 1] >= 0.0 ? UavStatus::Arrived : UavStatus::Active;
+  commands_[id - 1] = Vec2::Zero();
+  return true;
 }
 
 void SimWorld::markLost(std::uint32_t id) {
@@ -117,8 +130,9 @@ void SimWorld::record() {
   union_.add(m.union_);
   connectivity_.add(m.connectivity);
   min_separation_ = std::min(min_separation_, minSeparation(pos));
-  // Clearance to every threat, except one a UAV started inside and has not left yet (UAV 1 of the
-  // paper's scenario starts at the centre of T1): that is the start, not a threat entry.
+  // Clearance to every threat, except one a UAV started inside, until it is out by the safety
+  // margin l (UAV 1 of the paper's scenario starts at the centre of T1: its way out is the start,
+  // not a threat entry; a re-entry is still counted by the hazard monitor).
   const std::size_t nt = scenario_.threats.size();
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     if (!flying(id)) {
@@ -128,7 +142,7 @@ void SimWorld::record() {
       const auto& th = scenario_.threats[k];
       const double clearance = (bodies_[id - 1].position - th.center).norm() - th.radius;
       char& leaving = leaving_start_threat_[(id - 1) * nt + k];
-      if (leaving && clearance >= 0.0) {
+      if (leaving && clearance >= scenario_.behavior.safety_margin) {
         leaving = 0;
       }
       if (!leaving) {
@@ -144,11 +158,14 @@ std::vector<Hazard> SimWorld::step() {
   }
   const double dt = scenario_.world.dt;
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
-    if (!flying(id)) {
+    auto& b = bodies_[id - 1];
+    Vec2 demand = commands_[id - 1];
+    if (reclaimable(id)) {
+      demand = -b.velocity / dt; // failsafe: brake (clamped to max_accel) and hover
+    } else if (!flying(id)) {
       continue;
     }
-    auto& b = bodies_[id - 1];
-    const Body next = world::step(b, commands_[id - 1], dt, limits_);
+    const Body next = world::step(b, demand, dt, limits_);
     path_length_[id - 1] += (next.position - b.position).norm();
     b = next;
   }

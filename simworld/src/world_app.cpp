@@ -6,6 +6,8 @@
 #include "swarmnet/world/sim_world.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -40,8 +42,14 @@ swarmnet_msg_UavStatus toMsg(UavStatus s) {
 
 struct WorldApp::Impl {
   struct AgentView {
-    bool alive = false;
-    std::uint32_t route_version = 0;
+    std::uint64_t holder = 0;        ///< nonce of the agent holding the slot (0: free)
+    std::uint64_t state_nonce = 0;   ///< nonce of the newest agent state seen
+    std::uint32_t route_version = 0; ///< route the holder has
+    bool join_pending = false;       ///< granted while running: joins at the next tick
+  };
+  struct InjectedFault {
+    FaultRecord record;
+    std::int64_t wall_time_ns = 0;
   };
 
   Impl(WorldOptions o, Scenario s, std::shared_ptr<spdlog::logger> l)
@@ -57,16 +65,24 @@ struct WorldApp::Impl {
         t_world(pp, qos::state(lease)),
         t_hit(pp, qos::event()),
         t_status(pp, qos::status()),
+        t_req(pp, qos::claim(lease)),
+        t_grant(pp, qos::grant()),
+        t_fault(pp, qos::event()),
         w_mission(pp, t_mission, qos::mission()),
         w_world(pp, t_world, qos::state(lease)),
         w_hit(pp, t_hit, qos::event()),
         w_status(pp, t_status, qos::status()),
+        w_grant(pp, t_grant, qos::grant()),
         r_route(pp, t_route, qos::route()),
         r_agent(pp, t_agent, qos::state(lease)),
         r_cmd(pp, t_cmd, qos::command(lease)),
+        r_req(pp, t_req, qos::claim(lease)),
+        r_fault(pp, t_fault, qos::event()),
         c_route(r_route.get()),
         c_agent(r_agent.get()),
         c_cmd(r_cmd.get()),
+        c_req(r_req.get()),
+        c_fault(r_fault.get()),
         g_stop(pp),
         ws(pp),
         sim(scenario),
@@ -77,6 +93,9 @@ struct WorldApp::Impl {
     ws.attach(c_route.get(), kData);
     ws.attach(c_agent.get(), kData);
     ws.attach(c_cmd.get(), kData);
+    ws.attach(c_req.get(), kData);
+    ws.attach(c_fault.get(), kData);
+    sim.setGracePeriod(opt.grace_s);
   }
 
   WorldOptions opt;
@@ -91,14 +110,20 @@ struct WorldApp::Impl {
   dds::Topic<swarmnet_msg_WorldUavState> t_world;
   dds::Topic<swarmnet_msg_HitEvent> t_hit;
   dds::Topic<swarmnet_msg_SwarmStatus> t_status;
+  dds::Topic<swarmnet_msg_SlotRequest> t_req;
+  dds::Topic<swarmnet_msg_SlotGrant> t_grant;
+  dds::Topic<swarmnet_msg_FaultEvent> t_fault;
   dds::Writer<swarmnet_msg_Mission> w_mission;
   dds::Writer<swarmnet_msg_WorldUavState> w_world;
   dds::Writer<swarmnet_msg_HitEvent> w_hit;
   dds::Writer<swarmnet_msg_SwarmStatus> w_status;
+  dds::Writer<swarmnet_msg_SlotGrant> w_grant;
   dds::Reader<swarmnet_msg_Route> r_route;
   dds::Reader<swarmnet_msg_UavState> r_agent;
   dds::Reader<swarmnet_msg_SteeringCommand> r_cmd;
-  dds::ReadCondition c_route, c_agent, c_cmd;
+  dds::Reader<swarmnet_msg_SlotRequest> r_req;
+  dds::Reader<swarmnet_msg_FaultEvent> r_fault;
+  dds::ReadCondition c_route, c_agent, c_cmd, c_req, c_fault;
   dds::GuardCondition g_stop;
   dds::WaitSet ws;
   SimWorld sim;
@@ -110,7 +135,8 @@ struct WorldApp::Impl {
   bool status_dirty = true;
   RateLimiter bad_sample_limiter;
   std::uint64_t dropped = 0;
-  std::vector<FaultRecord> faults;
+  std::vector<InjectedFault> faults;
+  std::map<std::uint64_t, std::uint32_t> slot_of; ///< agent nonce -> UAV id it holds
 
   void dropSample(const std::string& why) {
     ++dropped;
@@ -120,16 +146,143 @@ struct WorldApp::Impl {
     }
   }
 
-  void agentGone(std::uint32_t id, const char* how) {
+  static std::int64_t wallNowNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  }
+
+  /// The newest injected fault of `kind` for `id` not yet answered, or nullptr.
+  InjectedFault* openFault(const std::string& kind, std::uint32_t id) {
+    for (auto it = faults.rbegin(); it != faults.rend(); ++it) {
+      if (it->record.kind == kind && it->record.uav_id == id && it->record.t_detected < 0.0) {
+        return &*it;
+      }
+    }
+    return nullptr;
+  }
+
+  /// The agent holding `nonce` is gone (liveliness lost, or it left).
+  void agentGone(std::uint64_t nonce, const char* how) {
+    const auto it = slot_of.find(nonce);
+    if (it == slot_of.end()) {
+      return;
+    }
+    const std::uint32_t id = it->second;
+    slot_of.erase(it);
     auto& a = agents[id - 1];
-    const bool was_alive = a.alive;
-    a.alive = false;
+    if (a.holder != nonce) {
+      return;
+    }
+    a.holder = 0;
+    a.join_pending = false;
     if (running && sim.flying(id)) {
       sim.markLost(id);
-      log->warn("UAV {} lost at t = {:.2f} s: its agent {}", id, sim.time(), how);
+      log->warn("UAV {} lost at t = {:.2f} s: its agent {}; the airframe holds for {:.1f} s", id, sim.time(), how,
+                sim.gracePeriod());
+      if (InjectedFault* f = openFault("kill", id)) {
+        f->record.t_detected = sim.time();
+        f->record.detection_delay_s = static_cast<double>(wallNowNs() - f->wall_time_ns) * 1e-9;
+        f->record.outcome = "lost, detected " + fmt::format("{:.3f}", f->record.detection_delay_s) + " s after the kill";
+        log->info("fault kill of UAV {} detected after {:.3f} s (wall)", id, f->record.detection_delay_s);
+      }
       status_dirty = true;
-    } else if (!running && was_alive) {
+    } else if (!running) {
       log->info("agent of UAV {} left before the start ({})", id, how);
+    }
+  }
+
+  void answer(std::uint64_t nonce, std::uint32_t id, const std::string& reason) {
+    swarmnet_msg_SlotGrant g{};
+    g.agent_nonce = nonce;
+    g.run_id = run_id;
+    g.id = reason.empty() ? id : 0;
+    g.granted = reason.empty();
+    std::string text = reason;
+    g.reason = const_cast<char*>(text.c_str());
+    w_grant.write(g);
+    if (!reason.empty()) {
+      log->warn("slot request of agent {:#018x} refused: {}", nonce, reason);
+    }
+  }
+
+  /// Slot allocation: the world is the one authority on who flies which UAV.
+  void handleRequest(std::uint64_t nonce, std::uint32_t requested) {
+    const std::uint32_t n = sim.uavCount();
+    if (const auto it = slot_of.find(nonce); it != slot_of.end()) {
+      answer(nonce, it->second, ""); // already holds it: the same answer again
+      return;
+    }
+    auto available = [&](std::uint32_t id) {
+      if (agents[id - 1].holder != 0) {
+        return false;
+      }
+      if (!running) {
+        return true;
+      }
+      const auto st = sim.status(id);
+      return st == UavStatus::Waiting || st == UavStatus::Absent || sim.reclaimable(id);
+    };
+    std::uint32_t id = 0;
+    if (requested != 0) {
+      if (requested > n) {
+        answer(nonce, 0, "UAV id " + std::to_string(requested) + " is not in the mission (it has UAVs 1.." + std::to_string(n) + ")");
+        return;
+      }
+      if (agents[requested - 1].holder != 0) {
+        answer(nonce, 0, "UAV id " + std::to_string(requested) + " is held by a live agent");
+        return;
+      }
+      if (!available(requested)) {
+        answer(nonce, 0, "UAV id " + std::to_string(requested) + " is out of the mission (lost at t = " +
+                             fmt::format("{:.2f}", sim.report().uavs[requested - 1].lost_time_s) + " s, grace period over)");
+        return;
+      }
+      id = requested;
+    } else {
+      for (std::uint32_t k = 1; k <= n && id == 0; ++k) {
+        if (available(k) && (!running || !sim.reclaimable(k))) {
+          id = k; // never-flown slots first
+        }
+      }
+      for (std::uint32_t k = 1; k <= n && id == 0; ++k) {
+        if (available(k)) {
+          id = k;
+        }
+      }
+      if (id == 0) {
+        answer(nonce, 0, "no free slot: all " + std::to_string(n) + " UAV slots are held or out of the mission");
+        return;
+      }
+    }
+    agents[id - 1].holder = nonce;
+    slot_of[nonce] = id;
+    answer(nonce, id, "");
+    log->info("UAV {} granted to agent {:#018x}{}", id, nonce, requested == 0 ? " (auto)" : "");
+    if (running) {
+      agents[id - 1].join_pending = true; // flies from the next tick on
+    }
+  }
+
+  /// Grants made while running take effect at a tick boundary, so a tick's set of UAVs never changes mid-tick.
+  void applyJoins() {
+    for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
+      auto& a = agents[id - 1];
+      if (!a.join_pending) {
+        continue;
+      }
+      a.join_pending = false;
+      cmd_tick[id - 1] = -1;
+      if (sim.reclaim(id)) {
+        log->info("UAV {} taken back by a restarted agent at t = {:.2f} s", id, sim.time());
+        if (InjectedFault* f = openFault("restart", id)) {
+          f->record.t_detected = sim.time();
+          f->record.detection_delay_s = static_cast<double>(wallNowNs() - f->wall_time_ns) * 1e-9;
+          f->record.outcome = "the restarted agent took its UAV back";
+        }
+      } else if (sim.status(id) == UavStatus::Waiting || sim.status(id) == UavStatus::Absent) {
+        sim.activate(id);
+        log->info("UAV {} joins late at t = {:.2f} s", id, sim.time());
+      }
+      status_dirty = true;
     }
   }
 
@@ -153,6 +306,28 @@ struct WorldApp::Impl {
       }
       route = std::move(*r);
     });
+    r_req.take([&](const swarmnet_msg_SlotRequest& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE) {
+          agentGone(m.agent_nonce, info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "left" : "lost its liveliness");
+        }
+        return;
+      }
+      handleRequest(m.agent_nonce, m.requested_id);
+    });
+    r_fault.take([&](const swarmnet_msg_FaultEvent& m, const dds_sample_info_t& info) {
+      if (!info.valid_data || !std::isfinite(m.t)) {
+        return;
+      }
+      InjectedFault f;
+      f.record.kind = m.kind != nullptr ? m.kind : "";
+      f.record.uav_id = m.uav_id;
+      f.record.t_injected = m.t;
+      f.record.outcome = "not detected";
+      f.wall_time_ns = m.wall_time_ns;
+      log->info("fault injected: {} UAV {} at t = {:.2f} s", f.record.kind, m.uav_id, m.t);
+      faults.push_back(std::move(f));
+    });
     const auto n = sim.uavCount();
     r_agent.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
       if (m.id < 1 || m.id > n) {
@@ -162,10 +337,7 @@ struct WorldApp::Impl {
         return;
       }
       if (!info.valid_data) {
-        if (info.instance_state != DDS_IST_ALIVE) {
-          agentGone(m.id, info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "left" : "lost its liveliness");
-        }
-        return;
+        return; // who is gone is told by the slot requests' liveliness
       }
       std::string why;
       if (!checkUavState(m, n, scenario.behavior.max_speed, &why)) {
@@ -176,10 +348,13 @@ struct WorldApp::Impl {
         return;
       }
       auto& a = agents[m.id - 1];
-      if (!a.alive && !running) {
+      if (a.holder == 0 || m.agent_nonce != a.holder) {
+        return; // not from the agent that holds this UAV
+      }
+      if (a.state_nonce != m.agent_nonce && !running) {
         log->info("agent of UAV {} is up", m.id);
       }
-      a.alive = true;
+      a.state_nonce = m.agent_nonce;
       a.route_version = m.route_version;
     });
     r_cmd.take([&](const swarmnet_msg_SteeringCommand& c, const dds_sample_info_t& info) {
@@ -190,9 +365,6 @@ struct WorldApp::Impl {
         return;
       }
       if (!info.valid_data) {
-        if (info.instance_state != DDS_IST_ALIVE) {
-          agentGone(c.id, info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "left" : "lost its liveliness");
-        }
         return;
       }
       std::string why;
@@ -200,7 +372,7 @@ struct WorldApp::Impl {
         dropSample(why);
         return;
       }
-      if (c.run_id != run_id || !running || !sim.flying(c.id)) {
+      if (c.run_id != run_id || !running || !sim.flying(c.id) || c.agent_nonce != agents[c.id - 1].holder) {
         return;
       }
       const auto tick = static_cast<std::int64_t>(c.tick);
@@ -302,8 +474,9 @@ struct WorldApp::Impl {
       std::uint32_t up = 0;
       std::uint32_t ready = 0;
       for (const auto& a : agents) {
-        up += a.alive ? 1 : 0;
-        ready += (a.alive && route && a.route_version == route->version) ? 1 : 0;
+        const bool holds = a.holder != 0 && a.state_nonce == a.holder;
+        up += holds ? 1 : 0;
+        ready += (holds && route && a.route_version == route->version) ? 1 : 0;
       }
       const auto now = Clock::now();
       if (ready == agents.size()) {
@@ -326,7 +499,7 @@ struct WorldApp::Impl {
       }
     }
     for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-      if (agents[id - 1].alive) {
+      if (agents[id - 1].holder != 0 && agents[id - 1].state_nonce == agents[id - 1].holder) {
         sim.activate(id);
       } else {
         sim.markAbsent(id);
@@ -383,6 +556,7 @@ struct WorldApp::Impl {
     auto next_tick_time = Clock::now();
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scenario.world.dt));
     while (!interrupted && end_reason.empty()) {
+      applyJoins();
       publishStatus(swarmnet_msg_RUN_RUNNING, false);
       publishStates();
       if (lockstep) {
@@ -417,7 +591,10 @@ struct WorldApp::Impl {
     RunReport report = sim.report();
     report.wall_time_s = std::chrono::duration<double>(Clock::now() - flight_start).count();
     report.end_reason = end_reason;
-    report.faults = faults;
+    for (const auto& f : faults) {
+      report.faults.push_back(f.record);
+    }
+    report.dropped_samples = dropped;
     if (route) {
       report.route.present = true;
       report.route.waypoints = route->waypoints;

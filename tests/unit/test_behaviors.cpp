@@ -49,8 +49,20 @@ bool bitEqual(const BehaviorTerms& a, const BehaviorTerms& b) {
 } // namespace
 
 // =============================================================================================
+/// The hand-computed expectations below use these values, not the shipped defaults (which may be
+/// tuned): d = 8, r = 20, path_radius = 4, w_neighbour = w_path = 1, everything else default.
+BehaviorParams handParams() {
+  BehaviorParams p;
+  p.desired_distance = 8.0;
+  p.sense_radius = 20.0;
+  p.path_radius = 4.0;
+  p.w_neighbour = 1.0;
+  p.w_path = 1.0;
+  return p;
+}
+
 TEST_CASE("neighbour term: spacing error along the line of sight", "[behaviors]") {
-  const BehaviorParams p; // d = 8, r = 20
+  const BehaviorParams p = handParams(); // d = 8, r = 20
   const double d = p.desired_distance;
   const Vec2 self(1.0, 2.0);
 
@@ -131,7 +143,7 @@ TEST_CASE("neighbour term: spacing error along the line of sight", "[behaviors]"
 
 // =============================================================================================
 TEST_CASE("threat term: push out of radius + margin, saturated", "[behaviors]") {
-  const BehaviorParams p; // l = 10, gain 3 1/s, push_max 20 m/s
+  const BehaviorParams p = handParams(); // l = 10, gain 3 1/s, push_max 20 m/s
   const Threat t1{Vec2(0.0, 0.0), 15.0};
   const double margin = t1.radius + p.safety_margin; // 25 m
 
@@ -204,7 +216,7 @@ TEST_CASE("threat term: push out of radius + margin, saturated", "[behaviors]") 
 
 // =============================================================================================
 TEST_CASE("migration term: v toward the goal, slowing inside arrival_radius", "[behaviors]") {
-  const BehaviorParams p; // v = 15, arrival_radius = 25
+  const BehaviorParams p = handParams(); // v = 15, arrival_radius = 25
   const Vec2 target(90.0, 10.0);
 
   SECTION("far from the target: magnitude v toward the goal") {
@@ -242,7 +254,7 @@ TEST_CASE("migration term: v toward the goal, slowing inside arrival_radius", "[
 
 // =============================================================================================
 TEST_CASE("path following (Reynolds 1999)", "[behaviors]") {
-  const BehaviorParams p; // path_radius 4, predict 0.5 s, lookahead 10, v 15
+  const BehaviorParams p = handParams(); // path_radius 4, predict 0.5 s, lookahead 10, v 15
   const Polyline route({Vec2(0.0, 0.0), Vec2(100.0, 0.0), Vec2(100.0, 100.0)});
 
   SECTION("predicted position within path_radius: zero") {
@@ -316,7 +328,7 @@ SwarmBehavior makeBehavior(const BehaviorParams& p, std::vector<Vec2> route) {
 } // namespace
 
 TEST_CASE("SwarmBehavior: limits, order independence, progress, no route", "[behaviors]") {
-  const BehaviorParams p;
+  const BehaviorParams p = handParams();
 
   SECTION("acceleration limited to max_accel") {
     SwarmBehavior b = makeBehavior(p, {});
@@ -418,9 +430,23 @@ TEST_CASE("SwarmBehavior: limits, order independence, progress, no route", "[beh
     CHECK(b.progress() == end);
     b.update(1, kin(100.0, 0.0), {});
     CHECK(b.progress() == end);
-    // setRoute resets progress.
+    // The same route again (a re-delivered sample) keeps the progress; a different one resets it.
     b.setRoute(wp);
+    CHECK(b.progress() == end);
+    std::vector<Vec2> other = wp;
+    other.back().x() = 1.0;
+    b.setRoute(other);
     CHECK(b.progress() == 0.0);
+    b.setProgress(1e9); // clamped to the length
+    CHECK(b.progress() == Approx(Polyline(other).length()));
+    b.setProgress(kNaN); // ignored
+    CHECK(b.progress() == Approx(Polyline(other).length()));
+    // A new route mid-flight: progress restarts at 0 and catches up by up to the window per update.
+    SwarmBehavior c = makeBehavior(p, {Vec2(0.0, 0.0), Vec2(300.0, 0.0)});
+    for (int k = 0; k < 3; ++k) c.update(1, kin(150.0, 2.0), {});
+    CHECK(c.progress() == Approx(3.0 * SwarmBehavior::kDefaultProgressWindow));
+    for (int k = 0; k < 5; ++k) c.update(1, kin(150.0, 2.0), {});
+    CHECK(c.progress() == Approx(150.0));
   }
 
   SECTION("non-finite own state: all zero; invalid setters ignored") {
@@ -455,7 +481,7 @@ TEST_CASE("property: random and degenerate inputs always give finite, limited co
 
   int checked = 0;
   for (int iter = 0; iter < 3000; ++iter) {
-    BehaviorParams p;
+    BehaviorParams p = handParams();
     if (iter % 3 == 1) { // random valid parameters
       p.desired_distance = 1.0 + 10.0 * std::abs(uni(rng));
       p.sense_radius = p.desired_distance + 20.0 * std::abs(uni(rng)) + 0.1;

@@ -54,7 +54,8 @@ RunReport sampleReport() {
   r.uavs.push_back({1, "arrived", true, 14.5, 220.0, 1, -1.0});
   r.uavs.push_back({2, "lost", false, -1.0, 80.0, 0, 6.0});
   r.hits.push_back({"threat_entry", 1, 1, 0.0, Vec2(-50.0, -80.0), 15.0});
-  r.faults.push_back({"silence", 2, 5.0, -1.0, "lost"});
+  r.faults.push_back({"silence", 2, 5.0, -1.0, -1.0, "lost"});
+  r.dropped_samples = 3;
   r.success = false;
   r.end_reason = "time_limit";
   r.warnings = {"U1 starts inside T1"};
@@ -198,7 +199,7 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
       "scenario",     "scenario_source",      "mode",           "uav_count",
       "arrived_count", "mission_time_s",      "wall_time_s",    "threat_entries_total",
       "collisions",   "min_separation",       "min_threat_clearance", "metrics",
-      "route",        "uavs",                 "hits",           "faults",
+      "route",        "uavs",                 "hits",           "faults",          "dropped_samples",
       "success",      "end_reason",           "warnings"};
   REQUIRE(j.is_object());
   CHECK(j.size() == keys.size());
@@ -282,6 +283,8 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
   REQUIRE(j["faults"].size() == 1);
   CHECK(j["faults"][0]["kind"] == "silence");
   CHECK(j["faults"][0]["t_injected"].get<double>() == 5.0);
+  CHECK(j["faults"][0]["detection_delay_s"].is_null());
+  CHECK(j["dropped_samples"] == 3);
   CHECK(j["faults"][0]["t_detected"].is_null());
   CHECK(j["faults"][0]["outcome"] == "lost");
 

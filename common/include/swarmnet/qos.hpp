@@ -11,7 +11,9 @@ constexpr dds_duration_t kDefaultLease = DDS_SECS(1);
 dds::Qos mission();
 /// Route: reliable, transient-local, keep-last 1.
 dds::Qos route();
-/// UAV states (agent's and world's): reliable, volatile, keep-last 1 per UAV, automatic liveliness `lease`.
+/// UAV states (agent's and world's): reliable, transient-local, keep-last 1 per UAV, automatic
+/// liveliness `lease`. Transient-local so that an agent that joins mid-run gets every neighbour's
+/// newest state at once (in lock-step it may have been written before the new reader matched).
 dds::Qos state(dds_duration_t lease = kDefaultLease);
 /// Steering commands: reliable, volatile, keep-last 1 per UAV, automatic liveliness `lease`.
 dds::Qos command(dds_duration_t lease = kDefaultLease);
@@ -19,5 +21,9 @@ dds::Qos command(dds_duration_t lease = kDefaultLease);
 dds::Qos event();
 /// Swarm status: reliable, transient-local, keep-last 1.
 dds::Qos status();
+/// Slot requests: reliable, transient-local, keep-last 1 per agent, automatic liveliness `lease`.
+dds::Qos claim(dds_duration_t lease = kDefaultLease);
+/// Slot grants: reliable, transient-local, keep-last 1 per agent.
+dds::Qos grant();
 
 } // namespace swarmnet::qos

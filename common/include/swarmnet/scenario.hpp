@@ -36,24 +36,24 @@ struct PlannerParams {
 
 /// Bottom-level parameters. The paper gives none of them; docs/method.md says why these values.
 struct BehaviorParams {
-  double desired_distance = 8.0;     ///< [m] d
-  double sense_radius = 20.0;        ///< [m] r
+  double desired_distance = 12.0;     ///< [m] d
+  double sense_radius = 15.0;        ///< [m] r
   double safety_margin = 10.0;       ///< [m] l, beyond each threat's radius
   double migration_speed = 15.0;     ///< [m/s] v
   double max_speed = 20.0;           ///< [m/s]
   double max_accel = 10.0;           ///< [m/s^2]
   double threat_push_max = 20.0;     ///< [m/s] saturation of the threat behaviour
   double threat_gain = 3.0;          ///< [1/s] push per metre inside the margin
-  double path_radius = 4.0;          ///< [m] Reynolds path radius
+  double path_radius = 12.0;         ///< [m] Reynolds path radius
   double path_predict_time = 0.5;    ///< [s] Reynolds prediction time
   double path_lookahead = 10.0;      ///< [m] seek distance ahead of the projection
   double migration_lookahead = 25.0; ///< [m] migration goal distance ahead along the route
   double arrival_radius = 25.0;      ///< [m] migration slows down inside this distance of the target
   double response_time = 0.5;        ///< [s] desired velocity -> acceleration time constant
-  double w_neighbour = 1.0;
+  double w_neighbour = 4.0;
   double w_threat = 1.0;
   double w_migration = 1.0;
-  double w_path = 1.0;
+  double w_path = 0.5;
 };
 
 struct Scenario {

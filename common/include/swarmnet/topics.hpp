@@ -2,9 +2,11 @@
 // The system's topics: generated C type <-> descriptor and topic name. See docs/architecture.md.
 #include "swarmnet/dds.hpp"
 
+#include "FaultEvent.h"
 #include "HitEvent.h"
 #include "Mission.h"
 #include "Route.h"
+#include "Slot.h"
 #include "SteeringCommand.h"
 #include "SwarmStatus.h"
 #include "UavState.h"
@@ -25,6 +27,9 @@ SWARMNET_TOPIC(swarmnet_msg_SteeringCommand, "swarmnet_steering_command")
 SWARMNET_TOPIC(swarmnet_msg_WorldUavState, "swarmnet_world_state")
 SWARMNET_TOPIC(swarmnet_msg_HitEvent, "swarmnet_hit_event")
 SWARMNET_TOPIC(swarmnet_msg_SwarmStatus, "swarmnet_swarm_status")
+SWARMNET_TOPIC(swarmnet_msg_SlotRequest, "swarmnet_slot_request")
+SWARMNET_TOPIC(swarmnet_msg_SlotGrant, "swarmnet_slot_grant")
+SWARMNET_TOPIC(swarmnet_msg_FaultEvent, "swarmnet_fault_event")
 } // namespace swarmnet::dds
 
 #undef SWARMNET_TOPIC

@@ -10,8 +10,11 @@
 
 namespace swarmnet::agent {
 
+/// Exit code of an agent the world refused a UAV slot (id held by a live agent, no free slot, ...).
+constexpr int kRefused = 3;
+
 struct AgentOptions {
-  std::uint32_t id = 0;         ///< UAV id, 1..N
+  std::uint32_t id = 0;         ///< UAV id wanted, 1..N; 0: any free slot (--id auto)
   dds::DomainOptions dds;
   double lease_s = 1.0;         ///< [s] liveliness lease of the agent's writers
   bool persist = false;         ///< stay up after the run finishes and join the next one

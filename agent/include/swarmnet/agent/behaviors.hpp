@@ -72,13 +72,15 @@ double arrivalScale(const Vec2& self, const Vec2& final_target, const BehaviorPa
 Vec2 migrationTerm(const Vec2& self, const Vec2& goal, const Vec2& final_target, const BehaviorParams& p);
 
 /// Closest point of `route` to `q` among the points with arc length in [s_min, s_max]
-/// (clamped to [0, length]; ties: smallest arc length). Empty route: a default Projection with
-/// distance = +inf. A non-finite `q` gives the window start with distance = +inf.
+/// (clamped to [0, length]; ties: smallest arc length). Empty route, or one with a non-finite
+/// point or length: a default Projection with distance = +inf. A non-finite `q` gives the window
+/// start with distance = +inf.
 Polyline::Projection projectOnWindow(const Polyline& route, const Vec2& q, double s_min, double s_max);
 
 /// Reynolds (1999) path following over the whole route: predicted = q + velocity * path_predict_time;
 /// project it on the route; within path_radius of the route: zero; otherwise seek the route point
-/// at (projection s + path_lookahead): v * unit(seek - q) [m/s]. Empty route: zero.
+/// at (projection s + path_lookahead): v * unit(seek - q) [m/s]. Empty route (or one with a
+/// non-finite point or length): zero. One-point route: seek that point.
 Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const BehaviorParams& p);
 
 /// Same, with the projection searched only in the arc-length window [s_min, s_max] [m].
@@ -121,7 +123,10 @@ class SwarmBehavior {
   const Vec2& target() const { return target_; }
 
   /// Route waypoints [m]; non-finite waypoints are dropped. Empty: no route (migrate straight to
-  /// the target, no path following). Resets progress to 0.
+  /// the target, no path following). A different route resets progress to 0 (the window search
+  /// then catches up by up to progressWindow() per update while the route comes nearer; after a
+  /// mid-flight replan call setProgress() with a better guess). The same waypoints again (a
+  /// re-delivered route sample) keep the progress.
   void setRoute(std::vector<Vec2> waypoints);
   bool hasRoute() const { return !route_.empty(); }
   const Polyline& route() const { return route_; }

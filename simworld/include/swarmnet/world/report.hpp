@@ -55,6 +55,7 @@ struct FaultRecord {
   std::uint32_t uav_id = 0;
   double t_injected = 0.0;           ///< [s]
   double t_detected = -1.0;          ///< [s] < 0: never detected (JSON null)
+  double detection_delay_s = -1.0;   ///< [s] wall-clock time from injection to detection (< 0: JSON null)
   std::string outcome;
 };
 
@@ -90,6 +91,7 @@ struct RunReport {
   std::vector<UavRecord> uavs;
   std::vector<HitRecord> hits;
   std::vector<FaultRecord> faults;
+  std::uint64_t dropped_samples = 0; ///< bad samples on the wire that the world dropped
   bool success = false;
   std::string end_reason;
   std::vector<std::string> warnings;

@@ -32,10 +32,18 @@ class SimWorld {
   std::uint32_t arrivedCount() const;
   std::uint32_t lostCount() const;
 
-  /// The UAV's agent is there: Waiting -> Active (records the first sample at the current time).
+  /// The UAV's agent is there: Waiting (or, joining late, Absent) -> Active.
   void activate(std::uint32_t id);
-  /// The UAV's agent is gone: it stops flying (the airframe is removed from the world).
+  /// The UAV's agent is gone: the UAV is out of the mission (no hazards, metrics or waiting for
+  /// it); its airframe brakes to a hover and is kept for the grace period, then removed.
   void markLost(std::uint32_t id);
+  /// A Lost UAV whose airframe is still there (within the grace period).
+  bool reclaimable(std::uint32_t id) const;
+  /// A new agent takes a reclaimable UAV back: Lost -> Active (or Arrived). False if too late.
+  bool reclaim(std::uint32_t id);
+  /// [s] how long a lost UAV's airframe is kept for a restarted agent (default 5 s).
+  void setGracePeriod(double seconds) { grace_s_ = seconds; }
+  double gracePeriod() const { return grace_s_; }
   /// The UAV's agent never came.
   void markAbsent(std::uint32_t id);
   /// The acceleration demand for the next step (held until replaced).
@@ -65,10 +73,11 @@ class SimWorld {
   std::vector<UavStatus> status_;
   std::vector<double> arrival_time_;
   std::vector<double> lost_time_;
+  double grace_s_ = 5.0;
   std::vector<double> path_length_;
   std::vector<std::uint32_t> entries_per_uav_;
-  /// [uav * threats + threat]: the UAV started inside this threat and has not left it yet
-  /// (its clearance to that threat is not counted until it is out).
+  /// [uav * threats + threat]: the UAV started inside this threat and is not yet out by the
+  /// safety margin (its clearance to that threat is not counted until then).
   std::vector<char> leaving_start_threat_;
   HazardMonitor hazards_;
   std::vector<HitRecord> hits_;

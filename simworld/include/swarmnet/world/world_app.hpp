@@ -19,7 +19,8 @@ struct WorldOptions {
   std::optional<ClockMode> clock;   ///< overrides the scenario's clock
   std::string out_dir;              ///< where report, CSV and SVGs go (empty: none)
   double start_timeout_s = 30.0;    ///< [s] wait this long for every agent (and the route)
-  double lease_s = 1.0;             ///< [s] liveliness lease of the world's writers
+  double lease_s = 1.0;             ///< [s] liveliness lease of the world's readers and writers
+  double grace_s = 5.0;             ///< [s] simulated time a lost UAV's airframe is kept for a restarted agent
   double progress_interval_s = 1.0; ///< [s] of simulation time between progress lines
 };
 
