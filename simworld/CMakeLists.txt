@@ -14,3 +14,7 @@ target_link_libraries(swarmnet_world_app PUBLIC swarmnet_world_core swarmnet_dds
 
 add_executable(swarm-world src/main.cpp)
 target_link_libraries(swarm-world PRIVATE swarmnet_world_app Boost::program_options)
+
+# swarm-fault: injects a fault at a given simulated time and tells the world (FaultEvent).
+add_executable(swarm-fault src/fault_main.cpp)
+target_link_libraries(swarm-fault PRIVATE swarmnet_dds Boost::program_options)

@@ -24,4 +24,5 @@ swarmnet_unit_test(unit_world unit/test_dynamics.cpp unit/test_metrics.cpp unit/
 target_link_libraries(unit_world PRIVATE swarmnet_world_core nlohmann_json::nlohmann_json)
 
 add_subdirectory(integration)
+add_subdirectory(fuzz)
 add_subdirectory(docker)

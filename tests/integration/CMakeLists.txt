@@ -9,3 +9,21 @@ add_executable(integration_mission test_mission.cpp)
 target_link_libraries(integration_mission PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_mission swarm-world swarm-planner swarm-agent)
 catch_discover_tests(integration_mission PROPERTIES LABELS integration TIMEOUT 300)
+
+# Bad input: malformed scenarios and options, through the real binaries and the launcher.
+add_executable(integration_bad_input test_bad_input.cpp)
+target_link_libraries(integration_bad_input PRIVATE swarmnet_harness swarmnet_catch_main)
+add_dependencies(integration_bad_input swarm-world swarm-planner swarm-agent)
+catch_discover_tests(integration_bad_input PROPERTIES LABELS "integration;fault" TIMEOUT 300)
+
+# Bad samples on the wire, from the test's own rogue DDS writers, during a real mission.
+add_executable(integration_rogue test_rogue.cpp)
+target_link_libraries(integration_rogue PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
+add_dependencies(integration_rogue swarm-world swarm-planner swarm-agent)
+catch_discover_tests(integration_rogue PROPERTIES LABELS "integration;fault" TIMEOUT 300)
+
+# Scripted faults: kill, restart, planner and world loss, lossy network.
+add_executable(integration_faults test_faults.cpp)
+target_link_libraries(integration_faults PRIVATE swarmnet_harness swarmnet_catch_main)
+add_dependencies(integration_faults swarm-world swarm-planner swarm-agent swarm-fault)
+catch_discover_tests(integration_faults PROPERTIES LABELS "integration;fault" TIMEOUT 600)

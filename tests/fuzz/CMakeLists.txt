@@ -1,0 +1,1 @@
+# Fuzz targets (label fuzz): see fuzz_scenario.cpp.
