@@ -1,21 +1,27 @@
 #!/usr/bin/env bash
 # Flies a scenario: starts swarm-world, swarm-planner and one swarm-agent per UAV on a private DDS
-# domain bound to loopback, shows progress, stops everything it started, and leaves the report,
-# trajectories and pictures in the output folder. Exit 0 only when the mission succeeded.
+# domain bound to loopback, shows progress, injects the faults asked for, stops everything it
+# started (also on Ctrl-C), and leaves the report, trajectories and pictures in the output folder.
+# Exit 0 only when the mission succeeded (1: it failed; 2: bad input; 130: interrupted).
 set -uo pipefail
 
 usage() {
   cat <<USAGE
 usage: scripts/run_swarm.sh SCENARIO [options]
-  --out DIR              output folder (default: runs/<scenario>-<mode>)
-  --mode MODE            lockstep (default: the scenario's) or realtime
+  --out DIR              output folder (default: runs/<scenario>)
+  --mode MODE            lockstep or realtime (default: the scenario's clock)
   --domain N             DDS domain id (default: a free one, leased for this run)
   --build-dir DIR        build tree (default: build); built if needed
-  --start-timeout S      seconds the world waits for every agent (default 30)
+  --no-build             use the binaries in the build tree as they are
+  --start-timeout S      seconds the world waits for every agent and the route (default 30)
   --cost MODE            planner cost mode: safe or paper (default: the scenario's)
-  --log-level LEVEL      log level of every process (default info)
-  --no-build             do not build; use the binaries in the build tree as they are
   --start-order ORDER    normal (world, planner, agents 1..N) or reverse (agents N..1, planner, world)
+  --no-planner           start no planner (agents fly on migration alone until one appears)
+  --kill WHO@T           kill -9 WHO at simulated time T; WHO is a UAV id, 'planner' or 'world' (repeatable)
+  --restart WHO@T        start WHO again at simulated time T; WHO is a UAV id or 'planner' (repeatable)
+  --grace S              simulated seconds a lost UAV's airframe waits for a restarted agent (default 5)
+  --loss PERMILLE        Cyclone transmit-loss injection (Internal/Test/XmitLossiness), packets per 1000
+  --log-level LEVEL      log level of every process (default info)
 DDS stays on loopback unless CYCLONEDDS_URI points elsewhere.
 USAGE
 }
@@ -24,64 +30,99 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck source=lib.sh
 source "$root/scripts/lib.sh"
 
-scenario="" out="" mode="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0 order=normal
+die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
+scenario="" out="" mode="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
+order=normal planner=1 loss="" grace="" faults=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out=${2:?--out needs a folder}; shift 2 ;;
     --mode) mode=${2:?--mode needs lockstep or realtime}; shift 2 ;;
     --domain) domain=${2:?--domain needs a number}; shift 2 ;;
     --build-dir) build=${2:?--build-dir needs a folder}; shift 2 ;;
+    --no-build) no_build=1; shift ;;
     --start-timeout) start_timeout=${2:?--start-timeout needs seconds}; shift 2 ;;
     --cost) cost=${2:?--cost needs safe or paper}; shift 2 ;;
-    --log-level) level=${2:?--log-level needs a level}; shift 2 ;;
-    --no-build) no_build=1; shift ;;
     --start-order) order=${2:?--start-order needs normal or reverse}; shift 2 ;;
+    --no-planner) planner=0; shift ;;
+    --kill|--restart) faults+=("${1#--} ${2:?$1 needs WHO@T}"); shift 2 ;;
+    --loss) loss=${2:?--loss needs packets per 1000}; shift 2 ;;
+    --grace) grace=${2:?--grace needs seconds}; shift 2 ;;
+    --log-level) level=${2:?--log-level needs a level}; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "run_swarm.sh: error: unknown option '$1'" >&2; usage >&2; exit 2 ;;
-    *) if [ -n "$scenario" ]; then echo "run_swarm.sh: error: one scenario only ('$scenario', then '$1')" >&2; exit 2; fi
+    *) [ -z "$scenario" ] || die "one scenario only ('$scenario', then '$1')"
        scenario=$1; shift ;;
   esac
 done
 [ -n "$scenario" ] || { echo "run_swarm.sh: error: no scenario given" >&2; usage >&2; exit 2; }
-[ -f "$scenario" ] || { echo "run_swarm.sh: error: $scenario: no such scenario file" >&2; exit 2; }
-case "$mode" in ""|lockstep|realtime) ;; *) echo "run_swarm.sh: error: --mode must be lockstep or realtime, got '$mode'" >&2; exit 2 ;; esac
-case "$order" in normal|reverse) ;; *) echo "run_swarm.sh: error: --start-order must be normal or reverse, got '$order'" >&2; exit 2 ;; esac
-case "$cost" in ""|safe|paper) ;; *) echo "run_swarm.sh: error: --cost must be safe or paper, got '$cost'" >&2; exit 2 ;; esac
-if [ -n "$domain" ] && ! [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]]; then
-  echo "run_swarm.sh: error: --domain must be 0..232, got '$domain'" >&2; exit 2
-fi
+[ -f "$scenario" ] || die "$scenario: no such scenario file"
+case "$mode" in ""|lockstep|realtime) ;; *) die "--mode must be lockstep or realtime, got '$mode'" ;; esac
+case "$order" in normal|reverse) ;; *) die "--start-order must be normal or reverse, got '$order'" ;; esac
+case "$cost" in ""|safe|paper) ;; *) die "--cost must be safe or paper, got '$cost'" ;; esac
+if [ -n "$domain" ] && ! [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]]; then die "--domain must be 0..232, got '$domain'"; fi
+if [ -n "$loss" ] && ! [[ "$loss" =~ ^[0-9]+$ && "$loss" -le 1000 ]]; then die "--loss must be 0..1000 packets per 1000, got '$loss'"; fi
+[[ "$start_timeout" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--start-timeout must be a number of seconds, got '$start_timeout'"
+for f in "${faults[@]}"; do
+  what=${f%% *} spec=${f#* }
+  who=${spec%@*} at=${spec#*@}
+  [[ "$spec" == *@* && "$at" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--$what takes WHO@T with T in seconds, got '$spec'"
+  [[ "$who" =~ ^[1-9][0-9]*$ || "$who" == planner || ( "$who" == world && "$what" == kill ) ]] ||
+    die "--$what: WHO must be a UAV id or 'planner'$([ "$what" = kill ] && echo " or 'world'"), got '$who'"
+done
 
 if [ "$no_build" -eq 0 ]; then
-  swarmnet_build "$build" || { echo "run_swarm.sh: error: the build failed" >&2; exit 2; }
+  swarmnet_build "$build" || die "the build failed"
 fi
 bin="$build/bin"
-for b in swarm-world swarm-planner swarm-agent; do
-  [ -x "$bin/$b" ] || { echo "run_swarm.sh: error: $bin/$b is missing (build first, or drop --no-build)" >&2; exit 2; }
+for b in swarm-world swarm-planner swarm-agent swarm-fault; do
+  [ -x "$bin/$b" ] || die "$bin/$b is missing (build first, or drop --no-build)"
 done
 [ -n "$domain" ] || swarmnet_lease_domain domain || exit 2
-export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds-loopback.xml}
 
-# The scenario is checked (and its UAVs counted) before anything starts.
 name=$(basename "$scenario" .yaml)
-[ -n "$out" ] || out="$root/runs/$name-${mode:-default}"
-mkdir -p "$out/logs"
-rm -f "$out/report.json"
+[ -n "$out" ] || out="$root/runs/$name"
+mkdir -p "$out/logs" "$out/pids"
+rm -f "$out/report.json" "$out"/pids/*.pid "$out"/logs/*.log
+# The scenario is checked (and its UAVs counted) before anything starts.
 uavs=$("$bin/swarm-world" --check --scenario "$scenario" 2>"$out/logs/validate.log") || {
   cat "$out/logs/validate.log" >&2; exit 2; }
+for f in "${faults[@]}"; do
+  who=${f#* }; who=${who%@*}
+  if [[ "$who" =~ ^[0-9]+$ ]] && [ "$who" -gt "$uavs" ]; then die "fault '$f': the scenario has UAVs 1..$uavs"; fi
+done
 
-pids=()
+if [ -n "$loss" ]; then
+  cat >"$out/cyclonedds-lossy.xml" <<XML
+<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
+  <General><Interfaces><NetworkInterface name="lo" multicast="true"/></Interfaces></General>
+  <Internal><Test><XmitLossiness>$loss</XmitLossiness></Test></Internal>
+</Domain></CycloneDDS>
+XML
+  export CYCLONEDDS_URI="file://$out/cyclonedds-lossy.xml"
+else
+  export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds-loopback.xml}
+fi
+
+jobs_pids=()   # fault injectors and restart jobs of this shell
+# Every process started writes its PID into $out/pids, so that restarted ones are stopped too.
 cleanup() {
   local p alive=()
-  for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive+=("$p"); done
-  [ ${#alive[@]} -eq 0 ] && return
-  kill -TERM "${alive[@]}" 2>/dev/null
-  for _ in $(seq 50); do
-    local any=0
-    for p in "${alive[@]}"; do kill -0 "$p" 2>/dev/null && any=1; done
-    [ $any -eq 0 ] && break
-    sleep 0.1
+  for p in "${jobs_pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for f in "$out"/pids/*.pid; do
+    [ -f "$f" ] || continue
+    p=$(cat "$f")
+    kill -0 "$p" 2>/dev/null && alive+=("$p")
   done
-  kill -KILL "${alive[@]}" 2>/dev/null
+  if [ ${#alive[@]} -gt 0 ]; then
+    kill -TERM "${alive[@]}" 2>/dev/null
+    for _ in $(seq 50); do
+      local any=0
+      for p in "${alive[@]}"; do kill -0 "$p" 2>/dev/null && any=1; done
+      [ $any -eq 0 ] && break
+      sleep 0.1
+    done
+    kill -KILL "${alive[@]}" 2>/dev/null
+  fi
   wait 2>/dev/null
 }
 interrupted() { echo "run_swarm.sh: interrupted, stopping every process" >&2; cleanup; exit 130; }
@@ -89,33 +130,60 @@ trap interrupted INT TERM
 trap cleanup EXIT
 
 common=(--domain "$domain" --log-level "$level")
-echo "swarm: $scenario, $uavs UAVs, domain $domain, output $out"
 world_args=(--scenario "$scenario" --out "$out" --start-timeout "$start_timeout")
 [ -n "$mode" ] && world_args+=(--mode "$mode")
+[ -n "$grace" ] && world_args+=(--grace "$grace")
 planner_args=()
 [ -n "$cost" ] && planner_args+=(--cost "$cost")
 start_world() {
   "$bin/swarm-world" "${world_args[@]}" "${common[@]}" 2> >(tee "$out/logs/world.log" >&2) &
   world=$!
-  pids+=("$world")
+  echo "$world" >"$out/pids/world.pid"
 }
+# <name>.pid: the newest process of that name (what a fault acts on); <name>.<pid>.pid: every one.
 start_planner() {
-  "$bin/swarm-planner" "${planner_args[@]}" "${common[@]}" 2>"$out/logs/planner.log" &
-  pids+=($!)
+  "$bin/swarm-planner" "${planner_args[@]}" "${common[@]}" 2>>"$out/logs/planner.log" &
+  echo $! >"$out/pids/planner.$!.pid"
+  echo $! >"$out/pids/planner.pid"
 }
 start_agent() {
-  "$bin/swarm-agent" --id "$1" "${common[@]}" 2>"$out/logs/agent-$1.log" &
-  pids+=($!)
+  "$bin/swarm-agent" --id "$1" "${common[@]}" 2>>"$out/logs/agent-$1.log" &
+  echo $! >"$out/pids/agent-$1.$!.pid"
+  echo $! >"$out/pids/agent-$1.pid"
 }
+
+echo "swarm: $scenario, $uavs UAVs, domain $domain, output $out${loss:+, transmit loss $loss/1000}"
 if [ "$order" = normal ]; then
   start_world
-  start_planner
+  [ "$planner" -eq 1 ] && start_planner
   for ((id = 1; id <= uavs; id++)); do start_agent "$id"; done
 else
   for ((id = uavs; id >= 1; id--)); do start_agent "$id"; done
-  start_planner
+  [ "$planner" -eq 1 ] && start_planner
   start_world
 fi
+
+# Each fault: an injector that waits for the simulated time, tells the world, and acts.
+for f in "${faults[@]}"; do
+  what=${f%% *} spec=${f#* }
+  who=${spec%@*} at=${spec#*@}
+  if [ "$who" = world ]; then pidfile="$out/pids/world.pid" kind=kill-world uav=0
+  elif [ "$who" = planner ]; then pidfile="$out/pids/planner.pid" kind=$what-planner uav=0
+  else pidfile="$out/pids/agent-$who.pid" kind=$what uav=$who
+  fi
+  if [ "$what" = kill ]; then
+    "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" --pid-file "$pidfile" "${common[@]}" \
+      2>>"$out/logs/faults.log" &
+    jobs_pids+=($!)
+  else
+    (
+      "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" "${common[@]}" 2>>"$out/logs/faults.log" || exit 0
+      if [ "$who" = planner ]; then start_planner; else start_agent "$who"; fi
+      wait
+    ) &
+    jobs_pids+=($!)
+  fi
+done
 
 wait "$world"
 rc=$?

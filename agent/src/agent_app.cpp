@@ -25,6 +25,7 @@ struct AgentApp::Impl {
     Vec2 velocity = Vec2::Zero();
   };
   struct Status {
+    std::uint64_t run_id = 0;
     std::uint64_t tick = 0;
     swarmnet_msg_RunPhase phase = swarmnet_msg_RUN_WAITING;
     std::vector<std::uint32_t> active;
@@ -120,7 +121,14 @@ struct AgentApp::Impl {
   Vec2 velocity = Vec2::Zero();
   double t = 0.0;
   std::int64_t last_commanded = -1;
+  std::uint64_t state_tick = 0; ///< tick of the newest own world state
+  std::uint64_t waiting_tick = UINT64_MAX;
+  Clock::time_point waiting_since{};
+  swarmnet_msg_SteeringCommand last_cmd{};
+  Clock::time_point last_cmd_time{};
   std::map<std::uint32_t, Peer> peers;
+  std::map<std::uint32_t, swarmnet_msg_WorldUavState> early_world; ///< world states seen before the start
+  std::map<std::uint32_t, swarmnet_msg_UavState> early_peers;      ///< neighbour states seen before the start
   std::optional<Status> status;
   bool finished = false;
   RateLimiter bad_limiter;
@@ -173,9 +181,9 @@ struct AgentApp::Impl {
     flying = false;
     finished = false;
     own_tick.reset();
+    state_tick = 0;
     last_commanded = -1;
     peers.clear();
-    status.reset();
     position = mission->uavs[id - 1];
     velocity = Vec2::Zero();
     t = 0.0;
@@ -186,6 +194,15 @@ struct AgentApp::Impl {
       applyRoute(*pending_route);
     }
     pending_route.reset();
+    // What came before the start, in order: neighbours first, then this UAV's first state.
+    for (const auto& [other, m] : early_peers) {
+      onPeerState(m);
+    }
+    early_peers.clear();
+    if (const auto it = early_world.find(id); it != early_world.end()) {
+      onWorldState(it->second);
+    }
+    early_world.clear();
   }
 
   void poll() {
@@ -230,6 +247,7 @@ struct AgentApp::Impl {
       }
       refusal = reason;
     });
+    maybeStart(); // before the states: the world may grant and send the first state together
     r_route.take([&](const swarmnet_msg_Route& m, const dds_sample_info_t& info) {
       if (!info.valid_data) {
         return;
@@ -253,14 +271,13 @@ struct AgentApp::Impl {
         }
         return;
       }
-      if (!mission || m.run_id != run_id) {
-        return;
-      }
+      // Kept even before the start (it may come before the grant); used only for its own run.
       Status s;
+      s.run_id = m.run_id;
       s.tick = m.tick;
       s.phase = m.phase;
       s.active.assign(m.active_ids._buffer, m.active_ids._buffer + m.active_ids._length);
-      if (s.phase == swarmnet_msg_RUN_FINISHED) {
+      if (mission && s.run_id == run_id && s.phase == swarmnet_msg_RUN_FINISHED) {
         finished = true;
       }
       status = std::move(s);
@@ -272,7 +289,30 @@ struct AgentApp::Impl {
         }
         return;
       }
-      if (!mission || m.id != id) {
+      if (!mission) {
+        early_world[m.id] = m; // the first state can come before the grant: keep it for the start
+        return;
+      }
+      onWorldState(m);
+    });
+    r_peer.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE) {
+          peers.erase(m.id); // its agent is gone: its state is no longer used
+          early_peers.erase(m.id);
+        }
+        return;
+      }
+      if (!mission) {
+        early_peers[m.id] = m; // neighbours' states from before the start (transient-local history)
+        return;
+      }
+      onPeerState(m);
+    });
+  }
+
+  void onWorldState(const swarmnet_msg_WorldUavState& m) {
+      if (m.id != id) {
         return;
       }
       std::string why;
@@ -291,20 +331,16 @@ struct AgentApp::Impl {
       velocity = {m.vx, m.vy};
       t = m.t;
       own_tick = m.tick;
+      state_tick = m.tick;
       if (!flying) {
         log->info("flying from tick {}", m.tick);
       }
       flying = true;
       publishState();
-    });
-    r_peer.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
-      if (!mission || m.id == id) {
-        return;
-      }
-      if (!info.valid_data) {
-        if (info.instance_state != DDS_IST_ALIVE) {
-          peers.erase(m.id); // its agent is gone: its state is no longer used
-        }
+  }
+
+  void onPeerState(const swarmnet_msg_UavState& m) {
+      if (m.id == id) {
         return;
       }
       std::string why;
@@ -316,7 +352,6 @@ struct AgentApp::Impl {
         return;
       }
       peers[m.id] = Peer{m.tick, {m.x, m.y}, {m.vx, m.vy}};
-    });
   }
 
   void publishState() {
@@ -324,7 +359,7 @@ struct AgentApp::Impl {
     s.id = id;
     s.agent_nonce = nonce;
     s.run_id = run_id;
-    s.tick = own_tick.value_or(0);
+    s.tick = state_tick;
     s.t = t;
     s.x = position.x();
     s.y = position.y();
@@ -337,13 +372,14 @@ struct AgentApp::Impl {
 
   /// Computes and sends the command for own_tick when its inputs are complete.
   void maybeCommand() {
-    if (!flying || !own_tick || !status || finished) {
+    if (!flying || !own_tick || !status || status->run_id != run_id || finished) {
       return;
     }
     const std::uint64_t k = *own_tick;
     const bool lockstep = mission->clock == ClockMode::Lockstep;
     std::vector<Neighbour> others;
     if (lockstep && status->tick != k) {
+      noteWaiting(k, "the status of this tick");
       return;
     }
     for (std::uint32_t other : status->active) {
@@ -353,6 +389,7 @@ struct AgentApp::Impl {
       const auto it = peers.find(other);
       if (lockstep) {
         if (it == peers.end() || it->second.tick != k) {
+          noteWaiting(k, "the state of UAV " + std::to_string(other));
           return; // not every neighbour's state of tick k is in yet
         }
       } else if (it == peers.end()) {
@@ -369,8 +406,38 @@ struct AgentApp::Impl {
     c.ax = terms.acceleration.x();
     c.ay = terms.acceleration.y();
     w_cmd.write(c);
+    last_cmd = c;
+    last_cmd_time = Clock::now();
     last_commanded = static_cast<std::int64_t>(k);
     own_tick.reset();
+  }
+
+  /// Says (at most every 2 s) what a lock-step tick has been waiting for.
+  void noteWaiting(std::uint64_t k, const std::string& what) {
+    const auto now = Clock::now();
+    if (waiting_tick != k) {
+      waiting_tick = k;
+      waiting_since = now;
+      return;
+    }
+    if (now - waiting_since > std::chrono::seconds(2)) {
+      log->warn("tick {} has waited {:.1f} s for {}", k, std::chrono::duration<double>(now - waiting_since).count(), what);
+      waiting_since = now;
+    }
+  }
+
+  /// Lock-step watchdog: if the world has not moved on for a while, send the last command again
+  /// (harmless when it had it; a cure when a sample was lost to a peer that matched late).
+  void resendIfStalled() {
+    if (!flying || finished || last_commanded < 0 || own_tick || mission->clock != ClockMode::Lockstep) {
+      return;
+    }
+    const auto now = Clock::now();
+    if (now - last_cmd_time > std::chrono::milliseconds(500)) {
+      w_cmd.write(last_cmd);
+      publishState();
+      last_cmd_time = now;
+    }
   }
 
   /// The world is gone mid-run: hold still (no command: the airframe is the world's), say so once,
@@ -410,6 +477,7 @@ struct AgentApp::Impl {
       }
       maybeStart();
       maybeCommand();
+      resendIfStalled();
       const auto now = Clock::now();
       if (now >= next_request) {
         // A heartbeat, and how a world that (re)starts or a healed partition learns of this agent.

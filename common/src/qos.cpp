@@ -8,7 +8,7 @@ dds::Qos state(dds_duration_t lease) {
   return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
 }
 dds::Qos command(dds_duration_t lease) {
-  return dds::Qos().reliable(DDS_SECS(1)).volatileDurability().keepLast(1).livelinessAutomatic(lease);
+  return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
 }
 dds::Qos event() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepAll(); }
 dds::Qos status() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }

@@ -38,8 +38,13 @@ class Reader {
     if (!map.IsMap()) {
       fail(path, "expected a mapping", &map);
     }
+    std::set<std::string> seen;
     for (const auto& kv : map) {
-      const auto key = kv.first.as<std::string>();
+      // A key may be any YAML node ({[1, 2]: x}, {? {a: b} : x}, {: x}); only a plain name can be ours.
+      if (!kv.first.IsScalar()) {
+        fail(path, "expected a plain key name, got a " + kindOf(kv.first) + " as a key", &kv.first);
+      }
+      const auto key = kv.first.Scalar();
       if (allowed.count(key) == 0) {
         std::string list;
         for (const auto& a : allowed) {
@@ -47,6 +52,19 @@ class Reader {
         }
         fail(join(path, key), "unknown key (allowed: " + list + ")", &kv.first);
       }
+      // yaml-cpp keeps both entries of a repeated key and map[key] silently takes the first.
+      if (!seen.insert(key).second) {
+        fail(join(path, key), "given more than once", &kv.first);
+      }
+    }
+  }
+
+  static std::string kindOf(const YAML::Node& n) {
+    switch (n.Type()) {
+      case YAML::NodeType::Sequence: return "list";
+      case YAML::NodeType::Map: return "mapping";
+      case YAML::NodeType::Null: return "null (empty key)";
+      default: return "scalar";
     }
   }
 

@@ -245,7 +245,20 @@ RunReport SimWorld::report() const {
   }
   r.hits = hits_;
   r.warnings = scenario_.warnings;
-  r.success = arrivedCount() == uavCount() && threat_entries_ == 0 && collisions_ == 0;
+  // Success: no threat entry, no collision, and every UAV arrived but those lost in flight (an
+  // agent killed mid-mission is a fault the swarm must ride out; one that never came is not).
+  std::uint32_t lost_in_flight = 0;
+  std::uint32_t absent = 0;
+  for (auto s : status_) {
+    lost_in_flight += s == UavStatus::Lost ? 1 : 0;
+    absent += s == UavStatus::Absent || s == UavStatus::Waiting ? 1 : 0;
+  }
+  std::uint32_t arrived_not_lost = 0;
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    arrived_not_lost += (arrival_time_[id - 1] >= 0.0 && status_[id - 1] != UavStatus::Lost) ? 1 : 0;
+  }
+  r.success = absent == 0 && arrived_not_lost == uavCount() - lost_in_flight && arrived_not_lost > 0 &&
+              threat_entries_ == 0 && collisions_ == 0;
   return r;
 }
 

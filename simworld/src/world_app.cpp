@@ -5,6 +5,8 @@
 #include "swarmnet/topics.hpp"
 #include "swarmnet/world/sim_world.hpp"
 
+#include <spdlog/fmt/ranges.h>
+
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -512,16 +514,20 @@ struct WorldApp::Impl {
   /// Lock-step: waits until every flying UAV's command for the current tick is in.
   bool collectCommands(ShutdownSignal& shutdown) {
     const auto tick = static_cast<std::int64_t>(sim.tick());
+    auto next_report = Clock::now() + std::chrono::seconds(2);
     for (;;) {
-      bool complete = true;
+      std::vector<std::uint32_t> missing;
       for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
         if (sim.flying(id) && cmd_tick[id - 1] != tick) {
-          complete = false;
-          break;
+          missing.push_back(id);
         }
       }
-      if (complete) {
+      if (missing.empty()) {
         return true;
+      }
+      if (Clock::now() >= next_report) {
+        log->warn("tick {} waits for the commands of UAVs {}", tick, fmt::join(missing, ", "));
+        next_report = Clock::now() + std::chrono::seconds(2);
       }
       if (!waitAndPoll(DDS_MSECS(100), shutdown)) {
         return false;
@@ -579,7 +585,7 @@ struct WorldApp::Impl {
       if (sim.flyingIds().empty()) {
         end_reason = "every agent is gone";
       } else if (sim.finished()) {
-        end_reason = "all arrived";
+        end_reason = sim.lostCount() == 0 ? "all arrived" : "every UAV still flying arrived";
       } else if (sim.timeUp()) {
         end_reason = "time limit";
       }
@@ -606,9 +612,9 @@ struct WorldApp::Impl {
       report.route.version = route->version;
     }
     publishStatus(swarmnet_msg_RUN_FINISHED, report.success);
-    log->info("mission {} ({}): {}/{} arrived, {} threat entries, {} collisions, {:.2f} s simulated in {:.2f} s wall "
+    log->info("mission {} ({}): {}/{} arrived, {} lost, {} threat entries, {} collisions, {:.2f} s simulated in {:.2f} s wall "
               "({:.2f} s in all)",
-              report.success ? "SUCCEEDED" : "FAILED", end_reason, report.arrived_count, report.uav_count,
+              report.success ? "SUCCEEDED" : "FAILED", end_reason, report.arrived_count, report.uav_count, sim.lostCount(),
               report.threat_entries_total, report.collisions, report.mission_time_s, report.wall_time_s,
               std::chrono::duration<double>(Clock::now() - wall_start).count());
     if (!opt.out_dir.empty()) {

@@ -15,7 +15,9 @@ dds::Qos route();
 /// liveliness `lease`. Transient-local so that an agent that joins mid-run gets every neighbour's
 /// newest state at once (in lock-step it may have been written before the new reader matched).
 dds::Qos state(dds_duration_t lease = kDefaultLease);
-/// Steering commands: reliable, volatile, keep-last 1 per UAV, automatic liveliness `lease`.
+/// Steering commands: reliable, transient-local, keep-last 1 per UAV, automatic liveliness `lease`.
+/// Transient-local: the first command of an agent that joins mid-run may be written before the
+/// world's reader has matched its writer; it must not be lost (lock-step would wait for ever).
 dds::Qos command(dds_duration_t lease = kDefaultLease);
 /// Hazard events: reliable, transient-local, keep-all.
 dds::Qos event();

@@ -1,0 +1,50 @@
+# The swarm as containers: one world, one planner and a scalable agent service, on a bridge network
+# of their own (internal: no route out, so no DDS packet leaves it). Build the image first with
+# docker/build.sh BUILD_DIR, then, from the repository root:
+#
+#   docker-compose -f docker/compose.yaml up --scale agent=10      (or: docker compose -f ...)
+#
+# Settings (environment, or docker/.env, which docker/build.sh writes):
+#   SWARM_DOMAIN     DDS domain id (default 0)
+#   SWARM_SCENARIO   scenario file mounted into the world (default ../scenarios/paper2012.yaml;
+#                    a relative path is relative to this folder)
+#   SWARM_OUT        output folder for report.json, trajectories.csv and the SVGs (default ../runs/docker;
+#                    it must exist and be writable by SWARM_UID)
+#   SWARM_UID/GID    user the containers run as (default 0, root; build.sh sets the building user)
+#   SWARM_LOG_LEVEL  log level of every process (default info)
+#   SWARM_IMAGE      image (default swarmnet:local)
+# Agents take their UAV with --id auto (the world hands out free slots), so the agent service
+# scales; agents and planner exit by themselves when the world's run finishes.
+
+x-swarm: &swarm
+  image: ${SWARM_IMAGE:-swarmnet:local}
+  user: "${SWARM_UID:-0}:${SWARM_GID:-0}"
+  restart: "no"
+  stop_grace_period: 5s
+  networks: [swarm]
+
+services:
+  world:
+    <<: *swarm
+    entrypoint: [/opt/swarmnet/lib/ld.so, --library-path, /opt/swarmnet/lib, /opt/swarmnet/bin/swarm-world,
+                 --domain, "${SWARM_DOMAIN:-0}", --log-level, "${SWARM_LOG_LEVEL:-info}"]
+    command: [--scenario, /mission/scenario.yaml, --out, /out]
+    volumes:
+      - ${SWARM_SCENARIO:-../scenarios/paper2012.yaml}:/mission/scenario.yaml:ro
+      - ${SWARM_OUT:-../runs/docker}:/out
+
+  planner:
+    <<: *swarm
+    entrypoint: [/opt/swarmnet/lib/ld.so, --library-path, /opt/swarmnet/lib, /opt/swarmnet/bin/swarm-planner,
+                 --domain, "${SWARM_DOMAIN:-0}", --log-level, "${SWARM_LOG_LEVEL:-info}"]
+    command: []
+
+  agent:
+    <<: *swarm
+    entrypoint: [/opt/swarmnet/lib/ld.so, --library-path, /opt/swarmnet/lib, /opt/swarmnet/bin/swarm-agent,
+                 --domain, "${SWARM_DOMAIN:-0}", --log-level, "${SWARM_LOG_LEVEL:-info}"]
+    command: [--id, auto]
+
+networks:
+  swarm:
+    driver: bridge

@@ -1,0 +1,195 @@
+# Shared helpers of the docker tests (sourced by test_*.sh, not run).
+#
+#   source lib.sh; dk_init NAME BUILD_DIR
+#
+# dk_init skips the test (exit 77) when no Docker daemon or no compose answers, builds the image
+# from BUILD_DIR under a tag of the test's own, and gives the test its own compose project name,
+# DDS domain id and output folder (BUILD_DIR/tests/docker/NAME). An EXIT trap saves every container's
+# log into the output folder, then removes every container and network of the project and the tag,
+# whether the test passed or not.
+
+dk_here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+dk_root=$(cd "$dk_here/../.." && pwd)
+
+dk_log() { echo "[$(date +%H:%M:%S)] $dk_name: $*"; }
+dk_fail() {
+  echo "[$(date +%H:%M:%S)] $dk_name: FAIL: $*" >&2
+  exit 1
+}
+
+# dk_compose ARGS...: compose on the test's project (docker compose, or docker-compose); with
+# dk_compose_files (more -f FILE) set before dk_init. dk_timeout S ARGS...: the same, killed after S s.
+dk_compose() {
+  "${dk_compose_cmd[@]}" -p "$dk_project" -f "$dk_root/docker/compose.yaml" "${dk_compose_files[@]}" "$@"
+}
+dk_timeout() {
+  local s=$1
+  shift
+  timeout "$s" "${dk_compose_cmd[@]}" -p "$dk_project" -f "$dk_root/docker/compose.yaml" "${dk_compose_files[@]}" "$@"
+}
+
+dk_init() {
+  dk_name=$1
+  local build=${2:?dk_init needs the build tree}
+  build=$(cd "$build" && pwd)
+  if ! command -v docker >/dev/null 2>&1; then
+    echo "SKIPPED: $dk_name: docker is not installed (docker tests need a Docker daemon)"
+    exit 77
+  fi
+  if ! docker info >/dev/null 2>&1; then
+    echo "SKIPPED: $dk_name: no Docker daemon answers 'docker info' (docker tests need one)"
+    exit 77
+  fi
+  if docker compose version >/dev/null 2>&1; then
+    dk_compose_cmd=(docker compose)
+  elif command -v docker-compose >/dev/null 2>&1 && docker-compose version >/dev/null 2>&1; then
+    dk_compose_cmd=(docker-compose)
+  else
+    echo "SKIPPED: $dk_name: neither 'docker compose' nor 'docker-compose' is installed"
+    exit 77
+  fi
+  for p in swarm-world swarm-planner swarm-agent; do
+    [ -x "$build/bin/$p" ] || dk_fail "$build/bin/$p is missing: build the tree first"
+  done
+  dk_compose_files=("${dk_compose_files[@]}")
+  dk_project="swarmnet-test-$dk_name-$$"
+  dk_tag="swarmnet:test-$dk_name-$$"
+  dk_out="$build/tests/docker/$dk_name"
+  rm -rf "$dk_out"
+  mkdir -p "$dk_out/out"
+  # shellcheck source=../../scripts/lib.sh
+  source "$dk_root/scripts/lib.sh"
+  swarmnet_lease_domain dk_domain || dk_fail "no free DDS domain id"
+  trap dk_cleanup EXIT
+  trap 'exit 130' INT TERM
+
+  export SWARM_IMAGE=$dk_tag SWARM_DOMAIN=$dk_domain SWARM_OUT=$dk_out/out
+  export SWARM_SCENARIO=${SWARM_SCENARIO:-$dk_root/scenarios/paper2012.yaml}
+  export SWARM_UID SWARM_GID
+  SWARM_UID=$(id -u) SWARM_GID=$(id -g)
+  export SWARM_LOG_LEVEL=${SWARM_LOG_LEVEL:-info}
+  # Compose reads docker/.env when it exists; every setting it holds is given here instead.
+  dk_log "project $dk_project, DDS domain $dk_domain, output $dk_out (compose: ${dk_compose_cmd[*]})"
+  "$dk_root/docker/build.sh" "$build" --tag "$dk_tag" --no-env >"$dk_out/build.log" 2>&1 ||
+    { cat "$dk_out/build.log" >&2; dk_fail "docker/build.sh failed"; }
+}
+
+# dk_containers: ids of every container of the project (running or not).
+dk_containers() { docker ps -aq --filter "label=com.docker.compose.project=$dk_project"; }
+
+dk_cleanup() {
+  local rc=$? c name
+  trap - EXIT INT TERM
+  mkdir -p "$dk_out/logs"
+  for c in $(dk_containers); do
+    name=$(docker inspect -f '{{.Name}}' "$c" 2>/dev/null | sed 's|^/||')
+    docker logs "$c" >"$dk_out/logs/${name:-$c}.log" 2>&1 || true
+  done
+  dk_compose down --volumes --remove-orphans --timeout 3 >"$dk_out/logs/down.log" 2>&1 || true
+  # Whatever compose did not remove (containers made with docker run, a network left behind).
+  for c in $(dk_containers); do docker rm -f "$c" >/dev/null 2>&1 || true; done
+  for n in $(docker network ls -q --filter "label=com.docker.compose.project=$dk_project"); do
+    docker network rm "$n" >/dev/null 2>&1 || true
+  done
+  docker network rm "${dk_project}_swarm" >/dev/null 2>&1 || true
+  docker rmi "$dk_tag" >/dev/null 2>&1 || true
+  if [ -n "$(dk_containers)" ] || docker network inspect "${dk_project}_swarm" >/dev/null 2>&1; then
+    echo "$dk_name: WARNING: could not remove every container or network of $dk_project" >&2
+    [ "$rc" -eq 0 ] && rc=1
+  fi
+  if [ "$rc" -eq 0 ]; then
+    dk_log "PASS (logs in $dk_out/logs)"
+  elif [ "$rc" -ne 77 ]; then
+    echo "$dk_name: failed (rc $rc); container logs in $dk_out/logs:" >&2
+    tail -n 15 "$dk_out"/logs/*world*.log >&2 2>/dev/null || true
+  fi
+  exit "$rc"
+}
+
+# dk_container SERVICE INDEX: the id of the INDEX-th container of SERVICE (1-based).
+dk_container() {
+  docker ps -aq --filter "label=com.docker.compose.project=$dk_project" \
+    --filter "label=com.docker.compose.service=$1" \
+    --filter "label=com.docker.compose.container-number=$2" | head -n 1
+}
+
+# dk_wait_log CONTAINER REGEX TIMEOUT_S: waits until the container's log matches REGEX (grep -E).
+dk_wait_log() {
+  local c=$1 re=$2 limit=$3 i
+  for ((i = 0; i < limit * 5; i++)); do
+    docker logs "$c" 2>&1 | grep -Eq -- "$re" && return 0
+    sleep 0.2
+  done
+  return 1
+}
+
+# dk_wait_exit CONTAINER TIMEOUT_S: waits for the container to exit; prints its exit code.
+dk_wait_exit() {
+  local c=$1 limit=$2 i
+  for ((i = 0; i < limit * 5; i++)); do
+    if [ "$(docker inspect -f '{{.State.Running}}' "$c" 2>/dev/null)" != true ]; then
+      docker inspect -f '{{.State.ExitCode}}' "$c"
+      return 0
+    fi
+    sleep 0.2
+  done
+  return 1
+}
+
+# dk_world_time: the latest simulated time the world reported in a progress line ("t = 5.0 s").
+dk_world_time() {
+  docker logs "$(dk_container world 1)" 2>&1 | sed -n 's/.*\] t = *\([0-9.]*\) s |.*/\1/p' | tail -n 1
+}
+
+# dk_wait_world_time T TIMEOUT_S: waits until the world's simulated time reaches T.
+dk_wait_world_time() {
+  local t=$1 limit=$2 i now
+  for ((i = 0; i < limit * 5; i++)); do
+    now=$(dk_world_time)
+    [ -n "$now" ] && awk -v a="$now" -v b="$t" 'BEGIN { exit !(a >= b) }' && return 0
+    sleep 0.2
+  done
+  return 1
+}
+
+# dk_agent_uav CONTAINER: the UAV id the agent flies (from its "mission ...: UAV N of M" line).
+dk_agent_uav() {
+  docker logs "$1" 2>&1 | sed -n 's/.*: UAV \([0-9]*\) of [0-9]*.*/\1/p' | tail -n 1
+}
+
+# The report is pretty-printed JSON (two spaces a level); read without jq or python.
+# report_top KEY: a top-level scalar of report.json ("arrived_count" -> 10).
+report_top() {
+  sed -n "s/^  \"$1\": \(.*\)/\1/p" "$dk_out/out/report.json" | head -n 1 | sed 's/,$//; s/^"//; s/"$//'
+}
+
+# report_uav ID KEY: a scalar of the UAV's entry in report.json's "uavs" ("status" -> arrived).
+report_uav() {
+  awk -v want="$1" -v key="$2" '
+    /^  "uavs": \[/ { in_uavs = 1; next }
+    in_uavs && /^  \]/ { exit }
+    in_uavs && /^    \{/ { id = ""; delete v; next }
+    in_uavs && /^      "/ {
+      line = $0; sub(/^      "/, "", line)
+      k = line; sub(/".*/, "", k)
+      val = line; sub(/^[^"]*": /, "", val); sub(/,$/, "", val); gsub(/^"|"$/, "", val)
+      v[k] = val
+      if (k == "id") id = val
+    }
+    in_uavs && /^    \}/ { if (id == want) { print v[key]; exit } }
+  ' "$dk_out/out/report.json"
+}
+
+# report_statuses: "id:status" of every UAV, for messages.
+report_statuses() {
+  local n id out=""
+  n=$(report_top uav_count)
+  for ((id = 1; id <= n; id++)); do out+="$id:$(report_uav "$id" status) "; done
+  echo "$out"
+}
+
+# dk_expect WHAT ACTUAL EXPECTED: fails the test unless ACTUAL equals EXPECTED.
+dk_expect() {
+  [ "$2" = "$3" ] || dk_fail "$1 is '$2', expected '$3'"
+  dk_log "ok: $1 = $2"
+}

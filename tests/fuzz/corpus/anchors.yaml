@@ -1,0 +1,5 @@
+world: &w {dt: 0.05, duration: 60, collision_radius: 1, target_radius: 15}
+threats: [&t [0, 0, 10], [30, 30, 5]]
+target: [100, 0]
+uavs: [[-50, 0], [-50, 10], *t]
+behavior: {weights: {path: !!float 2}}
