@@ -58,6 +58,7 @@ done
 [ -f "$scenario" ] || die "$scenario: no such scenario file"
 case "$mode" in ""|lockstep|realtime) ;; *) die "--mode must be lockstep or realtime, got '$mode'" ;; esac
 case "$order" in normal|reverse) ;; *) die "--start-order must be normal or reverse, got '$order'" ;; esac
+case "$level" in trace|debug|info|warn|error|critical|off) ;; *) die "--log-level must be trace, debug, info, warn, error, critical or off, got '$level'" ;; esac
 case "$cost" in ""|safe|paper) ;; *) die "--cost must be safe or paper, got '$cost'" ;; esac
 if [ -n "$domain" ] && ! [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]]; then die "--domain must be 0..232, got '$domain'"; fi
 if [ -n "$loss" ] && ! [[ "$loss" =~ ^[0-9]+$ && "$loss" -le 1000 ]]; then die "--loss must be 0..1000 packets per 1000, got '$loss'"; fi

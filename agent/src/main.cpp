@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   return swarmnet::cli::guarded("swarm-agent", [&] {
     namespace po = boost::program_options;
     swarmnet::cli::CommonOptions common;
+    const char* synopsis = "--id N|auto [--domain N]";
     swarmnet::agent::AgentOptions opt;
     std::string id_text;
     po::options_description desc("swarm-agent options");
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
         ("lease", po::value<double>(&opt.lease_s)->default_value(1.0), "[s] liveliness lease of the agent's writers")
         ("persist", po::bool_switch(&opt.persist), "stay up after the run finishes and join the next run");
     swarmnet::cli::addCommonOptions(desc, common);
-    if (const int rc = swarmnet::cli::parse("swarm-agent", "--id N|auto [--domain N]", desc, argc, argv, common); rc >= 0) {
+    if (const int rc = swarmnet::cli::parse("swarm-agent", synopsis, desc, argc, argv, common); rc >= 0) {
       return rc;
     }
     if (id_text != "auto") {
@@ -30,14 +31,12 @@ int main(int argc, char** argv) {
         used = 0;
       }
       if (used != id_text.size() || v == 0 || v > 100000) {
-        std::cerr << "swarm-agent: error: option '--id' must be a UAV id >= 1 or 'auto', got '" << id_text << "'\n";
-        return swarmnet::cli::kUsageError;
+        return swarmnet::cli::usageError("swarm-agent", synopsis, std::string("option '--id' must be a UAV id >= 1 or 'auto', got '") + id_text + "'");
       }
       opt.id = static_cast<std::uint32_t>(v);
     }
     if (!(opt.lease_s > 0.0)) {
-      std::cerr << "swarm-agent: error: option '--lease' must be > 0\n";
-      return swarmnet::cli::kUsageError;
+      return swarmnet::cli::usageError("swarm-agent", synopsis, "option '--lease' must be > 0");
     }
     opt.dds = common.dds;
     auto log = swarmnet::makeLogger(opt.id != 0 ? "agent-" + std::to_string(opt.id) : "agent-auto", common.log_level);

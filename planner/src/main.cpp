@@ -36,21 +36,18 @@ int main(int argc, char** argv) {
       } else if (cost == "safe") {
         opt.cost = swarmnet::CostMode::Safe;
       } else {
-        std::cerr << "swarm-planner: error: option '--cost' must be paper or safe, got '" << cost << "'\n";
-        return swarmnet::cli::kUsageError;
+        return swarmnet::cli::usageError("swarm-planner", synopsis, std::string("option '--cost' must be paper or safe, got '") + cost + "'");
       }
     }
     if (k != -1.0) {
       if (!(k >= 0.0 && k <= 1.0)) {
-        std::cerr << "swarm-planner: error: option '--k' must lie in [0, 1]\n";
-        return swarmnet::cli::kUsageError;
+        return swarmnet::cli::usageError("swarm-planner", synopsis, "option '--k' must lie in [0, 1]");
       }
       opt.k = k;
     }
     if (plan_only) {
       if (scenario_path.empty()) {
-        std::cerr << "swarm-planner: error: --plan-only needs --scenario FILE\n";
-        return swarmnet::cli::kUsageError;
+        return swarmnet::cli::usageError("swarm-planner", synopsis, "--plan-only needs --scenario FILE");
       }
       auto s = swarmnet::loadScenarioFile(scenario_path);
       if (opt.cost) {
@@ -69,8 +66,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!scenario_path.empty()) {
-      std::cerr << "swarm-planner: error: --scenario goes with --plan-only; over DDS the planner reads the mission topic\n";
-      return swarmnet::cli::kUsageError;
+      return swarmnet::cli::usageError("swarm-planner", synopsis,
+                                       "--scenario goes with --plan-only; over DDS the planner reads the mission topic");
     }
     opt.dds = common.dds;
     auto log = swarmnet::makeLogger("planner", common.log_level);

@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   return swarmnet::cli::guarded("swarm-fault", [&] {
     namespace po = boost::program_options;
     swarmnet::cli::CommonOptions common;
+    const char* synopsis = "--at T [--kind K] [--uav ID] [--pid P|--pid-file F] [--domain N]";
     FaultOptions o;
     po::options_description desc("swarm-fault options");
     desc.add_options()
@@ -117,14 +118,13 @@ int main(int argc, char** argv) {
         ("signal", po::value<int>(&o.signal)->default_value(SIGKILL), "signal number to send")
         ("timeout", po::value<double>(&o.timeout)->default_value(300.0), "[s] wall time to wait for the run to reach --at");
     swarmnet::cli::addCommonOptions(desc, common);
-    if (const int rc = swarmnet::cli::parse("swarm-fault", "--at T [--kind K] [--uav ID] [--pid P|--pid-file F] [--domain N]",
+    if (const int rc = swarmnet::cli::parse("swarm-fault", synopsis,
                                             desc, argc, argv, common);
         rc >= 0) {
       return rc;
     }
     if (!(o.at >= 0.0) || !(o.timeout > 0.0)) {
-      std::cerr << "swarm-fault: error: --at must be >= 0 and --timeout > 0\n";
-      return swarmnet::cli::kUsageError;
+      return swarmnet::cli::usageError("swarm-fault", synopsis, "--at must be >= 0 and --timeout > 0");
     }
     auto log = swarmnet::makeLogger("fault", common.log_level);
     return run(o, common.dds, shutdown, *log);

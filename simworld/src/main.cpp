@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   return swarmnet::cli::guarded("swarm-world", [&] {
     namespace po = boost::program_options;
     swarmnet::cli::CommonOptions common;
+    const char* synopsis = "--scenario FILE [--mode lockstep|realtime] [--out DIR] [--domain N]";
     swarmnet::world::WorldOptions opt;
     std::string clock;
     bool check_only = false;
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
         ("progress", po::value<double>(&opt.progress_interval_s)->default_value(1.0),
          "[s] simulated time between progress lines");
     swarmnet::cli::addCommonOptions(desc, common);
-    if (const int rc = swarmnet::cli::parse("swarm-world", "--scenario FILE [--mode lockstep|realtime] [--out DIR] [--domain N]",
+    if (const int rc = swarmnet::cli::parse("swarm-world", synopsis,
                                             desc, argc, argv, common);
         rc >= 0) {
       return rc;
@@ -37,13 +38,11 @@ int main(int argc, char** argv) {
       } else if (clock == "realtime") {
         opt.clock = swarmnet::ClockMode::Realtime;
       } else {
-        std::cerr << "swarm-world: error: option '--mode' must be lockstep or realtime, got '" << clock << "'\n";
-        return swarmnet::cli::kUsageError;
+        return swarmnet::cli::usageError("swarm-world", synopsis, std::string("option '--mode' must be lockstep or realtime, got '") + clock + "'");
       }
     }
     if (!(opt.start_timeout_s > 0.0) || !(opt.lease_s > 0.0) || !(opt.progress_interval_s > 0.0) || !(opt.grace_s >= 0.0)) {
-      std::cerr << "swarm-world: error: --start-timeout, --lease and --progress must be > 0, --grace >= 0\n";
-      return swarmnet::cli::kUsageError;
+      return swarmnet::cli::usageError("swarm-world", synopsis, "--start-timeout, --lease and --progress must be > 0, --grace >= 0");
     }
     opt.dds = common.dds;
     auto log = swarmnet::makeLogger("world", common.log_level);

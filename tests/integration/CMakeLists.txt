@@ -1,4 +1,14 @@
 # Integration tests: the real processes, launched by scripts/run_swarm.sh, asserted from their outputs.
+
+# catch_discover_tests(PROPERTIES LABELS "a;b") loses the list: set the labels and timeout on the
+# discovered tests afterwards, from a file CTest includes once discovery has run.
+function(swarmnet_integration_tests target labels timeout)
+  catch_discover_tests(${target} TEST_LIST ${target}_TESTS)
+  set(props "${CMAKE_CURRENT_BINARY_DIR}/${target}_props.cmake")
+  file(WRITE "${props}"
+    "foreach(t IN LISTS ${target}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\" TIMEOUT ${timeout})\nendforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${props}")
+endfunction()
 add_library(swarmnet_harness STATIC harness.cpp)
 target_include_directories(swarmnet_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarmnet_harness PUBLIC swarmnet_core nlohmann_json::nlohmann_json Catch2::Catch2 PRIVATE yaml-cpp)
@@ -8,22 +18,22 @@ target_compile_definitions(swarmnet_harness PUBLIC
 add_executable(integration_mission test_mission.cpp)
 target_link_libraries(integration_mission PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_mission swarm-world swarm-planner swarm-agent)
-catch_discover_tests(integration_mission PROPERTIES LABELS integration TIMEOUT 300)
+swarmnet_integration_tests(integration_mission "integration" 300)
 
 # Bad input: malformed scenarios and options, through the real binaries and the launcher.
 add_executable(integration_bad_input test_bad_input.cpp)
 target_link_libraries(integration_bad_input PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_bad_input swarm-world swarm-planner swarm-agent)
-catch_discover_tests(integration_bad_input PROPERTIES LABELS "integration;fault" TIMEOUT 300)
+swarmnet_integration_tests(integration_bad_input "integration;fault" 300)
 
 # Bad samples on the wire, from the test's own rogue DDS writers, during a real mission.
 add_executable(integration_rogue test_rogue.cpp)
 target_link_libraries(integration_rogue PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
 add_dependencies(integration_rogue swarm-world swarm-planner swarm-agent)
-catch_discover_tests(integration_rogue PROPERTIES LABELS "integration;fault" TIMEOUT 300)
+swarmnet_integration_tests(integration_rogue "integration;fault" 300)
 
 # Scripted faults: kill, restart, planner and world loss, lossy network.
 add_executable(integration_faults test_faults.cpp)
 target_link_libraries(integration_faults PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_faults swarm-world swarm-planner swarm-agent swarm-fault)
-catch_discover_tests(integration_faults PROPERTIES LABELS "integration;fault" TIMEOUT 600)
+swarmnet_integration_tests(integration_faults "integration;fault" 600)

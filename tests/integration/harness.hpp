@@ -40,6 +40,31 @@ CommandResult runSwarm(const std::string& scenario, const std::string& out, int 
 nlohmann::json readJson(const std::string& path);
 std::string readFile(const std::string& path);
 
+/// A child process (argv[0] found on PATH or given as a path), stdout and stderr to `log_path`,
+/// in a process group of its own. The destructor kills the group if it still runs: a failing test
+/// leaves nothing behind.
+class Process {
+ public:
+  Process(const std::vector<std::string>& argv, const std::string& log_path,
+          const std::vector<std::string>& env = {});
+  ~Process();
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+  int pid() const { return pid_; }
+  bool running();
+  /// Waits up to `timeout_s` for the exit; returns the exit code (128 + signal), or -1 on timeout.
+  int wait(double timeout_s);
+  void signal(int sig);
+
+ private:
+  int pid_ = -1;
+  int status_ = -1;
+  bool reaped_ = false;
+};
+
+/// Waits up to `timeout_s` until `path` contains `text` (a log line a process writes); true if it did.
+bool waitForText(const std::string& path, const std::string& text, double timeout_s);
+
 /// PIDs of live processes whose command line has `--domain N` (processes of that run).
 std::vector<int> processesOnDomain(int domain);
 

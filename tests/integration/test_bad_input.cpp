@@ -154,7 +154,7 @@ TEST_CASE("bad options: swarm-world gives a clear error and exit code 2", "[bad]
                       {"--check" + s + " --domain abc", {"the argument ('abc') for option '--domain' is invalid"}, true},
                       {"--check" + s + d + " --start-timeout abc", {"option '--start-timeout' is invalid"}, true},
                       {"--check" + s + d + " --mode sideways", {"option '--mode' must be lockstep or realtime, got 'sideways'"}},
-                      {"--check" + s + d + " --log-level loud", {"unknown log level 'loud'"}},
+                      {"--check" + s + d + " --log-level loud", {"option '--log-level' must be", "got 'loud'"}},
                       {"--check" + s + d + " --start-timeout 0", {"--start-timeout, --lease and --progress must be > 0"}},
                       {"--check --scenario tests/data/no-such-file.yaml" + d,
                        {"tests/data/no-such-file.yaml: cannot open the scenario file"}},
@@ -180,7 +180,7 @@ TEST_CASE("bad options: swarm-planner gives a clear error and exit code 2", "[ba
                       {p + " --cost cheap", {"option '--cost' must be paper or safe, got 'cheap'"}},
                       {"--scenario " + kPaper + d, {"--scenario goes with --plan-only"}},
                       // Over DDS (no --plan-only) the logger is made first, so the bad level stops it before DDS.
-                      {"--log-level loud" + d, {"unknown log level 'loud'"}},
+                      {"--log-level loud" + d, {"option '--log-level' must be", "got 'loud'"}},
                   });
   CHECK(processesOnDomain(domain.id()).empty());
   const auto help = runBounded(kBin + "swarm-planner --help");
@@ -201,7 +201,7 @@ TEST_CASE("bad options: swarm-agent gives a clear error and exit code 2", "[bad]
                       {"--id -1" + d, {"option '--id' must be a UAV id >= 1 or 'auto', got '-1'"}},
                       {"--id 3x" + d, {"option '--id' must be a UAV id >= 1 or 'auto', got '3x'"}},
                       {"--id 1 --lease 0" + d, {"option '--lease' must be > 0"}},
-                      {"--id 1 --log-level loud" + d, {"unknown log level 'loud'"}},
+                      {"--id 1 --log-level loud" + d, {"option '--log-level' must be", "got 'loud'"}},
                   });
   CHECK(processesOnDomain(domain.id()).empty());
 }
@@ -219,7 +219,7 @@ TEST_CASE("bad options: run_swarm.sh gives a clear error and exit code 2 and lea
       {kPaper + " --domain " + d + " --mode sideways", {"--mode must be lockstep or realtime, got 'sideways'"}},
       {kPaper + " --domain " + d + " --cost cheap", {"--cost must be safe or paper, got 'cheap'"}},
       // Not checked by the script itself: the world is started and refuses the level; nothing may survive it.
-      {kPaper + " --domain " + d + " --log-level loud", {"swarm-world: error: unknown log level 'loud'"}},
+      {kPaper + " --domain " + d + " --log-level loud", {"run_swarm.sh: error: --log-level must be", "'loud'"}},
   };
   for (const auto& c : cases) {
     const auto res = runBounded(base + " " + c.args, 120);
@@ -234,10 +234,9 @@ TEST_CASE("bad options: run_swarm.sh gives a clear error and exit code 2 and lea
 }
 
 // Gaps found while writing these tests, in code this test does not own (common/include/swarmnet/cli.hpp
-// and the main.cpp files). They run and report, but do not fail the suite ([!mayfail]); drop the tag
-// once they are fixed.
-TEST_CASE("bad options: known gaps - usage line on every bad option and stray arguments and plan-only log level",
-          "[bad][options][!mayfail]") {
+// and the main.cpp files); they were fixed, and this keeps them fixed.
+TEST_CASE("bad options: a usage line on every bad option, stray arguments and the plan-only log level",
+          "[bad][options]") {
   DomainLease domain;
   const std::string d = " --domain " + std::to_string(domain.id());
   // Options rejected by the programs' own checks print an error but no usage line.

@@ -1,1 +1,263 @@
+// Scripted faults on the real processes: agents killed (kill -9) and restarted, a duplicate agent,
+// the planner killed and restarted or missing at the start, the world killed, a lossy network.
+// Each asserts from the report (and the logs where the report cannot say it) what must hold.
+#include "harness.hpp"
+
 #include <catch2/catch.hpp>
+
+#include <csignal>
+
+using namespace swarmnet;
+using namespace swarmnet::test;
+
+namespace {
+
+const std::string kPaper = "scenarios/paper2012.yaml";
+/// Detection bound of a killed agent: the liveliness lease (1 s) plus the world's poll period and
+/// Cyclone's lease-check granularity. docs/faults.md states the same number.
+constexpr double kDetectionBound = 1.5;
+
+const nlohmann::json& uav(const nlohmann::json& report, int id) { return report["uavs"].at(id - 1); }
+
+/// The faults of the report of `kind` for `id`.
+std::vector<nlohmann::json> faultsOf(const nlohmann::json& report, const std::string& kind, int id) {
+  std::vector<nlohmann::json> out;
+  for (const auto& f : report["faults"]) {
+    if (f["kind"] == kind && f["uav_id"] == id) {
+      out.push_back(f);
+    }
+  }
+  return out;
+}
+
+/// Every UAV not in `lost` arrived, those in `lost` are reported lost at about `at` (seconds), and
+/// each kill was detected within the bound; no threat entry, no collision.
+void checkLost(const nlohmann::json& r, const std::map<int, double>& lost) {
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  CHECK(r["arrived_count"] == 10 - static_cast<int>(lost.size()));
+  CHECK(r["success"] == true);
+  for (int id = 1; id <= 10; ++id) {
+    INFO("UAV " << id);
+    const auto& u = uav(r, id);
+    if (lost.count(id) != 0) {
+      CHECK(u["status"] == "lost");
+      CHECK(u["arrived"] == false);
+      REQUIRE(u["lost_time_s"].is_number());
+      // Lost at the kill time, give or take the few ticks between the status and the kill landing
+      // (lock-step runs ~16x real time) — and never before the kill.
+      CHECK(u["lost_time_s"].get<double>() >= lost.at(id));
+      CHECK(u["lost_time_s"].get<double>() <= lost.at(id) + 1.0);
+      const auto f = faultsOf(r, "kill", id);
+      REQUIRE(f.size() == 1);
+      CHECK(f[0]["t_injected"].get<double>() >= lost.at(id));
+      REQUIRE(f[0]["detection_delay_s"].is_number());
+      CHECK(f[0]["detection_delay_s"].get<double>() > 0.5); // detected by the lease, not by chance
+      CHECK(f[0]["detection_delay_s"].get<double>() <= kDetectionBound);
+    } else {
+      CHECK(u["status"] == "arrived");
+      CHECK(u["arrived"] == true);
+      CHECK(u["threat_entries"] == 0);
+    }
+  }
+}
+
+} // namespace
+
+TEST_CASE("kill -9 of one agent: lost within the bound, the rest arrive", "[fault][kill]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-kill-1");
+  const auto res = runSwarm(kPaper, out, domain.id(), "--kill 3@4");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  checkLost(readJson(out + "/report.json"), {{3, 4.0}});
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("kill -9 of agents 3 and 7 (the issue's example)", "[fault][kill]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-kill-3-7");
+  const auto res = runSwarm(kPaper, out, domain.id(), "--kill 3@4 --kill 7@6");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  checkLost(readJson(out + "/report.json"), {{3, 4.0}, {7, 6.0}});
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("kill -9 of three agents", "[fault][kill]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-kill-three");
+  const auto res = runSwarm(kPaper, out, domain.id(), "--kill 2@3 --kill 5@5 --kill 9@7");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  checkLost(readJson(out + "/report.json"), {{2, 3.0}, {5, 5.0}, {9, 7.0}});
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("an agent restarted within the grace period takes its UAV back", "[fault][restart]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-restart");
+  // Lock-step runs ~16x real time, so the grace period (simulated seconds) is set long enough to
+  // cover a process start; in realtime the default 5 s does (see docs/faults.md).
+  const auto res = runSwarm(kPaper, out, domain.id(), "--kill 4@4 --restart 4@4.5 --grace 100");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  CHECK(uav(r, 4)["status"] == "arrived");
+  CHECK(uav(r, 4)["lost_time_s"].get<double>() >= 4.0); // it was lost, then came back
+  const auto kill = faultsOf(r, "kill", 4);
+  REQUIRE(kill.size() == 1);
+  CHECK(kill[0]["detection_delay_s"].get<double>() <= kDetectionBound);
+  const auto restart = faultsOf(r, "restart", 4);
+  REQUIRE(restart.size() == 1);
+  CHECK(restart[0]["outcome"] == "the restarted agent took its UAV back");
+  CHECK(restart[0]["t_detected"].get<double>() >= restart[0]["t_injected"].get<double>());
+  // Two agent processes flew UAV 4: the second says it flew on from a later tick.
+  const auto log = readFile(out + "/logs/agent-4.log");
+  CHECK(log.find("flying from tick 0") != std::string::npos);
+  const auto second = log.rfind("flying from tick ");
+  REQUIRE(second != std::string::npos);
+  CHECK(std::stoi(log.substr(second + 17)) > 80); // after t = 4 s
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("a second agent for an id a live agent holds refuses to start", "[fault][duplicate]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-duplicate");
+  Process swarm({SWARMNET_SOURCE_DIR "/scripts/run_swarm.sh", SWARMNET_SOURCE_DIR "/" + kPaper, "--mode", "realtime",
+                 "--no-build", "--build-dir", SWARMNET_BUILD_DIR, "--domain", std::to_string(domain.id()), "--out", out},
+                out + ".launcher.log");
+  REQUIRE(waitForText(out + "/logs/world.log", "starting", 60.0));
+  Process dup({SWARMNET_BUILD_DIR "/bin/swarm-agent", "--id", "3", "--domain", std::to_string(domain.id())},
+              out + ".duplicate.log", {"CYCLONEDDS_URI=file://" SWARMNET_SOURCE_DIR "/config/cyclonedds-loopback.xml"});
+  const int dup_rc = dup.wait(15.0);
+  CHECK(dup_rc == 3);
+  const auto dup_log = readFile(out + ".duplicate.log");
+  CHECK(dup_log.find("UAV id 3 is held by a live agent") != std::string::npos);
+  CHECK(swarm.wait(120.0) == 0); // the mission is not disturbed
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["collisions"] == 0);
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("planner killed and restarted: the swarm keeps its route, the same version comes back", "[fault][planner]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-planner");
+  const auto res = runSwarm(kPaper, out, domain.id(), "--mode realtime --kill planner@2 --restart planner@4");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  CHECK(faultsOf(r, "kill-planner", 0).size() == 1);
+  CHECK(faultsOf(r, "restart-planner", 0).size() == 1);
+  // Both planner processes published the same route version (same inputs).
+  const auto log = readFile(out + "/logs/planner.log");
+  const auto version = r["route"]["version"].get<std::uint32_t>();
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "%#010x", version);
+  std::size_t count = 0;
+  for (auto pos = log.find(std::string("route ") + hex); pos != std::string::npos; pos = log.find(std::string("route ") + hex, pos + 1)) {
+    ++count;
+  }
+  CHECK(count == 2);
+  // No agent took a new route: each logged the route once.
+  for (int id = 1; id <= 10; ++id) {
+    const auto a = readFile(out + "/logs/agent-" + std::to_string(id) + ".log");
+    CHECK(a.find(std::string("route ") + hex) == a.rfind(std::string("route ") + hex));
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("no planner at the start: agents migrate, then pick the route up", "[fault][planner]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-no-planner");
+  const auto res = runSwarm(kPaper, out, domain.id(), "--mode realtime --no-planner --start-timeout 2 --restart planner@2");
+  INFO(res.output);
+  REQUIRE(res.exit_code <= 1); // the report says how it went
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["collisions"] == 0);
+  REQUIRE(r["route"].is_object());
+  for (int id = 1; id <= 10; ++id) {
+    const auto a = readFile(out + "/logs/agent-" + std::to_string(id) + ".log");
+    const auto fly = a.find("flying from tick 0");
+    const auto route = a.find("route 0x");
+    REQUIRE(fly != std::string::npos);
+    REQUIRE(route != std::string::npos);
+    CHECK(route > fly); // flew first, got the route later
+  }
+  // Migration alone does not plan around threats, but the threat behaviour keeps any graze shallow.
+  for (const auto& h : r["hits"]) {
+    CHECK(h["kind"] == "threat_entry");
+    CHECK(h["depth"].get<double>() < 2.0);
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("world killed: agents hold, say so, and fly the next world's run", "[fault][world]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-world");
+  const std::string d = std::to_string(domain.id());
+  const std::vector<std::string> env{"CYCLONEDDS_URI=file://" SWARMNET_SOURCE_DIR "/config/cyclonedds-loopback.xml"};
+  const std::string bin = SWARMNET_BUILD_DIR "/bin/";
+  const std::string scenario = SWARMNET_SOURCE_DIR "/" + kPaper;
+  Process planner({bin + "swarm-planner", "--domain", d}, out + "/planner.log", env);
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int id = 1; id <= 10; ++id) {
+    agents.push_back(std::make_unique<Process>(
+        std::vector<std::string>{bin + "swarm-agent", "--id", std::to_string(id), "--domain", d},
+        out + "/agent-" + std::to_string(id) + ".log", env));
+  }
+  {
+    Process world({bin + "swarm-world", "--scenario", scenario, "--mode", "realtime", "--domain", d, "--out", out + "/first"},
+                  out + "/world-1.log", env);
+    Process fault({bin + "swarm-fault", "--at", "3", "--kind", "kill-world", "--pid", std::to_string(world.pid()),
+                   "--domain", d},
+                  out + "/fault.log", env);
+    REQUIRE(fault.wait(60.0) == 0);
+    CHECK(world.wait(10.0) == 128 + SIGKILL);
+  }
+  // Every agent notices, once, and stays up.
+  for (int id = 1; id <= 10; ++id) {
+    const auto log = out + "/agent-" + std::to_string(id) + ".log";
+    CHECK(waitForText(log, "the world is gone", 10.0));
+    CHECK(agents[id - 1]->running());
+  }
+  CHECK(planner.running());
+  // A new world: the agents and the planner join its run and fly it to the end.
+  Process world2({bin + "swarm-world", "--scenario", scenario, "--domain", d, "--out", out + "/second"}, out + "/world-2.log",
+                 env);
+  CHECK(world2.wait(120.0) == 0);
+  const auto r = readJson(out + "/second/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  for (int id = 1; id <= 10; ++id) {
+    INFO("agent " << id);
+    CHECK(agents[id - 1]->wait(20.0) == 0); // a clean exit at the end of the run: no core dump
+    const auto log = readFile(out + "/agent-" + std::to_string(id) + ".log");
+    CHECK(log.find("the world is gone") == log.rfind("the world is gone")); // logged once
+  }
+  CHECK(planner.wait(20.0) == 0);
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("10% transmit loss: the realtime mission still completes without threat entries", "[fault][loss]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-loss");
+  const auto res = runSwarm(kPaper, out, domain.id(), "--mode realtime --loss 100");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  CHECK(readFile(out + "/cyclonedds-lossy.xml").find("<XmitLossiness>100</XmitLossiness>") != std::string::npos);
+  CHECK(processesOnDomain(domain.id()).empty());
+}

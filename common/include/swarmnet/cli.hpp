@@ -33,13 +33,24 @@ inline void addCommonOptions(po::options_description& desc, CommonOptions& o) {
        "trace, debug, info, warn, error, critical or off");
 }
 
+/// Checks a log level name before anything else runs (every mode of a program takes --log-level).
+inline bool validLogLevel(const std::string& level) {
+  for (const char* l : {"trace", "debug", "info", "warn", "warning", "err", "error", "critical", "off"}) {
+    if (level == l) {
+      return true;
+    }
+  }
+  return false;
+}
+
 /// Parses argv into the variables bound in `desc`. Returns -1 to go on, else the exit code
 /// (0 after --help, kUsageError with a usage message on bad options).
 inline int parse(const char* program, const std::string& synopsis, const po::options_description& desc, int argc,
                  char** argv, const CommonOptions& common) {
   try {
     po::variables_map vm;
-    po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
+    // No positional arguments: a stray word is an error, not silently ignored.
+    po::store(po::command_line_parser(argc, argv).options(desc).positional(po::positional_options_description()).run(), vm);
     if (vm.count("help") != 0) {
       std::cout << "usage: " << program << " " << synopsis << "\n\n" << desc << "\n";
       return 0;
@@ -48,12 +59,23 @@ inline int parse(const char* program, const std::string& synopsis, const po::opt
     if (common.dds.domain_id > 232) {
       throw po::error("option '--domain' must be 0..232, got " + std::to_string(common.dds.domain_id));
     }
+    if (!validLogLevel(common.log_level)) {
+      throw po::error("option '--log-level' must be trace, debug, info, warn, error, critical or off, got '" +
+                      common.log_level + "'");
+    }
   } catch (const po::error& e) {
     std::cerr << program << ": error: " << e.what() << "\nusage: " << program << " " << synopsis << "\n"
               << "(" << program << " --help lists the options)\n";
     return kUsageError;
   }
   return -1;
+}
+
+/// A bad option value found after parsing: the message, a usage line, and kUsageError.
+inline int usageError(const char* program, const std::string& synopsis, const std::string& message) {
+  std::cerr << program << ": error: " << message << "\nusage: " << program << " " << synopsis << "\n"
+            << "(" << program << " --help lists the options)\n";
+  return kUsageError;
 }
 
 /// Runs `body`, turning every escaping exception into "<program>: error: <what>" and exit 2.
