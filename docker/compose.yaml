@@ -29,6 +29,8 @@ services:
     entrypoint: [/opt/swarmnet/lib/ld.so, --library-path, /opt/swarmnet/lib, /opt/swarmnet/bin/swarm-world,
                  --domain, "${SWARM_DOMAIN:-0}", --log-level, "${SWARM_LOG_LEVEL:-info}"]
     command: [--scenario, /mission/scenario.yaml, --out, /out]
+    # started last, so that its start timeout (30 s) does not run while compose creates the others
+    depends_on: [planner, agent]
     volumes:
       - ${SWARM_SCENARIO:-../scenarios/paper2012.yaml}:/mission/scenario.yaml:ro
       - ${SWARM_OUT:-../runs/docker}:/out

@@ -4,5 +4,5 @@
 # also when it fails. Skipped (exit 77) where no Docker daemon or compose answers. docs/docker.md.
 foreach(name paper kill partition scale)
   add_test(NAME docker_${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.sh ${PROJECT_BINARY_DIR})
-  set_tests_properties(docker_${name} PROPERTIES LABELS docker SKIP_RETURN_CODE 77 TIMEOUT 420)
+  set_tests_properties(docker_${name} PROPERTIES LABELS docker SKIP_RETURN_CODE 77 TIMEOUT 420 RESOURCE_LOCK swarmnet_docker)
 endforeach()

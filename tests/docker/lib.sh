@@ -115,39 +115,60 @@ dk_container() {
 
 # dk_wait_log CONTAINER REGEX TIMEOUT_S: waits until the container's log matches REGEX (grep -E).
 dk_wait_log() {
-  local c=$1 re=$2 limit=$3 i
-  for ((i = 0; i < limit * 5; i++)); do
+  local c=$1 re=$2 end=$((SECONDS + $3))
+  while :; do
     docker logs "$c" 2>&1 | grep -Eq -- "$re" && return 0
+    [ "$SECONDS" -lt "$end" ] || return 1
     sleep 0.2
   done
-  return 1
 }
 
 # dk_wait_exit CONTAINER TIMEOUT_S: waits for the container to exit; prints its exit code.
 dk_wait_exit() {
-  local c=$1 limit=$2 i
-  for ((i = 0; i < limit * 5; i++)); do
-    if [ "$(docker inspect -f '{{.State.Running}}' "$c" 2>/dev/null)" != true ]; then
-      docker inspect -f '{{.State.ExitCode}}' "$c"
-      return 0
-    fi
+  local c=$1 end=$((SECONDS + $2))
+  while [ "$(docker inspect -f '{{.State.Running}}' "$c" 2>/dev/null)" = true ]; do
+    [ "$SECONDS" -lt "$end" ] || return 1
     sleep 0.2
   done
-  return 1
+  docker inspect -f '{{.State.ExitCode}}' "$c"
 }
 
 # dk_world_time: the latest simulated time the world reported in a progress line ("t = 5.0 s").
 dk_world_time() {
-  docker logs "$(dk_container world 1)" 2>&1 | sed -n 's/.*\] t = *\([0-9.]*\) s |.*/\1/p' | tail -n 1
+  docker logs --tail 20 "$(dk_container world 1)" 2>&1 | sed -n 's/.*\] t = *\([0-9.]*\) s |.*/\1/p' | tail -n 1
 }
 
 # dk_wait_world_time T TIMEOUT_S: waits until the world's simulated time reaches T.
 dk_wait_world_time() {
-  local t=$1 limit=$2 i now
-  for ((i = 0; i < limit * 5; i++)); do
+  local t=$1 end=$((SECONDS + $2)) now
+  while :; do
     now=$(dk_world_time)
     [ -n "$now" ] && awk -v a="$now" -v b="$t" 'BEGIN { exit !(a >= b) }' && return 0
+    [ "$SECONDS" -lt "$end" ] || return 1
     sleep 0.2
+  done
+}
+
+# dk_pick_subnet VAR: sets VAR to a /24 (10.213.X.0/24) that overlaps no docker network and no
+# route of this machine, for a test that needs fixed container addresses.
+dk_pick_subnet() {
+  local used x i
+  used=$(docker network inspect $(docker network ls -q) -f '{{range .IPAM.Config}}{{.Subnet}} {{end}}' 2>/dev/null)
+  used+=" $(ip -4 route show 2>/dev/null | awk '$1 ~ /^[0-9.]+\/[0-9]+$/ {print $1}' | tr '\n' ' ')"
+  for ((i = 0; i < 250; i++)); do
+    x=$(( (dk_domain + i) % 250 + 1 ))
+    # overlap: a used a.b.c.d/n with n <= 24 whose first n bits are those of 10.213.x.0
+    if echo "$used" | tr ' ' '\n' | awk -F'[./]' -v x="$x" '
+        function ip(a, b, c, d) { return ((a * 256 + b) * 256 + c) * 256 + d }
+        NF == 5 {
+          n = ($5 < 24) ? $5 : 24; m = 2 ^ (32 - n)
+          if (int(ip($1, $2, $3, $4) / m) == int(ip(10, 213, x, 0) / m)) found = 1
+        }
+        END { exit !found }'; then
+      continue
+    fi
+    printf -v "$1" '10.213.%s.0/24' "$x"
+    return 0
   done
   return 1
 }

@@ -5,13 +5,16 @@
 # default 5 s): the UAV ends "arrived", not "lost", and so does every other.
 #   tests/docker/test_partition.sh BUILD_DIR
 set -uo pipefail
-dk_compose_files=(-f "$(cd "$(dirname "$0")" && pwd)/compose.realtime.yaml")
-source "$(dirname "$0")/lib.sh"
+here=$(cd "$(dirname "$0")" && pwd)
+dk_compose_files=(-f "$here/compose.realtime.yaml" -f "$here/compose.subnet.yaml")
+source "$here/lib.sh"
 dk_init partition "${1:?usage: test_partition.sh BUILD_DIR}"
+dk_pick_subnet SWARM_TEST_SUBNET || dk_fail "no free 10.213.X.0/24 subnet for the test network"
+export SWARM_TEST_SUBNET
 cut_at=4        # [s] mission time of the disconnect
 cut_for=3       # [s] wall time the container stays disconnected (the world's grace period is 5 s)
 
-dk_log "compose up -d --scale agent=10 (real time)"
+dk_log "compose up -d --scale agent=10 (real time, network $SWARM_TEST_SUBNET)"
 dk_timeout 120 up -d --scale agent=10 >"$dk_out/compose-up.log" 2>&1 || { cat "$dk_out/compose-up.log" >&2; dk_fail "compose up failed"; }
 world=$(dk_container world 1)
 net="${dk_project}_swarm"
@@ -25,12 +28,8 @@ dk_log "disconnected agent container 4 (UAV $uav, $ip) at world time ~$(dk_world
 dk_wait_log "$world" "UAV $uav lost at" "$cut_for" && dk_log "the world reported UAV $uav lost"
 sleep 0.5
 # The same address again: Cyclone in the agent keeps announcing the address it started with.
-if ! docker network connect --ip "$ip" "$net" "$victim" 2>"$dk_out/connect.err"; then
-  docker network connect "$net" "$victim" || dk_fail "docker network connect failed"
-fi
-ip2=$(docker inspect -f "{{(index .NetworkSettings.Networks \"$net\").IPAddress}}" "$victim")
-dk_log "reconnected agent container 4 at world time ~$(dk_world_time) s, address $ip2"
-[ "$ip2" = "$ip" ] || dk_log "WARNING: the container came back with another address ($ip -> $ip2)"
+docker network connect --ip "$ip" "$net" "$victim" || dk_fail "docker network connect --ip $ip failed"
+dk_log "reconnected agent container 4 ($ip) at world time ~$(dk_world_time) s"
 grep -q "UAV $uav lost at" <(docker logs "$world" 2>&1) || dk_fail "the world never reported UAV $uav lost during the partition"
 dk_wait_log "$world" "UAV $uav (taken back|rejoin|re-admitted|back)" 15 ||
   dk_fail "the world did not take UAV $uav back within 15 s of the reconnect"

@@ -1,17 +1,17 @@
 #!/usr/bin/env bash
 # docker test 4: scale-up while flying. The world starts with nine agents (the tenth slot stays
-# free, --start-timeout 5); mid-mission `compose up --scale agent=10` adds an agent container with
+# free, --start-timeout 8); mid-mission `compose up --scale agent=10` adds an agent container with
 # --id auto, which gets the free slot and flies; `--scale agent=11` adds one more, which the world
 # refuses ("no free slot") and which says so and ends.
 #   tests/docker/test_scale.sh BUILD_DIR
 set -uo pipefail
 dk_compose_files=(-f "$(cd "$(dirname "$0")" && pwd)/compose.realtime.yaml")
 source "$(dirname "$0")/lib.sh"
-export SWARM_START_TIMEOUT=5
+export SWARM_START_TIMEOUT=8
 dk_init scale "${1:?usage: test_scale.sh BUILD_DIR}"
 join_at=2       # [s] mission time of the scale-up
 
-dk_log "compose up -d --scale agent=9 (real time, the world starts after 5 s without the tenth)"
+dk_log "compose up -d --scale agent=9 (real time, the world starts 8 s after the agents without the tenth)"
 dk_timeout 120 up -d --scale agent=9 >"$dk_out/compose-up.log" 2>&1 || { cat "$dk_out/compose-up.log" >&2; dk_fail "compose up failed"; }
 world=$(dk_container world 1)
 dk_wait_world_time "$join_at" 90 || dk_fail "the mission did not reach t = $join_at s"
