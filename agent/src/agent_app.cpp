@@ -34,25 +34,18 @@ struct AgentApp::Impl {
   Impl(AgentOptions o, std::shared_ptr<spdlog::logger> l)
       : opt(o),
         log(std::move(l)),
-        lease(static_cast<dds_duration_t>(opt.lease_s * 1e9)),
+        lease(dds::leaseFromSeconds(opt.lease_s)),
         pp(opt.dds),
-        t_mission(pp, qos::mission()),
-        t_route(pp, qos::route()),
-        t_agent(pp, qos::state(lease)),
-        t_cmd(pp, qos::command(lease)),
-        t_world(pp, qos::state(lease)),
-        t_status(pp, qos::status()),
-        t_req(pp, qos::claim(lease)),
-        t_grant(pp, qos::grant()),
-        w_state(pp, t_agent, qos::state(lease)),
-        w_cmd(pp, t_cmd, qos::command(lease)),
-        w_req(pp, t_req, qos::claim(lease)),
-        r_mission(pp, t_mission, qos::mission()),
-        r_route(pp, t_route, qos::route()),
-        r_peer(pp, t_agent, qos::state(lease)),
-        r_world(pp, t_world, qos::state(lease)),
-        r_status(pp, t_status, qos::status()),
-        r_grant(pp, t_grant, qos::grant()),
+        topics(pp, lease),
+        w_state(pp, topics.uav_state, qos::state(lease)),
+        w_cmd(pp, topics.command, qos::command(lease)),
+        w_req(pp, topics.slot_request, qos::claim(lease)),
+        r_mission(pp, topics.mission, qos::mission()),
+        r_route(pp, topics.route, qos::route()),
+        r_peer(pp, topics.uav_state, qos::state(lease)),
+        r_world(pp, topics.world_state, qos::state(lease)),
+        r_status(pp, topics.status, qos::status()),
+        r_grant(pp, topics.slot_grant, qos::grant()),
         c_mission(r_mission.get()),
         c_route(r_route.get()),
         c_peer(r_peer.get()),
@@ -76,14 +69,7 @@ struct AgentApp::Impl {
   std::shared_ptr<spdlog::logger> log;
   dds_duration_t lease;
   dds::Participant pp;
-  dds::Topic<swarmnet_msg_Mission> t_mission;
-  dds::Topic<swarmnet_msg_Route> t_route;
-  dds::Topic<swarmnet_msg_UavState> t_agent;
-  dds::Topic<swarmnet_msg_SteeringCommand> t_cmd;
-  dds::Topic<swarmnet_msg_WorldUavState> t_world;
-  dds::Topic<swarmnet_msg_SwarmStatus> t_status;
-  dds::Topic<swarmnet_msg_SlotRequest> t_req;
-  dds::Topic<swarmnet_msg_SlotGrant> t_grant;
+  dds::SwarmTopics topics;
   dds::Writer<swarmnet_msg_UavState> w_state;
   dds::Writer<swarmnet_msg_SteeringCommand> w_cmd;
   dds::Writer<swarmnet_msg_SlotRequest> w_req;

@@ -1,4 +1,5 @@
 #include "swarmnet/qos.hpp"
+#include "swarmnet/topics.hpp"
 
 namespace swarmnet::qos {
 
@@ -18,3 +19,19 @@ dds::Qos claim(dds_duration_t lease) {
 dds::Qos grant() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
 
 } // namespace swarmnet::qos
+
+namespace swarmnet::dds {
+
+SwarmTopics::SwarmTopics(const Participant& pp, dds_duration_t lease)
+    : mission(pp, qos::mission()),
+      route(pp, qos::route()),
+      uav_state(pp, qos::state(lease)),
+      command(pp, qos::command(lease)),
+      world_state(pp, qos::state(lease)),
+      hit(pp, qos::event()),
+      status(pp, qos::status()),
+      slot_request(pp, qos::claim(lease)),
+      slot_grant(pp, qos::grant()),
+      fault(pp, qos::event()) {}
+
+} // namespace swarmnet::dds

@@ -17,12 +17,10 @@ struct PlannerApp::Impl {
       : opt(std::move(o)),
         log(std::move(l)),
         pp(opt.dds),
-        t_mission(pp, qos::mission()),
-        t_route(pp, qos::route()),
-        t_status(pp, qos::status()),
-        w_route(pp, t_route, qos::route()),
-        r_mission(pp, t_mission, qos::mission()),
-        r_status(pp, t_status, qos::status()),
+        topics(pp, qos::kDefaultLease),
+        w_route(pp, topics.route, qos::route()),
+        r_mission(pp, topics.mission, qos::mission()),
+        r_status(pp, topics.status, qos::status()),
         c_mission(r_mission.get()),
         c_status(r_status.get()),
         g_stop(pp),
@@ -35,9 +33,7 @@ struct PlannerApp::Impl {
   PlannerOptions opt;
   std::shared_ptr<spdlog::logger> log;
   dds::Participant pp;
-  dds::Topic<swarmnet_msg_Mission> t_mission;
-  dds::Topic<swarmnet_msg_Route> t_route;
-  dds::Topic<swarmnet_msg_SwarmStatus> t_status;
+  dds::SwarmTopics topics;
   dds::Writer<swarmnet_msg_Route> w_route;
   dds::Reader<swarmnet_msg_Mission> r_mission;
   dds::Reader<swarmnet_msg_SwarmStatus> r_status;

@@ -36,10 +36,9 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
         spdlog::logger& log) {
   using namespace swarmnet;
   dds::Participant pp(dds);
-  dds::Topic<swarmnet_msg_SwarmStatus> t_status(pp, qos::status());
-  dds::Topic<swarmnet_msg_FaultEvent> t_fault(pp, qos::event());
-  dds::Reader<swarmnet_msg_SwarmStatus> r_status(pp, t_status, qos::status());
-  dds::Writer<swarmnet_msg_FaultEvent> w_fault(pp, t_fault, qos::event());
+  dds::SwarmTopics topics(pp, qos::kDefaultLease);
+  dds::Reader<swarmnet_msg_SwarmStatus> r_status(pp, topics.status, qos::status());
+  dds::Writer<swarmnet_msg_FaultEvent> w_fault(pp, topics.fault, qos::event());
   dds::ReadCondition c_status(r_status.get());
   dds::GuardCondition g_stop(pp);
   dds::WaitSet ws(pp);

@@ -58,28 +58,19 @@ struct WorldApp::Impl {
       : opt(std::move(o)),
         scenario(std::move(s)),
         log(std::move(l)),
-        lease(static_cast<dds_duration_t>(opt.lease_s * 1e9)),
+        lease(dds::leaseFromSeconds(opt.lease_s)),
         pp(opt.dds),
-        t_mission(pp, qos::mission()),
-        t_route(pp, qos::route()),
-        t_agent(pp, qos::state(lease)),
-        t_cmd(pp, qos::command(lease)),
-        t_world(pp, qos::state(lease)),
-        t_hit(pp, qos::event()),
-        t_status(pp, qos::status()),
-        t_req(pp, qos::claim(lease)),
-        t_grant(pp, qos::grant()),
-        t_fault(pp, qos::event()),
-        w_mission(pp, t_mission, qos::mission()),
-        w_world(pp, t_world, qos::state(lease)),
-        w_hit(pp, t_hit, qos::event()),
-        w_status(pp, t_status, qos::status()),
-        w_grant(pp, t_grant, qos::grant()),
-        r_route(pp, t_route, qos::route()),
-        r_agent(pp, t_agent, qos::state(lease)),
-        r_cmd(pp, t_cmd, qos::command(lease)),
-        r_req(pp, t_req, qos::claim(lease)),
-        r_fault(pp, t_fault, qos::event()),
+        topics(pp, lease),
+        w_mission(pp, topics.mission, qos::mission()),
+        w_world(pp, topics.world_state, qos::state(lease)),
+        w_hit(pp, topics.hit, qos::event()),
+        w_status(pp, topics.status, qos::status()),
+        w_grant(pp, topics.slot_grant, qos::grant()),
+        r_route(pp, topics.route, qos::route()),
+        r_agent(pp, topics.uav_state, qos::state(lease)),
+        r_cmd(pp, topics.command, qos::command(lease)),
+        r_req(pp, topics.slot_request, qos::claim(lease)),
+        r_fault(pp, topics.fault, qos::event()),
         c_route(r_route.get()),
         c_agent(r_agent.get()),
         c_cmd(r_cmd.get()),
@@ -105,16 +96,7 @@ struct WorldApp::Impl {
   std::shared_ptr<spdlog::logger> log;
   dds_duration_t lease;
   dds::Participant pp;
-  dds::Topic<swarmnet_msg_Mission> t_mission;
-  dds::Topic<swarmnet_msg_Route> t_route;
-  dds::Topic<swarmnet_msg_UavState> t_agent;
-  dds::Topic<swarmnet_msg_SteeringCommand> t_cmd;
-  dds::Topic<swarmnet_msg_WorldUavState> t_world;
-  dds::Topic<swarmnet_msg_HitEvent> t_hit;
-  dds::Topic<swarmnet_msg_SwarmStatus> t_status;
-  dds::Topic<swarmnet_msg_SlotRequest> t_req;
-  dds::Topic<swarmnet_msg_SlotGrant> t_grant;
-  dds::Topic<swarmnet_msg_FaultEvent> t_fault;
+  dds::SwarmTopics topics;
   dds::Writer<swarmnet_msg_Mission> w_mission;
   dds::Writer<swarmnet_msg_WorldUavState> w_world;
   dds::Writer<swarmnet_msg_HitEvent> w_hit;

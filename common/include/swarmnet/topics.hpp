@@ -30,6 +30,25 @@ SWARMNET_TOPIC(swarmnet_msg_SwarmStatus, "swarmnet_swarm_status")
 SWARMNET_TOPIC(swarmnet_msg_SlotRequest, "swarmnet_slot_request")
 SWARMNET_TOPIC(swarmnet_msg_SlotGrant, "swarmnet_slot_grant")
 SWARMNET_TOPIC(swarmnet_msg_FaultEvent, "swarmnet_fault_event")
+
+/// Every topic of the system, created once per participant with its named QoS (qos.hpp).
+struct SwarmTopics {
+  SwarmTopics(const Participant& pp, dds_duration_t lease);
+  Topic<swarmnet_msg_Mission> mission;
+  Topic<swarmnet_msg_Route> route;
+  Topic<swarmnet_msg_UavState> uav_state;
+  Topic<swarmnet_msg_SteeringCommand> command;
+  Topic<swarmnet_msg_WorldUavState> world_state;
+  Topic<swarmnet_msg_HitEvent> hit;
+  Topic<swarmnet_msg_SwarmStatus> status;
+  Topic<swarmnet_msg_SlotRequest> slot_request;
+  Topic<swarmnet_msg_SlotGrant> slot_grant;
+  Topic<swarmnet_msg_FaultEvent> fault;
+};
+
+/// [s] -> the DDS duration of a liveliness lease.
+inline dds_duration_t leaseFromSeconds(double seconds) { return static_cast<dds_duration_t>(seconds * 1e9); }
+
 } // namespace swarmnet::dds
 
 #undef SWARMNET_TOPIC
