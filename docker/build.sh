@@ -5,50 +5,65 @@
 # (FROM scratch). A user with a registry may pass --build-arg BASE=debian:12-slim (or any image);
 # the programs run through their own loader and libraries either way.
 #
-#   docker/build.sh BUILD_DIR [--tag TAG] [--no-env] [docker build options, e.g. --build-arg BASE=...]
+#   docker/build.sh [BUILD_DIR] [--tag TAG] [--no-build] [--no-env] [docker build options, e.g. --build-arg BASE=...]
 #
+# BUILD_DIR defaults to build/; the tree is configured and built there first (incrementally; as
+# scripts/run_swarm.sh does) unless --no-build is given. The image is TAG (default swarmnet:local).
 # Also writes docker/.env (unless --no-env) so that `docker-compose -f docker/compose.yaml up` runs
 # the containers as the user who built the image (the report then belongs to that user), and makes
 # the default output folder runs/docker.
 set -euo pipefail
 
 usage() {
-  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"
 }
 
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
-build="" tag=swarmnet:local write_env=1 docker_args=()
+build="" tag=swarmnet:local write_env=1 no_build=0 docker_args=()
+if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then
+  build=$1 # BUILD_DIR comes first, or not at all
+  shift
+fi
 while [ $# -gt 0 ]; do
   case "$1" in
     --tag) tag=${2:?--tag needs a name}; shift 2 ;;
     --no-env) write_env=0; shift ;;
+    --no-build) no_build=1; shift ;;
     -h|--help) usage; exit 0 ;;
-    *) if [ -z "$build" ] && [ "${1#-}" = "$1" ]; then build=$1; else docker_args+=("$1"); fi; shift ;;
+    *) docker_args+=("$1"); shift ;; # for docker build
   esac
 done
-[ -n "$build" ] || { echo "build.sh: error: no build tree given" >&2; usage >&2; exit 2; }
+build=${build:-$root/build}
+if [ "$no_build" -eq 0 ]; then
+  # shellcheck source=../scripts/lib.sh
+  source "$root/scripts/lib.sh"
+  echo "build.sh: building the tree in $build"
+  swarmnet_build "$build" || { echo "build.sh: error: the build failed" >&2; exit 2; }
+fi
 bin="$build/bin"
 programs=(swarm-world swarm-planner swarm-agent)
 for p in "${programs[@]}"; do
-  [ -x "$bin/$p" ] || { echo "build.sh: error: $bin/$p is missing (build the tree first)" >&2; exit 2; }
+  [ -x "$bin/$p" ] || { echo "build.sh: error: $bin/$p is missing (build the tree first, or drop --no-build)" >&2; exit 2; }
 done
 command -v ldd >/dev/null || { echo "build.sh: error: ldd is needed" >&2; exit 2; }
 command -v docker >/dev/null || { echo "build.sh: error: docker is not installed" >&2; exit 2; }
 
 stage=$(mktemp -d "${TMPDIR:-/tmp}/swarmnet-image.XXXXXX")
 trap 'rm -rf "$stage"' EXIT
-fs="$stage/rootfs"
+ctx="$stage/context"
+fs="$ctx/rootfs"
 opt="$fs/opt/swarmnet"
 mkdir -p "$opt/bin" "$opt/lib" "$opt/etc" "$opt/scenarios" "$fs/tmp"
 chmod 1777 "$fs/tmp"
 
 # ldd_deps FILE: the absolute paths of the shared libraries FILE loads (the loader included).
 ldd_deps() {
-  ldd "$1" | awk '
+  ldd "$1" | awk -v file="$1" '
     $2 == "=>" && $3 ~ /^\// { print $3; next }
-    $2 == "=>" && $3 == "not" { print "MISSING " $1 > "/dev/stderr"; exit 1 }
-    $1 ~ /^\// { print $1 }'
+    $2 == "=>" && $3 == "not" { print "build.sh: error: " file ": " $1 " not found" > "/dev/stderr"; bad = 1; next }
+    $1 ~ /^\// { print $1 }
+    END { exit bad }'
 }
 
 declare -A seen=()
@@ -63,10 +78,11 @@ add_lib() { # add_lib PATH: copies PATH (resolved) into /opt/swarmnet/lib under 
 }
 
 for p in "${programs[@]}"; do
+  deps=$(ldd_deps "$bin/$p") || { echo "build.sh: error: $bin/$p needs a library this machine does not have" >&2; exit 2; }
   cp -L "$bin/$p" "$opt/bin/$p"
   # debug information is most of a RelWithDebInfo program; the symbols stay (backtraces)
   if command -v strip >/dev/null; then strip --strip-debug "$opt/bin/$p"; fi
-  while read -r lib; do add_lib "$lib"; done < <(ldd_deps "$bin/$p")
+  for lib in $deps; do add_lib "$lib"; done
 done
 [ -n "$loader" ] || { echo "build.sh: error: ldd named no dynamic loader for the programs" >&2; exit 2; }
 
@@ -80,14 +96,15 @@ if [ -n "$ddsc" ]; then
       [ -f "$plugin" ] || continue
       mkdir -p "$fs$d"
       cp -L "$plugin" "$fs$plugin"
-      while read -r lib; do add_lib "$lib"; done < <(ldd_deps "$plugin")
+      deps=$(ldd_deps "$plugin") || { echo "build.sh: error: $plugin needs a library this machine does not have" >&2; exit 2; }
+      for lib in $deps; do add_lib "$lib"; done
     done
   done
 fi
 
 cp "$root"/scenarios/*.yaml "$opt/scenarios/"
 cp "$here/cyclonedds-container.xml" "$opt/etc/cyclonedds.xml"
-cp "$here/Dockerfile" "$stage/Dockerfile"
+cp "$here/Dockerfile" "$ctx/Dockerfile"
 # The loader's file name depends on the architecture; the image runs it as /opt/swarmnet/lib/ld.so.
 cp -L "$opt/lib/$loader" "$opt/lib/ld.so"
 
@@ -97,15 +114,23 @@ if ! docker buildx version >/dev/null 2>&1; then
   export DOCKER_BUILDKIT=0
 fi
 echo "build.sh: $(ls "$opt/lib" | wc -l) libraries, $(du -sh "$fs" | cut -f1) in all; building $tag"
-docker build --quiet -t "$tag" "${docker_args[@]}" "$stage" >/dev/null
-echo "build.sh: image $tag built"
+if ! docker build --quiet -t "$tag" "${docker_args[@]}" "$ctx" >"$stage/build.log" 2>&1; then
+  cat "$stage/build.log" >&2
+  echo "build.sh: error: docker build failed" >&2
+  exit 1
+fi
+echo "build.sh: image $tag built ($(docker image inspect -f '{{.Size}}' "$tag" | awk '{printf "%.1f MB", $1 / 1e6}'))"
 
 if [ "$write_env" -eq 1 ]; then
   uid=${SUDO_UID:-$(id -u)} gid=${SUDO_GID:-$(id -g)}
   printf '# written by docker/build.sh: compose runs the containers as the user who built the image\nSWARM_UID=%s\nSWARM_GID=%s\nSWARM_IMAGE=%s\n' \
     "$uid" "$gid" "$tag" >"$here/.env"
-  if [ ! -d "$root/runs/docker" ]; then
-    mkdir -p "$root/runs/docker"
-    [ "$(id -u)" -ne 0 ] || chown "$uid:$gid" "$root/runs/docker"
-  fi
+  # The default output folder, made now and owned by that user (docker would make it root's).
+  for d in "$root/runs" "$root/runs/docker"; do
+    if [ ! -d "$d" ]; then
+      mkdir "$d"
+      [ "$(id -u)" -ne 0 ] || chown "$uid:$gid" "$d"
+    fi
+  done
+  echo "build.sh: wrote docker/.env (containers run as $uid:$gid); output folder runs/docker"
 fi

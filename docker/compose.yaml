@@ -1,8 +1,10 @@
 # The swarm as containers: one world, one planner and a scalable agent service, on a bridge network
-# of their own (internal: no route out, so no DDS packet leaves it). Build the image first with
-# docker/build.sh BUILD_DIR, then, from the repository root:
+# of their own (the project's: DDS discovery multicast stays on it; docs/docker.md). Build the image
+# first with docker/build.sh [BUILD_DIR], then, from the repository root:
 #
 #   docker-compose -f docker/compose.yaml up --scale agent=10      (or: docker compose -f ...)
+#
+# and the report is in runs/docker/. `... down` removes the stopped containers and the network.
 #
 # Settings (environment, or docker/.env, which docker/build.sh writes):
 #   SWARM_DOMAIN     DDS domain id (default 0)
@@ -46,7 +48,11 @@ services:
     entrypoint: [/opt/swarmnet/lib/ld.so, --library-path, /opt/swarmnet/lib, /opt/swarmnet/bin/swarm-agent,
                  --domain, "${SWARM_DOMAIN:-0}", --log-level, "${SWARM_LOG_LEVEL:-info}"]
     command: [--id, auto]
+    scale: 10             # the paper's ten UAVs; --scale agent=N overrides
 
 networks:
   swarm:
+    # A plain bridge. Not `internal: true`: on an internal network Docker's isolation rule drops every
+    # packet whose destination is outside the subnet, multicast included, and Cyclone's discovery
+    # with it. The containers never address anything but each other (docker/cyclonedds-container.xml).
     driver: bridge

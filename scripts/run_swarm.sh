@@ -19,6 +19,8 @@ usage: scripts/run_swarm.sh SCENARIO [options]
   --no-planner           start no planner (agents fly on migration alone until one appears)
   --kill WHO@T           kill -9 WHO at simulated time T; WHO is a UAV id, 'planner' or 'world' (repeatable)
   --restart WHO@T        start WHO again at simulated time T; WHO is a UAV id or 'planner' (repeatable)
+  --pause ID@T           SIGSTOP agent ID at T: it falls silent as behind a network partition (repeatable)
+  --resume ID@T          SIGCONT agent ID at T: the partition heals (repeatable)
   --grace S              simulated seconds a lost UAV's airframe waits for a restarted agent (default 5)
   --loss PERMILLE        Cyclone transmit-loss injection (Internal/Test/XmitLossiness), packets per 1000
   --log-level LEVEL      log level of every process (default info)
@@ -44,7 +46,7 @@ while [ $# -gt 0 ]; do
     --cost) cost=${2:?--cost needs safe or paper}; shift 2 ;;
     --start-order) order=${2:?--start-order needs normal or reverse}; shift 2 ;;
     --no-planner) planner=0; shift ;;
-    --kill|--restart) faults+=("${1#--} ${2:?$1 needs WHO@T}"); shift 2 ;;
+    --kill|--restart|--pause|--resume) faults+=("${1#--} ${2:?$1 needs WHO@T}"); shift 2 ;;
     --loss) loss=${2:?--loss needs packets per 1000}; shift 2 ;;
     --grace) grace=${2:?--grace needs seconds}; shift 2 ;;
     --log-level) level=${2:?--log-level needs a level}; shift 2 ;;
@@ -67,8 +69,12 @@ for f in "${faults[@]}"; do
   what=${f%% *} spec=${f#* }
   who=${spec%@*} at=${spec#*@}
   [[ "$spec" == *@* && "$at" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--$what takes WHO@T with T in seconds, got '$spec'"
-  [[ "$who" =~ ^[1-9][0-9]*$ || "$who" == planner || ( "$who" == world && "$what" == kill ) ]] ||
-    die "--$what: WHO must be a UAV id or 'planner'$([ "$what" = kill ] && echo " or 'world'"), got '$who'"
+  case "$what" in
+    kill) [[ "$who" =~ ^[1-9][0-9]*$ || "$who" == planner || "$who" == world ]] ||
+            die "--kill: WHO must be a UAV id, 'planner' or 'world', got '$who'" ;;
+    restart) [[ "$who" =~ ^[1-9][0-9]*$ || "$who" == planner ]] || die "--restart: WHO must be a UAV id or 'planner', got '$who'" ;;
+    *) [[ "$who" =~ ^[1-9][0-9]*$ ]] || die "--$what: ID must be a UAV id, got '$who'" ;;
+  esac
 done
 
 if [ "$no_build" -eq 0 ]; then
@@ -116,6 +122,7 @@ cleanup() {
   done
   if [ ${#alive[@]} -gt 0 ]; then
     kill -TERM "${alive[@]}" 2>/dev/null
+    kill -CONT "${alive[@]}" 2>/dev/null  # a paused process takes TERM only once it runs
     for _ in $(seq 50); do
       local any=0
       for p in "${alive[@]}"; do kill -0 "$p" 2>/dev/null && any=1; done
@@ -172,8 +179,9 @@ for f in "${faults[@]}"; do
   elif [ "$who" = planner ]; then pidfile="$out/pids/planner.pid" kind=$what-planner uav=0
   else pidfile="$out/pids/agent-$who.pid" kind=$what uav=$who
   fi
-  if [ "$what" = kill ]; then
-    "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" --pid-file "$pidfile" "${common[@]}" \
+  if [ "$what" = kill ] || [ "$what" = pause ] || [ "$what" = resume ]; then
+    case "$what" in kill) sig=9 ;; pause) sig=19 ;; resume) sig=18 ;; esac
+    "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" --pid-file "$pidfile" --signal "$sig" "${common[@]}" \
       2>>"$out/logs/faults.log" &
     jobs_pids+=($!)
   else

@@ -298,8 +298,8 @@ struct AgentApp::Impl {
   }
 
   void onWorldState(const swarmnet_msg_WorldUavState& m) {
-      if (m.id != id) {
-        return;
+      if (m.id != id || (m.status != swarmnet_msg_UAV_ACTIVE && m.status != swarmnet_msg_UAV_ARRIVED)) {
+        return; // not (or no longer) flying: e.g. the last state of a UAV that was lost
       }
       std::string why;
       if (!checkWorldState(m, uavCount(), mission->behavior.max_speed, &why)) {
@@ -318,6 +318,10 @@ struct AgentApp::Impl {
       t = m.t;
       own_tick = m.tick;
       state_tick = m.tick;
+      if (world_gone_logged) {
+        log->info("the world is back (run {:#018x})", run_id);
+        world_gone_logged = false;
+      }
       if (!flying) {
         log->info("flying from tick {}", m.tick);
       }
@@ -335,6 +339,11 @@ struct AgentApp::Impl {
         return;
       }
       if (m.run_id != run_id || m.phase != swarmnet_msg_AGENT_FLYING) {
+        return;
+      }
+      if (const auto it = peers.find(m.id); it != peers.end() && m.tick < it->second.tick) {
+        dropSample("neighbour state: UAV " + std::to_string(m.id) + " for tick " + std::to_string(m.tick) +
+                   ", older than its newest (" + std::to_string(it->second.tick) + ")");
         return;
       }
       peers[m.id] = Peer{m.tick, {m.x, m.y}, {m.vx, m.vy}};
@@ -426,17 +435,16 @@ struct AgentApp::Impl {
     }
   }
 
-  /// The world is gone mid-run: hold still (no command: the airframe is the world's), say so once,
-  /// and join the next run when a world publishes a new mission.
+  /// The world is gone mid-run (its writers lost their liveliness): hold still (no command: the
+  /// airframe is the world's), say so once, and fly on when it comes back (a healed partition:
+  /// the same run) or when a new world publishes a new mission (a new run).
   void worldGone() {
     if (!world_gone_logged) {
-      log->warn("the world is gone (run {:#018x}): holding still until a world starts a new run", run_id);
+      log->warn("the world is gone (run {:#018x}): holding still until it is back or a world starts a new run", run_id);
       world_gone_logged = true;
     }
     flying = false;
     own_tick.reset();
-    mission.reset();
-    id = requested_id != 0 ? requested_id : id; // ask the next world for the same UAV
   }
 
   int run(ShutdownSignal& shutdown) {

@@ -47,6 +47,7 @@ struct WorldApp::Impl {
     std::uint64_t holder = 0;        ///< nonce of the agent holding the slot (0: free)
     std::uint64_t state_nonce = 0;   ///< nonce of the newest agent state seen
     std::uint32_t route_version = 0; ///< route the holder has
+    std::uint64_t state_tick = 0;    ///< tick of the holder's newest flying state
     bool join_pending = false;       ///< granted while running: joins at the next tick
   };
   struct InjectedFault {
@@ -160,13 +161,18 @@ struct WorldApp::Impl {
     a.join_pending = false;
     if (running && sim.flying(id)) {
       sim.markLost(id);
+      publishState(id);
       log->warn("UAV {} lost at t = {:.2f} s: its agent {}; the airframe holds for {:.1f} s", id, sim.time(), how,
                 sim.gracePeriod());
-      if (InjectedFault* f = openFault("kill", id)) {
+      InjectedFault* f = openFault("kill", id);
+      if (f == nullptr) {
+        f = openFault("pause", id);
+      }
+      if (f != nullptr) {
         f->record.t_detected = sim.time();
         f->record.detection_delay_s = static_cast<double>(wallNowNs() - f->wall_time_ns) * 1e-9;
-        f->record.outcome = "lost, detected " + fmt::format("{:.3f}", f->record.detection_delay_s) + " s after the kill";
-        log->info("fault kill of UAV {} detected after {:.3f} s (wall)", id, f->record.detection_delay_s);
+        f->record.outcome = "lost, detected " + fmt::format("{:.3f}", f->record.detection_delay_s) + " s after the " + f->record.kind;
+        log->info("fault {} of UAV {} detected after {:.3f} s (wall)", f->record.kind, id, f->record.detection_delay_s);
       }
       status_dirty = true;
     } else if (!running) {
@@ -256,11 +262,16 @@ struct WorldApp::Impl {
       a.join_pending = false;
       cmd_tick[id - 1] = -1;
       if (sim.reclaim(id)) {
-        log->info("UAV {} taken back by a restarted agent at t = {:.2f} s", id, sim.time());
-        if (InjectedFault* f = openFault("restart", id)) {
+        log->info("UAV {} taken back by its agent (restarted, or back from a partition) at t = {:.2f} s", id, sim.time());
+        InjectedFault* f = openFault("restart", id);
+        if (f == nullptr) {
+          f = openFault("resume", id);
+        }
+        if (f != nullptr) {
           f->record.t_detected = sim.time();
           f->record.detection_delay_s = static_cast<double>(wallNowNs() - f->wall_time_ns) * 1e-9;
-          f->record.outcome = "the restarted agent took its UAV back";
+          f->record.outcome = f->record.kind == "restart" ? "the restarted agent took its UAV back"
+                                                          : "the agent took its UAV back";
         }
       } else if (sim.status(id) == UavStatus::Waiting || sim.status(id) == UavStatus::Absent) {
         sim.activate(id);
@@ -293,7 +304,8 @@ struct WorldApp::Impl {
     r_req.take([&](const swarmnet_msg_SlotRequest& m, const dds_sample_info_t& info) {
       if (!info.valid_data) {
         if (info.instance_state != DDS_IST_ALIVE) {
-          agentGone(m.agent_nonce, info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "left" : "lost its liveliness");
+          agentGone(m.agent_nonce, info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "is gone (left, or its lease ran out)"
+                                                                                    : "lost its liveliness");
         }
         return;
       }
@@ -337,6 +349,14 @@ struct WorldApp::Impl {
       }
       if (a.state_nonce != m.agent_nonce && !running) {
         log->info("agent of UAV {} is up", m.id);
+      }
+      if (m.phase == swarmnet_msg_AGENT_FLYING && a.state_nonce == m.agent_nonce && m.tick < a.state_tick) {
+        dropSample("state of UAV " + std::to_string(m.id) + " for tick " + std::to_string(m.tick) +
+                   ", older than its newest (" + std::to_string(a.state_tick) + ")");
+        return;
+      }
+      if (m.phase == swarmnet_msg_AGENT_FLYING) {
+        a.state_tick = m.tick;
       }
       a.state_nonce = m.agent_nonce;
       a.route_version = m.route_version;
@@ -406,22 +426,27 @@ struct WorldApp::Impl {
 
   void publishStates() {
     for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-      if (!sim.flying(id)) {
-        continue;
+      if (sim.flying(id)) {
+        publishState(id);
       }
-      const auto& b = sim.body(id);
-      swarmnet_msg_WorldUavState s{};
-      s.id = id;
-      s.run_id = run_id;
-      s.tick = sim.tick();
-      s.t = sim.time();
-      s.x = b.position.x();
-      s.y = b.position.y();
-      s.vx = b.velocity.x();
-      s.vy = b.velocity.y();
-      s.status = toMsg(sim.status(id));
-      w_world.write(s);
     }
+  }
+
+  /// The world's state of one UAV (also of a lost one: its status then says so, and the
+  /// transient-local history an agent that joins later receives is not mistaken for a live tick).
+  void publishState(std::uint32_t id) {
+    const auto& b = sim.body(id);
+    swarmnet_msg_WorldUavState s{};
+    s.id = id;
+    s.run_id = run_id;
+    s.tick = sim.tick();
+    s.t = sim.time();
+    s.x = b.position.x();
+    s.y = b.position.y();
+    s.vx = b.velocity.x();
+    s.vy = b.velocity.y();
+    s.status = toMsg(sim.status(id));
+    w_world.write(s);
   }
 
   void publishHits(const std::vector<Hazard>& hits) {
@@ -551,8 +576,17 @@ struct WorldApp::Impl {
         interrupted = !collectCommands(shutdown);
       } else {
         next_tick_time += period;
-        for (auto now = Clock::now(); now < next_tick_time && !interrupted; now = Clock::now()) {
-          interrupted = !waitAndPoll(std::chrono::duration_cast<std::chrono::nanoseconds>(next_tick_time - now).count(), shutdown);
+        const auto now = Clock::now();
+        if (now > next_tick_time + period) {
+          // The host stalled: do not run the missed ticks back to back on stale commands; the
+          // simulated clock slips instead, and says so.
+          log->warn("realtime clock slipped {:.3f} s behind the wall clock (the host stalled)",
+                    std::chrono::duration<double>(now - next_tick_time).count());
+          next_tick_time = now;
+        }
+        interrupted = !waitAndPoll(0, shutdown); // always read the newest commands before a step
+        for (auto t = Clock::now(); t < next_tick_time && !interrupted; t = Clock::now()) {
+          interrupted = !waitAndPoll(std::chrono::duration_cast<std::chrono::nanoseconds>(next_tick_time - t).count(), shutdown);
         }
       }
       if (interrupted) {

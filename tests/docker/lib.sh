@@ -51,7 +51,7 @@ dk_init() {
   for p in swarm-world swarm-planner swarm-agent; do
     [ -x "$build/bin/$p" ] || dk_fail "$build/bin/$p is missing: build the tree first"
   done
-  dk_compose_files=("${dk_compose_files[@]}")
+  dk_compose_files=("${dk_compose_files[@]+"${dk_compose_files[@]}"}")
   dk_project="swarmnet-test-$dk_name-$$"
   dk_tag="swarmnet:test-$dk_name-$$"
   dk_out="$build/tests/docker/$dk_name"
@@ -70,7 +70,7 @@ dk_init() {
   export SWARM_LOG_LEVEL=${SWARM_LOG_LEVEL:-info}
   # Compose reads docker/.env when it exists; every setting it holds is given here instead.
   dk_log "project $dk_project, DDS domain $dk_domain, output $dk_out (compose: ${dk_compose_cmd[*]})"
-  "$dk_root/docker/build.sh" "$build" --tag "$dk_tag" --no-env >"$dk_out/build.log" 2>&1 ||
+  "$dk_root/docker/build.sh" "$build" --no-build --tag "$dk_tag" --no-env >"$dk_out/build.log" 2>&1 ||
     { cat "$dk_out/build.log" >&2; dk_fail "docker/build.sh failed"; }
 }
 
@@ -117,7 +117,7 @@ dk_container() {
 dk_wait_log() {
   local c=$1 re=$2 end=$((SECONDS + $3))
   while :; do
-    docker logs "$c" 2>&1 | grep -Eq -- "$re" && return 0
+    docker logs "$c" 2>&1 | grep -E -- "$re" >/dev/null && return 0  # no -q: docker logs must not die of SIGPIPE (pipefail)
     [ "$SECONDS" -lt "$end" ] || return 1
     sleep 0.2
   done

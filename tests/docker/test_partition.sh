@@ -34,6 +34,17 @@ grep -q "UAV $uav lost at" <(docker logs "$world" 2>&1) || dk_fail "the world ne
 dk_wait_log "$world" "UAV $uav (taken back|rejoin|re-admitted|back)" 15 ||
   dk_fail "the world did not take UAV $uav back within 15 s of the reconnect"
 dk_log "ok: the world took UAV $uav back: $(docker logs "$world" 2>&1 | grep -E "UAV $uav (taken back|rejoin|re-admitted|back)" | head -n 1 | sed 's/^.*\] //')"
+# The agent flies on: it logs "flying from tick N" again once the world's states reach it.
+end=$((SECONDS + 10))
+until [ "$(docker logs "$victim" 2>&1 | grep -c "flying from tick")" -ge 2 ]; do
+  if [ "$SECONDS" -ge "$end" ]; then
+    said=$(docker logs "$victim" 2>&1 | grep -v ddsi_udp_conn_write | grep -E "\[(warning|error)\]" | tail -n 1 | sed 's/^.*\] //')
+    last=$(docker logs "$victim" 2>&1 | grep -v ddsi_udp_conn_write | tail -n 1 | sed 's/^.*\] //')
+    dk_fail "the agent of UAV $uav did not fly on within 10 s of the reconnect; it said '$said', then '$last'"
+  fi
+  sleep 0.2
+done
+dk_log "ok: agent: $(docker logs "$victim" 2>&1 | grep "flying from tick" | tail -n 1 | sed 's/^.*\] //')"
 world_rc=$(dk_wait_exit "$world" 120) || dk_fail "the world did not end within 120 s"
 [ -f "$dk_out/out/report.json" ] || dk_fail "no report.json (world exit code $world_rc)"
 dk_log "world exit code $world_rc; UAVs: $(report_statuses)"

@@ -40,7 +40,7 @@ dk_log "ok: eleventh agent: $(docker logs "$extra" 2>&1 | grep "no free slot" | 
 extra_rc=$(dk_wait_exit "$extra" 20) || dk_fail "the refused agent did not end within 20 s"
 [ "$extra_rc" -ne 0 ] || dk_fail "the refused agent ended with exit code 0"
 dk_log "ok: the refused agent ended with exit code $extra_rc"
-docker logs "$extra" 2>&1 | grep -q "granted by the world" && dk_fail "the refused agent was granted a slot too"
+docker logs "$extra" 2>&1 | grep "granted by the world" >/dev/null && dk_fail "the refused agent was granted a slot too"
 
 world_rc=$(dk_wait_exit "$world" 120) || dk_fail "the world did not end within 120 s"
 [ -f "$dk_out/out/report.json" ] || dk_fail "no report.json (world exit code $world_rc)"

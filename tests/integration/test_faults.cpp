@@ -261,3 +261,27 @@ TEST_CASE("10% transmit loss: the realtime mission still completes without threa
   CHECK(readFile(out + "/cyclonedds-lossy.xml").find("<XmitLossiness>100</XmitLossiness>") != std::string::npos);
   CHECK(processesOnDomain(domain.id()).empty());
 }
+
+TEST_CASE("an agent paused like a partition is lost, then taken back when it heals", "[fault][partition]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-pause");
+  // SIGSTOP silences the agent as a network partition would (its lease runs out); SIGCONT heals it.
+  const auto res = runSwarm(kPaper, out, domain.id(), "--mode realtime --pause 5@4 --resume 5@7");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  CHECK(uav(r, 5)["status"] == "arrived");
+  REQUIRE(uav(r, 5)["lost_time_s"].is_number());
+  CHECK(uav(r, 5)["lost_time_s"].get<double>() >= 4.0);
+  CHECK(uav(r, 5)["lost_time_s"].get<double>() <= 4.0 + kDetectionBound + 0.1);
+  const auto pause = faultsOf(r, "pause", 5);
+  REQUIRE(pause.size() == 1);
+  CHECK(pause[0]["detection_delay_s"].get<double>() <= kDetectionBound);
+  const auto resume = faultsOf(r, "resume", 5);
+  REQUIRE(resume.size() == 1);
+  CHECK(resume[0]["outcome"] == "the agent took its UAV back");
+  CHECK(processesOnDomain(domain.id()).empty());
+}
