@@ -92,6 +92,7 @@ struct AgentApp::Impl {
   std::optional<Clock::time_point> first_refusal;
   std::string refusal;               ///< set when the agent must give up
   bool world_gone_logged = false;
+  dds_instance_handle_t world_writer = 0; ///< the writer of this UAV's world states (the world's)
   // Mission state
   std::optional<Scenario> offered;   ///< newest mission seen, not yet flown
   std::uint64_t offered_run_id = 0;
@@ -271,9 +272,18 @@ struct AgentApp::Impl {
     r_world.take([&](const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
       if (!info.valid_data) {
         if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished && m.id == id) {
-          worldGone(); // the world's state writer lost its liveliness (or the world left)
+          // Only the world's own writer can say the world is gone (its liveliness lost, or it
+          // left); a dispose from any other writer is a rogue sample.
+          if (info.publication_handle != 0 && world_writer != 0 && info.publication_handle != world_writer) {
+            dropSample("world state: a dispose of UAV " + std::to_string(m.id) + " from a writer that is not the world's");
+          } else {
+            worldGone();
+          }
         }
         return;
+      }
+      if (m.id == id) {
+        world_writer = info.publication_handle;
       }
       if (!mission) {
         early_world[m.id] = m; // the first state can come before the grant: keep it for the start

@@ -472,14 +472,11 @@ TEST_CASE("rogue samples on the wire are dropped, counted and warned about at a 
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
-// Known bugs, hidden (run them by tag: integration_rogue "[known-bug]"). Each fails today; each
-// becomes a plain test once world_app.cpp / agent_app.cpp are fixed.
+// Two bugs this test file found, fixed, and kept fixed.
 
-TEST_CASE("known bug: an agent state with a tick from the past is dropped by the agents and the world",
-          "[.][integration][fault][rogue][known-bug]") {
-  // agent_app.cpp onPeerState() checks id, finiteness and speed but never the tick (nor the nonce):
-  // a neighbour state 100 ticks old replaces the newest one in `peers` and, in realtime, feeds the
-  // neighbour behaviour of the next command. world_app.cpp's agent-state reader has no tick check either.
+TEST_CASE("an agent state with a tick from the past is dropped by the agents and the world",
+          "[integration][fault][rogue]") {
+  // Once, a neighbour state 100 ticks old replaced the newest one and fed the next command.
   DomainLease domain;
   const auto out = freshDir("rogue-past-tick");
   const auto launcher_log = out + ".launcher.log";
@@ -504,12 +501,9 @@ TEST_CASE("known bug: an agent state with a tick from the past is dropped by the
   CHECK(swarm->wait(90.0) == 0);
 }
 
-TEST_CASE("known bug: a rogue dispose of UAV 1's world state does not ground its agent",
-          "[.][integration][fault][rogue][known-bug]") {
-  // agent_app.cpp r_world: any not-alive instance state of its own id (here a dispose by a writer that
-  // is not the world's) is taken for "the world is gone": the agent stops commanding, while the world
-  // still flies UAV 1 as active on its last command (realtime keeps the newest command for ever):
-  // UAV 1 drifts off, enters a threat, and the mission fails at the time limit.
+TEST_CASE("a rogue dispose of UAV 1's world state does not ground its agent",
+          "[integration][fault][rogue]") {
+  // Once, any not-alive instance state of its own id was taken for "the world is gone".
   DomainLease domain;
   const auto out = freshDir("rogue-dispose");
   const auto launcher_log = out + ".launcher.log";
