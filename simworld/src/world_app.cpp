@@ -614,7 +614,16 @@ struct WorldApp::Impl {
     report.wall_time_s = std::chrono::duration<double>(Clock::now() - flight_start).count();
     report.end_reason = end_reason;
     for (const auto& f : faults) {
-      report.faults.push_back(f.record);
+      FaultRecord rec = f.record;
+      if (rec.t_detected < 0.0) {
+        // Faults the world does not see directly: say what the swarm did.
+        if (rec.kind == "kill-planner" || rec.kind == "restart-planner") {
+          rec.outcome = route ? fmt::format("the swarm kept route {:#010x}", route->version) : "no route was ever published";
+        } else if (rec.kind == "kill" || rec.kind == "pause") {
+          rec.outcome = "not detected: the UAV was not flying (or the run ended first)";
+        }
+      }
+      report.faults.push_back(rec);
     }
     report.dropped_samples = dropped;
     if (route) {
