@@ -118,16 +118,9 @@ struct AgentApp::Impl {
   std::map<std::uint32_t, swarmnet_msg_UavState> early_peers;      ///< neighbour states seen before the start
   std::optional<Status> status;
   bool finished = false;
-  RateLimiter bad_limiter;
-  std::uint64_t dropped = 0;
+  DroppedSamples dropped{log};
 
-  void dropSample(const std::string& why) {
-    ++dropped;
-    std::uint64_t held = 0;
-    if (bad_limiter.allow(held)) {
-      log->warn("dropped a bad sample: {} ({} more since the last warning, {} in all)", why, held, dropped);
-    }
-  }
+  void dropSample(const std::string& why) { dropped.drop(why); }
 
   std::uint32_t uavCount() const { return mission ? static_cast<std::uint32_t>(mission->uavs.size()) : 0; }
 

@@ -33,4 +33,12 @@ bool RateLimiter::allow(std::uint64_t& suppressed) {
   return false;
 }
 
+void DroppedSamples::drop(const std::string& why) {
+  ++count_;
+  std::uint64_t held = 0;
+  if (limiter_.allow(held)) {
+    log_->warn("dropped a bad sample: {} ({} more since the last warning, {} in all)", why, held, count_);
+  }
+}
+
 } // namespace swarmnet

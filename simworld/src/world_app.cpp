@@ -118,18 +118,11 @@ struct WorldApp::Impl {
   std::optional<RouteData> route;
   bool running = false;
   bool status_dirty = true;
-  RateLimiter bad_sample_limiter;
-  std::uint64_t dropped = 0;
+  DroppedSamples dropped{log};
   std::vector<InjectedFault> faults;
   std::map<std::uint64_t, std::uint32_t> slot_of; ///< agent nonce -> UAV id it holds
 
-  void dropSample(const std::string& why) {
-    ++dropped;
-    std::uint64_t held = 0;
-    if (bad_sample_limiter.allow(held)) {
-      log->warn("dropped a bad sample: {} ({} more dropped since the last warning, {} in all)", why, held, dropped);
-    }
-  }
+  void dropSample(const std::string& why) { dropped.drop(why); }
 
   static std::int64_t wallNowNs() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -625,7 +618,7 @@ struct WorldApp::Impl {
       }
       report.faults.push_back(rec);
     }
-    report.dropped_samples = dropped;
+    report.dropped_samples = dropped.count();
     if (route) {
       report.route.present = true;
       report.route.waypoints = route->waypoints;

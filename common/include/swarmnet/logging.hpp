@@ -27,4 +27,18 @@ class RateLimiter {
   std::uint64_t held_ = 0;
 };
 
+/// Bad samples from the wire: each is counted, and warned about at most once per second
+/// ("dropped a bad sample: <why> (N more since the last warning, M in all)").
+class DroppedSamples {
+ public:
+  explicit DroppedSamples(std::shared_ptr<spdlog::logger> log) : log_(std::move(log)) {}
+  void drop(const std::string& why);
+  std::uint64_t count() const { return count_; }
+
+ private:
+  std::shared_ptr<spdlog::logger> log_;
+  RateLimiter limiter_;
+  std::uint64_t count_ = 0;
+};
+
 } // namespace swarmnet
