@@ -10,7 +10,6 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-option(SWARMNET_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 find_package(CycloneDDS 0.10 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
