@@ -34,6 +34,6 @@ swarmnet_integration_tests(integration_rogue "integration;fault" 300)
 
 # Scripted faults: kill, restart, planner and world loss, lossy network.
 add_executable(integration_faults test_faults.cpp)
-target_link_libraries(integration_faults PRIVATE swarmnet_harness swarmnet_catch_main)
+target_link_libraries(integration_faults PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
 add_dependencies(integration_faults swarm-world swarm-planner swarm-agent swarm-fault)
 swarmnet_integration_tests(integration_faults "integration;fault" 600)

@@ -3,8 +3,13 @@
 // Each asserts from the report (and the logs where the report cannot say it) what must hold.
 #include "harness.hpp"
 
+#include "swarmnet/qos.hpp"
+#include "swarmnet/topics.hpp"
+
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <csignal>
 
 using namespace swarmnet;
@@ -283,5 +288,60 @@ TEST_CASE("an agent paused like a partition is lost, then taken back when it hea
   const auto resume = faultsOf(r, "resume", 5);
   REQUIRE(resume.size() == 1);
   CHECK(resume[0]["outcome"] == "the agent took its UAV back");
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("the status topic tells a monitor of the loss as it happens", "[fault][status]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-status");
+  // A monitor on the bus, as a user's would be: the swarm status, read while the run goes on.
+  dds::Participant pp(dds::DomainOptions{static_cast<std::uint32_t>(domain.id()), ""});
+  dds::SwarmTopics topics(pp, qos::kDefaultLease);
+  dds::Reader<swarmnet_msg_SwarmStatus> status(pp, topics.status, qos::status());
+  dds::ReadCondition cond(status.get());
+  dds::WaitSet ws(pp);
+  ws.attach(cond.get(), 1);
+  Process swarm({SWARMNET_SOURCE_DIR "/scripts/run_swarm.sh", SWARMNET_SOURCE_DIR "/" + kPaper, "--mode", "realtime",
+                 "--kill", "3@4", "--no-build", "--build-dir", SWARMNET_BUILD_DIR, "--domain", std::to_string(domain.id()),
+                 "--out", out},
+                out + ".launcher.log");
+  bool saw_all_ten = false;
+  bool saw_loss = false;
+  double t_loss = -1.0;
+  bool finished = false;
+  bool success = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!finished && std::chrono::steady_clock::now() < deadline) {
+    ws.wait(DDS_MSECS(200));
+    status.take([&](const swarmnet_msg_SwarmStatus& s, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        return;
+      }
+      const std::vector<std::uint32_t> ids(s.active_ids._buffer, s.active_ids._buffer + s.active_ids._length);
+      if (s.phase == swarmnet_msg_RUN_RUNNING && s.active_count == 10 && ids.size() == 10) {
+        saw_all_ten = true;
+      }
+      if (s.phase == swarmnet_msg_RUN_RUNNING && s.lost_count == 1 && !saw_loss) {
+        saw_loss = true;
+        t_loss = s.t;
+        CHECK(s.active_count == 9);
+        CHECK(std::find(ids.begin(), ids.end(), 3u) == ids.end());
+      }
+      if (s.phase == swarmnet_msg_RUN_FINISHED) {
+        finished = true;
+        success = s.success;
+        CHECK(s.lost_count == 1);
+        CHECK(s.threat_entries == 0);
+        CHECK(s.collisions == 0);
+      }
+    });
+  }
+  CHECK(saw_all_ten);
+  REQUIRE(saw_loss);
+  CHECK(t_loss >= 4.0);
+  CHECK(t_loss <= 4.0 + kDetectionBound + 0.2); // realtime: simulated time is wall time
+  CHECK(finished);
+  CHECK(success);
+  CHECK(swarm.wait(30.0) == 0);
   CHECK(processesOnDomain(domain.id()).empty());
 }
