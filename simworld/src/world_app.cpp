@@ -216,7 +216,7 @@ struct WorldApp::Impl {
       }
       if (!available(requested)) {
         answer(nonce, 0, "UAV id " + std::to_string(requested) + " is out of the mission (lost at t = " +
-                             fmt::format("{:.2f}", sim.report().uavs[requested - 1].lost_time_s) + " s, grace period over)");
+                             fmt::format("{:.2f}", sim.lostTime(requested)) + " s, grace period over)");
         return;
       }
       id = requested;

@@ -35,6 +35,13 @@ std::vector<nlohmann::json> faultsOf(const nlohmann::json& report, const std::st
   return out;
 }
 
+/// All ten UAVs arrived, with no threat entry and no collision.
+void checkAllArrivedSafely(const nlohmann::json& r) {
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+}
+
 /// Every UAV not in `lost` arrived, those in `lost` are reported lost at about `at` (seconds), and
 /// each kill was detected within the bound; no threat entry, no collision.
 void checkLost(const nlohmann::json& r, const std::map<int, double>& lost) {
@@ -108,9 +115,7 @@ TEST_CASE("an agent restarted within the grace period takes its UAV back", "[fau
   INFO(res.output);
   REQUIRE(res.exit_code == 0);
   const auto r = readJson(out + "/report.json");
-  CHECK(r["arrived_count"] == 10);
-  CHECK(r["threat_entries_total"] == 0);
-  CHECK(r["collisions"] == 0);
+  checkAllArrivedSafely(r);
   CHECK(uav(r, 4)["status"] == "arrived");
   CHECK(uav(r, 4)["lost_time_s"].get<double>() >= 4.0); // it was lost, then came back
   const auto kill = faultsOf(r, "kill", 4);
@@ -156,9 +161,7 @@ TEST_CASE("planner killed and restarted: the swarm keeps its route, the same ver
   INFO(res.output);
   REQUIRE(res.exit_code == 0);
   const auto r = readJson(out + "/report.json");
-  CHECK(r["arrived_count"] == 10);
-  CHECK(r["threat_entries_total"] == 0);
-  CHECK(r["collisions"] == 0);
+  checkAllArrivedSafely(r);
   CHECK(faultsOf(r, "kill-planner", 0).size() == 1);
   CHECK(faultsOf(r, "restart-planner", 0).size() == 1);
   // Both planner processes published the same route version (same inputs).
@@ -240,9 +243,7 @@ TEST_CASE("world killed: agents hold, say so, and fly the next world's run", "[f
                  env);
   CHECK(world2.wait(120.0) == 0);
   const auto r = readJson(out + "/second/report.json");
-  CHECK(r["arrived_count"] == 10);
-  CHECK(r["threat_entries_total"] == 0);
-  CHECK(r["collisions"] == 0);
+  checkAllArrivedSafely(r);
   for (int id = 1; id <= 10; ++id) {
     INFO("agent " << id);
     CHECK(agents[id - 1]->wait(20.0) == 0); // a clean exit at the end of the run: no core dump
@@ -260,9 +261,7 @@ TEST_CASE("10% transmit loss: the realtime mission still completes without threa
   INFO(res.output);
   REQUIRE(res.exit_code == 0);
   const auto r = readJson(out + "/report.json");
-  CHECK(r["arrived_count"] == 10);
-  CHECK(r["threat_entries_total"] == 0);
-  CHECK(r["collisions"] == 0);
+  checkAllArrivedSafely(r);
   CHECK(readFile(out + "/cyclonedds-lossy.xml").find("<XmitLossiness>100</XmitLossiness>") != std::string::npos);
   CHECK(processesOnDomain(domain.id()).empty());
 }
@@ -275,9 +274,7 @@ TEST_CASE("an agent paused like a partition is lost, then taken back when it hea
   INFO(res.output);
   REQUIRE(res.exit_code == 0);
   const auto r = readJson(out + "/report.json");
-  CHECK(r["arrived_count"] == 10);
-  CHECK(r["threat_entries_total"] == 0);
-  CHECK(r["collisions"] == 0);
+  checkAllArrivedSafely(r);
   CHECK(uav(r, 5)["status"] == "arrived");
   REQUIRE(uav(r, 5)["lost_time_s"].is_number());
   CHECK(uav(r, 5)["lost_time_s"].get<double>() >= 4.0);

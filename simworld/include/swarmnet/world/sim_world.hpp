@@ -39,6 +39,8 @@ class SimWorld {
   void markLost(std::uint32_t id);
   /// A Lost UAV whose airframe is still there (within the grace period).
   bool reclaimable(std::uint32_t id) const;
+  /// [s] when the UAV was last lost (< 0: never).
+  double lostTime(std::uint32_t id) const { return lost_time_.at(id - 1); }
   /// A new agent takes a reclaimable UAV back: Lost -> Active (or Arrived). False if too late.
   bool reclaim(std::uint32_t id);
   /// [s] how long a lost UAV's airframe is kept for a restarted agent (default 5 s).
