@@ -1,6 +1,7 @@
 # Core: kinematics, hazard detection, swarm metrics and the run report (no DDS).
 add_library(swarmnet_world_core STATIC
   src/dynamics.cpp
+  src/hazards.cpp
   src/sim_world.cpp
   src/metrics.cpp
   src/report.cpp)

@@ -10,7 +10,8 @@ function(swarmnet_unit_test name)
 endfunction()
 
 swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp)
-target_link_libraries(unit_common PRIVATE swarmnet_core)
+# swarmnet_dds for convert.hpp: the behaviour parameters' YAML -> mission message -> scenario round trip.
+target_link_libraries(unit_common PRIVATE swarmnet_core swarmnet_dds)
 target_compile_definitions(unit_common PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 swarmnet_unit_test(unit_planner unit/test_planner.cpp)
@@ -26,3 +27,7 @@ target_link_libraries(unit_world PRIVATE swarmnet_world_core nlohmann_json::nloh
 add_subdirectory(integration)
 add_subdirectory(fuzz)
 add_subdirectory(docker)
+
+swarmnet_unit_test(unit_tools unit/test_scenario_gen.cpp unit/test_campaign.cpp)
+target_link_libraries(unit_tools PRIVATE swarmnet_scenario_gen swarmnet_planner_core swarmnet_campaign nlohmann_json::nlohmann_json)
+target_compile_definitions(unit_tools PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -157,6 +157,7 @@ struct AgentApp::Impl {
     behavior.setParams(mission->behavior);
     behavior.setThreats(mission->threats);
     behavior.setTarget(mission->target);
+    behavior.setArrival(mission->world.target_radius, mission->uavs.size());
     route_version = 0;
     flying = false;
     finished = false;

@@ -134,6 +134,95 @@ Vec2 neighbourTerm(std::uint32_t self_id, const Vec2& self, const std::vector<Ne
 }
 
 // ---------------------------------------------------------------------------------------------
+Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::vector<Neighbour>& others,
+                    const BehaviorParams& p) {
+  if (!isFinite(self.position)) {
+    return Vec2::Zero();
+  }
+  const Vec2 vi = isFinite(self.velocity) ? self.velocity : Vec2(Vec2::Zero());
+  const double r = nonNeg(p.sense_radius);
+  const double rs = std::min(nonNeg(p.separation_radius), r);
+  const double gain = nonNeg(p.separation_gain);
+  const double brake = nonNeg(p.separation_brake_accel);
+  const double stop = nonNeg(p.separation_stop);
+  const double tau = std::max(nonNeg(p.response_time), 1e-3); // [s]
+  const double horizon = nonNeg(p.avoid_horizon);
+  const double avoid = nonNeg(p.avoid_distance);
+
+  std::vector<const Neighbour*> nb;
+  nb.reserve(others.size());
+  for (const Neighbour& o : others) {
+    if (o.id == self_id || !isFinite(o.position)) {
+      continue;
+    }
+    if (safeNorm(o.position - self.position) < r) {
+      nb.push_back(&o);
+    }
+  }
+  std::sort(nb.begin(), nb.end(), [](const Neighbour* a, const Neighbour* b) { return neighbourLess(*a, *b); });
+
+  Vec2 sum = Vec2::Zero();
+  for (const Neighbour* o : nb) {
+    const Vec2 diff = o->position - self.position;
+    const double dist = safeNorm(diff);
+    const Vec2 toward = unitOr(diff, onTopDirection(self_id, o->id)); // unit(qj - qi)
+    if (dist < rs) {
+      sum -= toward * (gain * (rs - dist)); // repulsion, in full for each neighbour
+    }
+    if (brake > 0.0) {
+      const Vec2 vj = isFinite(o->velocity) ? o->velocity : Vec2(Vec2::Zero());
+      const double closing = (vi - vj).dot(toward); // [m/s] > 0: coming closer
+      if (closing > 0.0) {
+        const double room = std::max(dist - stop, 1e-3); // [m]
+        const double needed = closing * closing / (2.0 * room); // [m/s^2]
+        if (needed > brake) {
+          sum -= toward * (tau * needed);
+        }
+      }
+    }
+    if (horizon > 0.0 && avoid > 0.0) {
+      // Avoidance of a predicted close approach (Reynolds 1999's unaligned collision avoidance,
+      // reciprocal as in van den Berg et al.'s ORCA): j's position relative to i, diff + w t,
+      // with w = vj - vi; closest approach at t* within the horizon.
+      const Vec2 vj = isFinite(o->velocity) ? o->velocity : Vec2(Vec2::Zero());
+      const Vec2 w = vj - vi;
+      const double w2 = w.squaredNorm();
+      if (w2 > kCoincidentEps) {
+        const double t_star = std::clamp(-diff.dot(w) / w2, 0.0, horizon);
+        if (t_star > 0.0) {
+          const Vec2 miss = diff + w * t_star; // [m] j relative to i at the closest approach
+          const double m = safeNorm(miss);
+          if (m < avoid) {
+            // Head-on (no miss direction): each keeps to its right of the relative motion.
+            const Vec2 right(w.y(), -w.x());
+            const Vec2 dir = unitOr(miss, unitOr(-right, Vec2::UnitX()));
+            // Half the change of relative velocity that makes the miss `avoid` at t*.
+            sum -= dir * (0.5 * (avoid - m) / t_star);
+          }
+        }
+      }
+    }
+  }
+  return finiteOr0(sum);
+}
+
+Vec2 settleTerm(const Vec2& self, const Vec2& target, double inner, double outer, const BehaviorParams& p) {
+  if (!isFinite(self) || !isFinite(target)) {
+    return Vec2::Zero();
+  }
+  const double gain = nonNeg(p.settle_gain);
+  const Vec2 diff = self - target;
+  const double dist = safeNorm(diff);
+  if (dist < inner) {
+    return finiteOr0(unitOr(diff, Vec2::UnitX()) * (gain * (inner - dist)));
+  }
+  if (dist > outer) {
+    return finiteOr0(unitOr(diff, Vec2::Zero()) * (-gain * (dist - outer)));
+  }
+  return Vec2::Zero();
+}
+
+// ---------------------------------------------------------------------------------------------
 Vec2 threatTerm(const Vec2& self, const Vec2& velocity, const std::vector<Threat>& threats,
                 const BehaviorParams& p) {
   if (!isFinite(self)) {
@@ -163,22 +252,10 @@ Vec2 threatTerm(const Vec2& self, const Vec2& velocity, const std::vector<Threat
 }
 
 // ---------------------------------------------------------------------------------------------
-double arrivalScale(const Vec2& self, const Vec2& final_target, const BehaviorParams& p) {
-  const double ar = nonNeg(p.arrival_radius);
-  if (!(ar > 0.0)) {
-    return 1.0;
-  }
-  const double dist = safeNorm(final_target - self);
-  if (!std::isfinite(dist)) {
-    return 1.0; // NaN or overflow: far away
-  }
-  return std::min(1.0, dist / ar);
-}
-
-Vec2 migrationTerm(const Vec2& self, const Vec2& goal, const Vec2& final_target, const BehaviorParams& p) {
+Vec2 migrationTerm(const Vec2& self, const Vec2& goal, const BehaviorParams& p) {
   const double v = nonNeg(p.migration_speed);
   const Vec2 dir = unitOr(goal - self, Vec2::Zero()); // zero at the goal
-  return finiteOr0(dir * (v * arrivalScale(self, final_target, p)));
+  return finiteOr0(dir * v);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -260,9 +337,14 @@ Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const Behavio
 
 // ---------------------------------------------------------------------------------------------
 void combineTerms(BehaviorTerms& t, const Vec2& velocity, const BehaviorParams& p) {
-  const Vec2 sum = nonNeg(p.w_neighbour) * t.neighbour + nonNeg(p.w_threat) * t.threat +
-                   nonNeg(p.w_migration) * t.migration + nonNeg(p.w_path) * t.path;
-  t.desired_velocity = clampNormSafe(sum, nonNeg(p.max_speed));
+  // Prioritised allocation (Reynolds 1987): separation takes the speed budget first, the other
+  // terms share what is left, so no sum of pulls can cancel a push away from a close neighbour.
+  const double max_speed = nonNeg(p.max_speed);
+  const Vec2 first = clampNormSafe(nonNeg(p.w_separation) * t.separation, max_speed);
+  const Vec2 rest = nonNeg(p.w_neighbour) * t.neighbour + nonNeg(p.w_threat) * t.threat +
+                    nonNeg(p.w_migration) * t.migration + nonNeg(p.w_path) * t.path +
+                    nonNeg(p.w_settle) * t.settle;
+  t.desired_velocity = first + clampNormSafe(rest, std::max(0.0, max_speed - safeNorm(first)));
   // response_time is validated > 0; guard anyway so 0 cannot divide (1 ms floor).
   const double tau = std::max(nonNeg(p.response_time), 1e-3); // [s]
   const Vec2 v = isFinite(velocity) ? velocity : Vec2::Zero();
@@ -311,6 +393,24 @@ void SwarmBehavior::setRoute(std::vector<Vec2> waypoints) {
   progress_ = 0.0;
 }
 
+void SwarmBehavior::setArrival(double target_radius, std::size_t swarm_size) {
+  if (std::isfinite(target_radius) && target_radius >= 0.0) {
+    arrival_radius_ = target_radius;
+  }
+  swarm_size_ = swarm_size;
+}
+
+double SwarmBehavior::settleInner() const { return arrival_radius_ + nonNeg(params_.settle_margin); }
+
+double SwarmBehavior::settleOuter() const {
+  // The ring [inner, outer] holds the swarm at spacing d with room to spare: each UAV takes a
+  // hexagonal cell of (sqrt 3 / 2) d^2, twice that for slack.
+  const double inner = settleInner();
+  const double d = nonNeg(params_.desired_distance);
+  const double cell = std::sqrt(3.0) * d * d; // [m^2] 2 x (sqrt 3 / 2) d^2
+  return std::sqrt(inner * inner + static_cast<double>(swarm_size_) * cell / kTwoPi * 2.0);
+}
+
 void SwarmBehavior::setProgressWindow(double window) {
   if (std::isfinite(window) && window >= 0.0) {
     window_ = window;
@@ -338,24 +438,41 @@ BehaviorTerms SwarmBehavior::update(std::uint32_t self_id, const Kinematics& sel
     }
   }
   t.neighbour = neighbourTerm(self_id, q, scratch_, params_);
+  t.separation = separationTerm(self_id, self, scratch_, params_);
   t.threat = threatTerm(q, self.velocity, threats_, params_);
 
-  const double arrival = arrivalScale(q, target_, params_);
+  if (!arrived_ && safeNorm(q - target_) <= arrival_radius_) {
+    arrived_ = true; // latched, as the world counts it
+  }
+  if (arrived_) {
+    // Arrived: no more migration or path following; settle in the region around the target.
+    t.settle = settleTerm(q, target_, settleInner(), settleOuter(), params_);
+    goal_ = target_;
+    combineTerms(t, self.velocity, params_);
+    return t;
+  }
+
   if (hasRoute()) {
     // Progress: projection of the current position on [progress, progress + window]; never back.
-    const Polyline::Projection proj = projectOnWindow(route_, q, progress_, progress_ + window_);
+    // A UAV far from that window (the flank of a wide swarm, or one held back by the crowd while
+    // the route doubled back past it) takes the nearest point anywhere ahead instead, when that
+    // is nearer by more than the path radius: a hairpin's other leg is never nearer than the leg
+    // a UAV flies along, so it still cannot jump there.
+    Polyline::Projection proj = projectOnWindow(route_, q, progress_, progress_ + window_);
+    const Polyline::Projection ahead = projectOnWindow(route_, q, progress_, route_.length());
+    if (ahead.distance + nonNeg(params_.path_radius) < proj.distance) {
+      proj = ahead;
+    }
     if (proj.s > progress_) {
       progress_ = proj.s;
     }
     goal_ = pointAtSafe(route_, progress_ + nonNeg(params_.migration_lookahead));
-    // Reynolds projection in the same window. Scaled by the arrival factor: at the route's end the
-    // path degenerates to its end point, and an unscaled seek (v toward the end point from anyone
-    // outside path_radius) would squeeze the whole swarm onto the target at full speed.
-    t.path = pathFollowTerm(self, route_, params_, progress_, progress_ + window_) * arrival;
+    // Reynolds projection in the same window.
+    t.path = pathFollowTerm(self, route_, params_, progress_, progress_ + window_);
   } else {
     goal_ = target_;
   }
-  t.migration = migrationTerm(q, goal_, target_, params_);
+  t.migration = migrationTerm(q, goal_, params_);
 
   combineTerms(t, self.velocity, params_);
   return t;

@@ -1,8 +1,38 @@
 #include "swarmnet/convert.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <iterator>
+#include <type_traits>
 
 namespace swarmnet {
+
+namespace {
+// The behaviour parameters cross by name: each line of behavior_params.def names both the C++
+// member and the IDL field (idl/Mission.idl, struct BehaviorParams). A listed field the IDL lacks
+// does not compile; these checks catch the rest: the IDL struct holds exactly the listed fields,
+// all double, in the listed order (the wire order of the @final struct).
+#define SWARMNET_BEHAVIOR_PARAM(member, ...)                                           \
+  static_assert(std::is_same_v<decltype(swarmnet_msg_BehaviorParams::member), double>, \
+                "idl/Mission.idl BehaviorParams." #member " must be a double");
+#include "swarmnet/behavior_params.def"
+constexpr std::size_t kIdlBehaviorOffsets[] = {
+#define SWARMNET_BEHAVIOR_PARAM(member, ...) offsetof(swarmnet_msg_BehaviorParams, member),
+#include "swarmnet/behavior_params.def"
+};
+constexpr bool idlBehaviorInListOrder() {
+  for (std::size_t i = 0; i < std::size(kIdlBehaviorOffsets); ++i) {
+    if (kIdlBehaviorOffsets[i] != i * sizeof(double)) {
+      return false;
+    }
+  }
+  return true;
+}
+static_assert(sizeof(swarmnet_msg_BehaviorParams) == std::size(kIdlBehaviorOffsets) * sizeof(double),
+              "idl/Mission.idl BehaviorParams has a field that behavior_params.def does not list");
+static_assert(idlBehaviorInListOrder(),
+              "idl/Mission.idl BehaviorParams must hold its fields in the order of behavior_params.def");
+} // namespace
 
 MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(s.name) {
   for (const auto& t : s.threats) {
@@ -24,26 +54,8 @@ MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(
   msg_.planner.k = s.planner.k;
   msg_.planner.mode = s.planner.mode == CostMode::Paper ? swarmnet_msg_COST_PAPER : swarmnet_msg_COST_SAFE;
   msg_.planner.clearance = s.planner.clearance;
-  const auto& b = s.behavior;
-  auto& m = msg_.behavior;
-  m.desired_distance = b.desired_distance;
-  m.sense_radius = b.sense_radius;
-  m.safety_margin = b.safety_margin;
-  m.migration_speed = b.migration_speed;
-  m.max_speed = b.max_speed;
-  m.max_accel = b.max_accel;
-  m.threat_push_max = b.threat_push_max;
-  m.threat_gain = b.threat_gain;
-  m.path_radius = b.path_radius;
-  m.path_predict_time = b.path_predict_time;
-  m.path_lookahead = b.path_lookahead;
-  m.migration_lookahead = b.migration_lookahead;
-  m.arrival_radius = b.arrival_radius;
-  m.response_time = b.response_time;
-  m.w_neighbour = b.w_neighbour;
-  m.w_threat = b.w_threat;
-  m.w_migration = b.w_migration;
-  m.w_path = b.w_path;
+#define SWARMNET_BEHAVIOR_PARAM(member, ...) msg_.behavior.member = s.behavior.member;
+#include "swarmnet/behavior_params.def"
 }
 
 Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
@@ -65,26 +77,8 @@ Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
   s.planner.k = msg.planner.k;
   s.planner.mode = msg.planner.mode == swarmnet_msg_COST_PAPER ? CostMode::Paper : CostMode::Safe;
   s.planner.clearance = msg.planner.clearance;
-  const auto& m = msg.behavior;
-  auto& b = s.behavior;
-  b.desired_distance = m.desired_distance;
-  b.sense_radius = m.sense_radius;
-  b.safety_margin = m.safety_margin;
-  b.migration_speed = m.migration_speed;
-  b.max_speed = m.max_speed;
-  b.max_accel = m.max_accel;
-  b.threat_push_max = m.threat_push_max;
-  b.threat_gain = m.threat_gain;
-  b.path_radius = m.path_radius;
-  b.path_predict_time = m.path_predict_time;
-  b.path_lookahead = m.path_lookahead;
-  b.migration_lookahead = m.migration_lookahead;
-  b.arrival_radius = m.arrival_radius;
-  b.response_time = m.response_time;
-  b.w_neighbour = m.w_neighbour;
-  b.w_threat = m.w_threat;
-  b.w_migration = m.w_migration;
-  b.w_path = m.w_path;
+#define SWARMNET_BEHAVIOR_PARAM(member, ...) s.behavior.member = msg.behavior.member;
+#include "swarmnet/behavior_params.def"
   validateScenario(s);
   return s;
 }

@@ -1,17 +1,68 @@
 #include "swarmnet/scenario.hpp"
 
+#include "swarmnet/params.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstddef>
 #include <fstream>
-#include <map>
+#include <iterator>
 #include <set>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace swarmnet {
 
 const char* toString(ClockMode m) { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
 const char* toString(CostMode m) { return m == CostMode::Paper ? "paper" : "safe"; }
+
+// The behaviour parameter table (swarmnet/params.hpp). It lives here, with its only reader, so
+// that the scenario loader stays this one file (tests/fuzz builds it from scenario.cpp alone).
+
+const char* toString(Bound b) { return b == Bound::Positive ? "> 0" : ">= 0"; }
+
+const std::vector<BehaviorParamSpec>& behaviorParamTable() {
+  static const std::vector<BehaviorParamSpec> table = {
+#define SWARMNET_BEHAVIOR_PARAM(member, yaml_key, bound, unit, doc) \
+  {#member, yaml_key, &BehaviorParams::member, Bound::bound, unit, doc},
+#include "swarmnet/behavior_params.def"
+  };
+  return table;
+}
+
+namespace {
+// The list is in the order of the struct's members. (That every member has a row is a unit test
+// in tests/unit/test_scenario.cpp: a member being added must not stop the build.)
+constexpr std::size_t kBehaviorOffsets[] = {
+#define SWARMNET_BEHAVIOR_PARAM(member, ...) offsetof(BehaviorParams, member),
+#include "swarmnet/behavior_params.def"
+};
+constexpr bool behaviorRowsInStructOrder() {
+  for (std::size_t i = 0; i < std::size(kBehaviorOffsets); ++i) {
+    if (kBehaviorOffsets[i] != i * sizeof(double)) {
+      return false;
+    }
+  }
+  return true;
+}
+static_assert(behaviorRowsInStructOrder(),
+              "behavior_params.def must list the members of struct BehaviorParams in their order, all double");
+} // namespace
+
+std::string describeBehaviorParams() {
+  const BehaviorParams defaults;
+  std::ostringstream os;
+  os << "| key | unit | bound | default | meaning |\n";
+  os << "|---|---|---|---|---|\n";
+  for (const auto& p : behaviorParamTable()) {
+    os << "| `behavior." << p.yaml_key << "` | " << p.unit << " | " << toString(p.bound) << " | "
+       << defaults.*p.member << " | " << p.doc << " |\n";
+  }
+  return os.str();
+}
 
 namespace {
 
@@ -129,6 +180,40 @@ class Reader {
   std::string source_;
 };
 
+/// Reads the table rows whose yaml_key starts with `prefix` ("" or "weights.") from the mapping
+/// `map` at `path` ("behavior", "behavior.weights"): first its keys are checked (allowed: the
+/// rows' next key part, a nested mapping's name included), then its own rows are read in table
+/// order, then each nested mapping, recursively. A row it does not give keeps its value.
+void readBehaviorParams(const Reader& r, const YAML::Node& map, const std::string& path, const std::string& prefix,
+                        BehaviorParams& bp) {
+  std::set<std::string> allowed;
+  std::vector<std::pair<std::string, double BehaviorParams::*>> own; // this mapping's own rows
+  std::vector<std::string> nested; // in table order of first appearance
+  for (const auto& p : behaviorParamTable()) {
+    const std::string key = p.yaml_key;
+    if (key.compare(0, prefix.size(), prefix) != 0) {
+      continue;
+    }
+    const auto dot = key.find('.', prefix.size());
+    const std::string name = key.substr(prefix.size(), dot == std::string::npos ? std::string::npos : dot - prefix.size());
+    const bool is_new = allowed.insert(name).second;
+    if (dot == std::string::npos) {
+      own.emplace_back(name, p.member);
+    } else if (is_new) {
+      nested.push_back(name);
+    }
+  }
+  r.checkKeys(map, path, allowed);
+  for (const auto& [name, member] : own) {
+    bp.*member = r.number(map, path, name, false, bp.*member);
+  }
+  for (const auto& name : nested) {
+    if (const YAML::Node sub = map[name]) {
+      readBehaviorParams(r, sub, path + "." + name, prefix + name + ".", bp);
+    }
+  }
+}
+
 } // namespace
 
 Scenario parseScenario(const std::string& text, const std::string& source) {
@@ -220,38 +305,7 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   }
 
   if (const YAML::Node b = root["behavior"]) {
-    auto& bp = s.behavior;
-    const std::map<std::string, double*> fields = {
-        {"d", &bp.desired_distance},
-        {"r", &bp.sense_radius},
-        {"l", &bp.safety_margin},
-        {"v", &bp.migration_speed},
-        {"max_speed", &bp.max_speed},
-        {"max_accel", &bp.max_accel},
-        {"threat_push_max", &bp.threat_push_max},
-        {"threat_gain", &bp.threat_gain},
-        {"path_radius", &bp.path_radius},
-        {"path_predict_time", &bp.path_predict_time},
-        {"path_lookahead", &bp.path_lookahead},
-        {"migration_lookahead", &bp.migration_lookahead},
-        {"arrival_radius", &bp.arrival_radius},
-        {"response_time", &bp.response_time},
-    };
-    std::set<std::string> allowed{"weights"};
-    for (const auto& f : fields) {
-      allowed.insert(f.first);
-    }
-    r.checkKeys(b, "behavior", allowed);
-    for (const auto& f : fields) {
-      *f.second = r.number(b, "behavior", f.first, false, *f.second);
-    }
-    if (const YAML::Node w = b["weights"]) {
-      r.checkKeys(w, "behavior.weights", {"neighbour", "threat", "migration", "path"});
-      bp.w_neighbour = r.number(w, "behavior.weights", "neighbour", false, bp.w_neighbour);
-      bp.w_threat = r.number(w, "behavior.weights", "threat", false, bp.w_threat);
-      bp.w_migration = r.number(w, "behavior.weights", "migration", false, bp.w_migration);
-      bp.w_path = r.number(w, "behavior.weights", "path", false, bp.w_path);
-    }
+    readBehaviorParams(r, b, "behavior", "", s.behavior);
   }
 
   validateScenario(s);
@@ -319,27 +373,17 @@ void validateScenario(Scenario& s) {
   }
   nonNegative(s.planner.clearance, "planner.clearance");
   const auto& b = s.behavior;
-  positive(b.desired_distance, "behavior.d");
-  positive(b.sense_radius, "behavior.r");
+  for (const auto& p : behaviorParamTable()) {
+    const std::string key = std::string("behavior.") + p.yaml_key;
+    switch (p.bound) {
+      case Bound::Positive: positive(b.*p.member, key); break;
+      case Bound::NonNegative: nonNegative(b.*p.member, key); break;
+    }
+  }
+  // Relations between behaviour parameters, once each one is within its own bound.
   if (b.sense_radius <= b.desired_distance) {
     fail("behavior.r", "the sense radius must be larger than behavior.d");
   }
-  nonNegative(b.safety_margin, "behavior.l");
-  positive(b.migration_speed, "behavior.v");
-  positive(b.max_speed, "behavior.max_speed");
-  positive(b.max_accel, "behavior.max_accel");
-  nonNegative(b.threat_push_max, "behavior.threat_push_max");
-  nonNegative(b.threat_gain, "behavior.threat_gain");
-  nonNegative(b.path_radius, "behavior.path_radius");
-  nonNegative(b.path_predict_time, "behavior.path_predict_time");
-  nonNegative(b.path_lookahead, "behavior.path_lookahead");
-  nonNegative(b.migration_lookahead, "behavior.migration_lookahead");
-  nonNegative(b.arrival_radius, "behavior.arrival_radius");
-  positive(b.response_time, "behavior.response_time");
-  nonNegative(b.w_neighbour, "behavior.weights.neighbour");
-  nonNegative(b.w_threat, "behavior.weights.threat");
-  nonNegative(b.w_migration, "behavior.weights.migration");
-  nonNegative(b.w_path, "behavior.weights.path");
 }
 
 Scenario loadScenarioFile(const std::string& path) {

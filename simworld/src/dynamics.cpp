@@ -1,5 +1,10 @@
 #include "swarmnet/world/dynamics.hpp"
 
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
 namespace swarmnet::world {
 
 Body step(const Body& body, const Vec2& accel_demand, double dt, const Limits& limits) {
@@ -10,53 +15,92 @@ Body step(const Body& body, const Vec2& accel_demand, double dt, const Limits& l
   return next;
 }
 
+namespace {
+
+/// [m] the point at fraction t of the segment a -> b (exactly a at t = 0 and b at t = 1).
+Vec2 pointAt(const Vec2& a, const Vec2& b, double t) {
+  if (t <= 0.0) {
+    return a;
+  }
+  if (t >= 1.0) {
+    return b;
+  }
+  return a + t * (b - a);
+}
+
+} // namespace
+
 HazardMonitor::HazardMonitor(std::vector<Threat> threats, double collision_radius, const std::vector<Vec2>& starts)
     : threats_(std::move(threats)), collision_radius_(collision_radius), n_(starts.size()),
-      inside_(starts.size() * threats_.size(), 0), colliding_(starts.size() * starts.size(), 0) {
+      inside_(starts.size() * threats_.size(), 0) {
   // Starting inside a disc (or too close to another UAV) is the initial condition, not an event.
   for (std::size_t i = 0; i < n_; ++i) {
     for (std::size_t k = 0; k < threats_.size(); ++k) {
       inside_[i * threats_.size() + k] = (starts[i] - threats_[k].center).norm() < threats_[k].radius;
     }
-    for (std::size_t j = i + 1; j < n_; ++j) {
-      colliding_[i * n_ + j] = (starts[i] - starts[j]).norm() < collision_radius_;
-    }
+  }
+  // The starts as a zero-length step: the pairs closer than the radius.
+  for (const auto& p : sweptPairsWithin(starts, starts, std::vector<bool>(n_, true), collision_radius_)) {
+    colliding_.emplace_back(p.i, p.j);
   }
 }
 
-std::vector<Hazard> HazardMonitor::update(const std::vector<Vec2>& positions, const std::vector<bool>& present) {
+std::vector<Hazard> HazardMonitor::update(const std::vector<Vec2>& prev_positions, const std::vector<Vec2>& positions,
+                                          const std::vector<bool>& present, double* min_separation) {
+  if (prev_positions.size() != n_ || positions.size() != n_ || present.size() != n_) {
+    throw std::invalid_argument("HazardMonitor::update: expected " + std::to_string(n_) + " UAVs, got " +
+                                std::to_string(prev_positions.size()) + " previous positions, " +
+                                std::to_string(positions.size()) + " positions and " +
+                                std::to_string(present.size()) + " presence flags");
+  }
   std::vector<Hazard> out;
+  const std::size_t nt = threats_.size();
   for (std::size_t i = 0; i < n_; ++i) {
     if (!present[i]) {
       continue;
     }
-    for (std::size_t k = 0; k < threats_.size(); ++k) {
-      const double dist = (positions[i] - threats_[k].center).norm();
-      const bool in = dist < threats_[k].radius;
-      char& was = inside_[i * threats_.size() + k];
-      if (in && !was) {
+    for (std::size_t k = 0; k < nt; ++k) {
+      const Threat& th = threats_[k];
+      const Approach a = closestApproach(prev_positions[i], positions[i], th.center);
+      char& inside = inside_[i * nt + k];
+      if (!inside && a.distance < th.radius) {
         out.push_back(Hazard{Hazard::Kind::ThreatEntry, static_cast<std::uint32_t>(i + 1),
-                             static_cast<std::uint32_t>(k + 1), positions[i], threats_[k].radius - dist});
+                             static_cast<std::uint32_t>(k + 1), pointAt(prev_positions[i], positions[i], a.t),
+                             th.radius - a.distance});
       }
-      was = in;
+      inside = (positions[i] - th.center).norm() < th.radius;
     }
   }
-  for (std::size_t i = 0; i < n_; ++i) {
-    for (std::size_t j = i + 1; j < n_; ++j) {
-      char& was = colliding_[i * n_ + j];
-      if (!present[i] || !present[j]) {
-        was = 0;
-        continue;
-      }
-      const double dist = (positions[i] - positions[j]).norm();
-      const bool close = dist < collision_radius_;
-      if (close && !was) {
-        out.push_back(Hazard{Hazard::Kind::Collision, static_cast<std::uint32_t>(i + 1), static_cast<std::uint32_t>(j + 1),
-                             positions[i], collision_radius_ - dist});
-      }
-      was = close;
-    }
+
+  // Collisions, and the running minimum separation: examine every pair that could come closer
+  // than max(radius, current minimum); the others can neither collide nor lower the minimum.
+  if (min_separation != nullptr && std::isnan(*min_separation)) {
+    *min_separation = std::numeric_limits<double>::infinity();
   }
+  const double bound =
+      (min_separation != nullptr && *min_separation > collision_radius_) ? *min_separation : collision_radius_;
+  std::vector<std::pair<std::size_t, std::size_t>> colliding;
+  auto was = colliding_.cbegin(); // both lists ascend in (i, j): one merge walk
+  for (const PairApproach& p : sweptPairsWithin(prev_positions, positions, present, bound)) {
+    const double dist = p.approach.distance;
+    if (min_separation != nullptr && dist < *min_separation) {
+      *min_separation = dist;
+    }
+    if (!(dist < collision_radius_)) {
+      continue;
+    }
+    const std::pair<std::size_t, std::size_t> key{p.i, p.j};
+    while (was != colliding_.cend() && *was < key) {
+      ++was;
+    }
+    if (was == colliding_.cend() || *was != key) {
+      out.push_back(Hazard{Hazard::Kind::Collision, static_cast<std::uint32_t>(p.i + 1),
+                           static_cast<std::uint32_t>(p.j + 1),
+                           pointAt(prev_positions[p.i], positions[p.i], p.approach.t), collision_radius_ - dist});
+    }
+    colliding.push_back(key);
+  }
+  colliding_ = std::move(colliding);
   return out;
 }
 

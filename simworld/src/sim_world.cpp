@@ -1,5 +1,6 @@
 #include "swarmnet/world/sim_world.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace swarmnet::world {
@@ -109,7 +110,7 @@ void SimWorld::setCommand(std::uint32_t id, const Vec2& accel) {
   commands_.at(id - 1) = isFinite(accel) ? accel : Vec2(Vec2::Zero());
 }
 
-void SimWorld::record() {
+void SimWorld::record(const std::vector<Vec2>& prev) {
   std::vector<Vec2> pos;
   std::vector<Vec2> vel;
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
@@ -129,32 +130,47 @@ void SimWorld::record() {
   safety_.add(m.safety);
   union_.add(m.union_);
   connectivity_.add(m.connectivity);
-  min_separation_ = std::min(min_separation_, minSeparation(pos));
-  // Clearance to every threat, except one a UAV started inside, until it is out by the safety
-  // margin l (UAV 1 of the paper's scenario starts at the centre of T1: its way out is the start,
-  // not a threat entry; a re-entry is still counted by the hazard monitor).
+  if (tick_ == 0) {
+    // The start, a zero-length step. After a step the hazard monitor's sweep has already lowered
+    // min_separation_ to the step's closest approach (step()).
+    min_separation_ = std::min(min_separation_, minSeparation(pos));
+  }
+  // Clearance to every threat over the step's segment prev -> position (the closest approach of
+  // the segment to the centre), except to a threat a UAV started inside, until it is out by the
+  // safety margin l (UAV 1 of the paper's scenario starts at the centre of T1: its way out is the
+  // start, not a threat entry; a re-entry is still counted by the hazard monitor). The step in
+  // which it gets out by the margin counts only its end point: the rest of that segment is the
+  // way out.
   const std::size_t nt = scenario_.threats.size();
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     if (!flying(id)) {
       continue;
     }
+    const Vec2& from = prev[id - 1];
+    const Vec2& to = bodies_[id - 1].position;
     for (std::size_t k = 0; k < nt; ++k) {
       const auto& th = scenario_.threats[k];
-      const double clearance = (bodies_[id - 1].position - th.center).norm() - th.radius;
       char& leaving = leaving_start_threat_[(id - 1) * nt + k];
-      if (leaving && clearance >= scenario_.behavior.safety_margin) {
-        leaving = 0;
+      if (leaving) {
+        const double end_clearance = (to - th.center).norm() - th.radius;
+        if (end_clearance >= scenario_.behavior.safety_margin) {
+          leaving = 0;
+          min_clearance_ = std::min(min_clearance_, end_clearance);
+        }
+        continue;
       }
-      if (!leaving) {
-        min_clearance_ = std::min(min_clearance_, clearance);
-      }
+      min_clearance_ = std::min(min_clearance_, closestApproach(from, to, th.center).distance - th.radius);
     }
   }
 }
 
 std::vector<Hazard> SimWorld::step() {
+  std::vector<Vec2> prev(uavCount()); // [m] every UAV's position before the step
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    prev[id - 1] = bodies_[id - 1].position;
+  }
   if (tick_ == 0 && samples_.empty()) {
-    record();
+    record(prev); // tick 0: a zero-length step
   }
   const double dt = scenario_.world.dt;
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
@@ -181,7 +197,9 @@ std::vector<Hazard> SimWorld::step() {
       status_[id - 1] = UavStatus::Arrived;
     }
   }
-  auto events = hazards_.update(pos, present);
+  // Hazards over the step's segments prev -> pos; lowers min_separation_ to the step's closest
+  // approach of any two present UAVs (exact, see HazardMonitor::update).
+  auto events = hazards_.update(prev, pos, present, &min_separation_);
   for (const auto& e : events) {
     HitRecord h;
     h.kind = e.kind == Hazard::Kind::ThreatEntry ? "threat_entry" : "collision";
@@ -198,7 +216,7 @@ std::vector<Hazard> SimWorld::step() {
       ++collisions_;
     }
   }
-  record();
+  record(prev);
   return events;
 }
 

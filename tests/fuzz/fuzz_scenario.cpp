@@ -8,6 +8,7 @@
 //
 // Built with clang only (-fsanitize=fuzzer,address,undefined) by tests/fuzz/run_fuzz.sh; see
 // tests/fuzz/CMakeLists.txt. Reproduce a crash with: fuzz_scenario CRASH_FILE
+#include "swarmnet/params.hpp"
 #include "swarmnet/scenario.hpp"
 
 #include <cmath>
@@ -82,22 +83,29 @@ void checkAccepted(const swarmnet::Scenario& s) {
   if (!(p.k >= 0.0 && p.k <= 1.0) || !(p.clearance >= 0.0)) {
     broken("planner parameters out of range");
   }
+  // Every behaviour parameter, from the table (swarmnet/params.hpp) that behavior_params.def
+  // generates: a parameter added there is checked here without an edit. The table's rows are the
+  // struct's members (a static_assert in scenario.cpp and the table test in test_scenario.cpp),
+  // all double: as many rows as doubles in the struct.
   const auto& b = s.behavior;
-  const double positive[] = {b.desired_distance, b.sense_radius, b.migration_speed, b.max_speed, b.max_accel,
-                             b.response_time};
-  for (double v : positive) {
-    finite(v, "behavior (positive)");
-    if (!(v > 0.0)) {
-      broken("a behavior parameter that must be > 0 is not");
-    }
+  const auto& table = swarmnet::behaviorParamTable();
+  if (table.size() != sizeof(swarmnet::BehaviorParams) / sizeof(double)) {
+    broken("the behaviour parameter table does not cover struct BehaviorParams");
   }
-  const double non_negative[] = {b.safety_margin,    b.threat_push_max,     b.threat_gain,    b.path_radius,
-                                 b.path_predict_time, b.path_lookahead,     b.migration_lookahead, b.arrival_radius,
-                                 b.w_neighbour,      b.w_threat,            b.w_migration,    b.w_path};
-  for (double v : non_negative) {
-    finite(v, "behavior (non-negative)");
-    if (!(v >= 0.0)) {
-      broken("a behavior parameter that must be >= 0 is negative");
+  for (const auto& row : table) {
+    const double v = b.*row.member;
+    finite(v, row.yaml_key);
+    switch (row.bound) {
+      case swarmnet::Bound::Positive:
+        if (!(v > 0.0)) {
+          broken("a behavior parameter that must be > 0 is not", row.yaml_key);
+        }
+        break;
+      case swarmnet::Bound::NonNegative:
+        if (!(v >= 0.0)) {
+          broken("a behavior parameter that must be >= 0 is negative", row.yaml_key);
+        }
+        break;
     }
   }
   if (!(b.sense_radius > b.desired_distance)) {

@@ -17,7 +17,7 @@ target_compile_definitions(swarmnet_harness PUBLIC
 
 add_executable(integration_mission test_mission.cpp)
 target_link_libraries(integration_mission PRIVATE swarmnet_harness swarmnet_catch_main)
-add_dependencies(integration_mission swarm-world swarm-planner swarm-agent)
+add_dependencies(integration_mission swarm-world swarm-planner swarm-agent swarm-sim swarm-scenario)
 swarmnet_integration_tests(integration_mission "integration" 300)
 
 # Bad input: malformed scenarios and options, through the real binaries and the launcher.
@@ -37,3 +37,9 @@ add_executable(integration_faults test_faults.cpp)
 target_link_libraries(integration_faults PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
 add_dependencies(integration_faults swarm-world swarm-planner swarm-agent swarm-fault)
 swarmnet_integration_tests(integration_faults "integration;fault" 600)
+
+# scripts/campaign.sh: generated scenarios (swarm-scenario) flown one by one, collected by swarm-campaign.
+add_executable(integration_campaign test_campaign.cpp)
+target_link_libraries(integration_campaign PRIVATE swarmnet_harness swarmnet_catch_main)
+add_dependencies(integration_campaign swarm-world swarm-planner swarm-agent swarm-fault swarm-scenario swarm-campaign)
+swarmnet_integration_tests(integration_campaign "integration" 900)

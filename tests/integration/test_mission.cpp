@@ -182,3 +182,39 @@ TEST_CASE("bad options and a missing scenario give a clear error and exit 2", "[
   CHECK(d.exit_code == 2);
   CHECK(d.output.find("--mode") != std::string::npos);
 }
+
+TEST_CASE("the in-process flight (swarm-sim) is the processes' lock-step flight, byte for byte",
+          "[integration][determinism][offline]") {
+  // swarm-sim runs the planner, behaviour and world cores in one process; the DDS run is the real
+  // processes. Same trajectories, same report values: the offline campaigns fly what the swarm flies.
+  DomainLease domain;
+  const auto dir = freshDir("offline-equals-dds");
+  const auto generated = dir + "/gen.yaml";
+  const auto gen = run(SWARMNET_BUILD_DIR "/bin/swarm-scenario --seed 7 --uavs 30 --threats 10 --out " + generated);
+  INFO(gen.output);
+  REQUIRE(gen.exit_code == 0);
+  for (const std::string& scenario : {std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper, generated}) {
+    INFO(scenario);
+    const auto dds = dir + "/dds";
+    const auto sim = dir + "/sim";
+    const auto rd = runSwarm(scenario, dds, domain.id());
+    INFO(rd.output);
+    REQUIRE(rd.exit_code == 0);
+    const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + scenario + " --out " + sim);
+    INFO(rs.output);
+    REQUIRE(rs.exit_code == 0);
+    const auto a = readFile(dds + "/trajectories.csv");
+    const auto b = readFile(sim + "/trajectories.csv");
+    CHECK(csvRows(a) > 100);
+    CHECK(a == b);
+    const auto ja = readJson(dds + "/report.json");
+    const auto jb = readJson(sim + "/report.json");
+    for (const char* key : {"arrived_count", "mission_time_s", "threat_entries_total", "collisions", "min_separation",
+                            "min_threat_clearance", "uavs", "hits", "success"}) {
+      INFO(key);
+      CHECK(ja[key] == jb[key]);
+    }
+    CHECK(ja["route"]["waypoints"] == jb["route"]["waypoints"]);
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
+}

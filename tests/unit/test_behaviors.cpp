@@ -34,16 +34,16 @@ Kinematics kin(double x, double y, double vx = 0.0, double vy = 0.0) {
 }
 
 bool finite(const BehaviorTerms& t) {
-  return isFinite(t.neighbour) && isFinite(t.threat) && isFinite(t.migration) && isFinite(t.path) &&
-         isFinite(t.desired_velocity) && isFinite(t.acceleration);
+  return isFinite(t.separation) && isFinite(t.neighbour) && isFinite(t.threat) && isFinite(t.migration) &&
+         isFinite(t.path) && isFinite(t.settle) && isFinite(t.desired_velocity) && isFinite(t.acceleration);
 }
 
 bool bitEqual(const Vec2& a, const Vec2& b) { return a.x() == b.x() && a.y() == b.y(); }
 
 bool bitEqual(const BehaviorTerms& a, const BehaviorTerms& b) {
-  return bitEqual(a.neighbour, b.neighbour) && bitEqual(a.threat, b.threat) && bitEqual(a.migration, b.migration) &&
-         bitEqual(a.path, b.path) && bitEqual(a.desired_velocity, b.desired_velocity) &&
-         bitEqual(a.acceleration, b.acceleration);
+  return bitEqual(a.separation, b.separation) && bitEqual(a.neighbour, b.neighbour) && bitEqual(a.threat, b.threat) &&
+         bitEqual(a.migration, b.migration) && bitEqual(a.path, b.path) && bitEqual(a.settle, b.settle) &&
+         bitEqual(a.desired_velocity, b.desired_velocity) && bitEqual(a.acceleration, b.acceleration);
 }
 
 } // namespace
@@ -58,6 +58,13 @@ BehaviorParams handParams() {
   p.path_radius = 4.0;
   p.w_neighbour = 1.0;
   p.w_path = 1.0;
+  return p;
+}
+
+/// handParams() without the predictive avoidance of separationTerm() (avoid_horizon = 0): the
+/// hand-computed repulsion and braking values below are for those two parts alone.
+BehaviorParams noAvoidance(BehaviorParams p = handParams()) {
+  p.avoid_horizon = 0.0;
   return p;
 }
 
@@ -215,40 +222,33 @@ TEST_CASE("threat term: push out of radius + margin, saturated", "[behaviors]") 
 }
 
 // =============================================================================================
-TEST_CASE("migration term: v toward the goal, slowing inside arrival_radius", "[behaviors]") {
-  const BehaviorParams p = handParams(); // v = 15, arrival_radius = 25
+TEST_CASE("migration term: v toward the goal at any distance, zero at the goal", "[behaviors]") {
+  const BehaviorParams p = handParams(); // v = 15
   const Vec2 target(90.0, 10.0);
 
-  SECTION("far from the target: magnitude v toward the goal") {
-    const Vec2 a = migrationTerm(Vec2(0.0, 10.0), target, target, p);
+  SECTION("magnitude v toward the goal") {
+    const Vec2 a = migrationTerm(Vec2(0.0, 10.0), target, p);
     CHECK(a.x() == Approx(p.migration_speed));
     CHECK(a.y() == Approx(0.0).margin(1e-12));
-    // A goal on the route (not the target): direction to the goal, full speed (target far).
-    const Vec2 b = migrationTerm(Vec2(0.0, 0.0), Vec2(3.0, 4.0), target, p);
+    const Vec2 b = migrationTerm(Vec2(0.0, 0.0), Vec2(3.0, 4.0), p);
     CHECK(b.x() == Approx(0.6 * p.migration_speed));
     CHECK(b.y() == Approx(0.8 * p.migration_speed));
   }
 
-  SECTION("linear slow-down inside arrival_radius") {
-    for (double dist : {25.0, 20.0, 10.0, 2.5, 0.1}) {
-      const Vec2 a = migrationTerm(target - Vec2(0.0, dist), target, target, p);
-      CHECK(a.norm() == Approx(p.migration_speed * dist / p.arrival_radius));
+  SECTION("no slow-down near the goal (arrival is SwarmBehavior's business now)") {
+    for (double dist : {1000.0, 25.0, 20.0, 10.0, 2.5, 0.1, 1e-6}) {
+      const Vec2 a = migrationTerm(target - Vec2(0.0, dist), target, p);
+      CHECK(a.norm() == Approx(p.migration_speed));
+      CHECK(a.x() == Approx(0.0).margin(1e-12));
       CHECK(a.y() > 0.0);
     }
-    // Scaling follows the distance to the FINAL target, also when the goal is elsewhere.
-    const Vec2 b = migrationTerm(target + Vec2(5.0, 0.0), Vec2(0.0, 0.0), target, p);
-    CHECK(b.norm() == Approx(p.migration_speed * 5.0 / 25.0));
-    CHECK(b.x() < 0.0);
   }
 
   SECTION("zero at the goal, finite always") {
-    CHECK(migrationTerm(target, target, target, p).norm() == 0.0);
-    CHECK(migrationTerm(Vec2(1.0, 1.0), Vec2(1.0, 1.0), target, p).norm() == 0.0);
-    BehaviorParams q = p;
-    q.arrival_radius = 0.0; // no slow-down
-    CHECK(migrationTerm(target - Vec2(1.0, 0.0), target, target, q).norm() == Approx(p.migration_speed));
-    CHECK(isFinite(migrationTerm(Vec2(kNaN, 0.0), target, target, p)));
-    CHECK(isFinite(migrationTerm(Vec2(1e308, -1e308), Vec2(-1e308, 1e308), target, p)));
+    CHECK(migrationTerm(target, target, p).norm() == 0.0);
+    CHECK(migrationTerm(Vec2(1.0, 1.0), Vec2(1.0, 1.0), p).norm() == 0.0);
+    CHECK(isFinite(migrationTerm(Vec2(kNaN, 0.0), target, p)));
+    CHECK(isFinite(migrationTerm(Vec2(1e308, -1e308), Vec2(-1e308, 1e308), p)));
   }
 }
 
@@ -441,12 +441,26 @@ TEST_CASE("SwarmBehavior: limits, order independence, progress, no route", "[beh
     CHECK(b.progress() == Approx(Polyline(other).length()));
     b.setProgress(kNaN); // ignored
     CHECK(b.progress() == Approx(Polyline(other).length()));
-    // A new route mid-flight: progress restarts at 0 and catches up by up to the window per update.
+    // A new route mid-flight: progress restarts at 0. A UAV far from the window [0, 30] (the
+    // route point ahead at 2 m is nearer than the window's, 120 m, by more than path_radius = 4)
+    // takes the nearest point ahead at once.
     SwarmBehavior c = makeBehavior(p, {Vec2(0.0, 0.0), Vec2(300.0, 0.0)});
-    for (int k = 0; k < 3; ++k) c.update(1, kin(150.0, 2.0), {});
-    CHECK(c.progress() == Approx(3.0 * SwarmBehavior::kDefaultProgressWindow));
-    for (int k = 0; k < 5; ++k) c.update(1, kin(150.0, 2.0), {});
+    c.update(1, kin(150.0, 2.0), {});
     CHECK(c.progress() == Approx(150.0));
+    // Near the window's end (window: 4.24 m at s = 30; ahead: 3 m at s = 33; 3 + 4 > 4.24) it
+    // still moves at most the window per update.
+    SwarmBehavior e = makeBehavior(p, {Vec2(0.0, 0.0), Vec2(300.0, 0.0)});
+    e.update(1, kin(33.0, 3.0), {});
+    CHECK(e.progress() == Approx(SwarmBehavior::kDefaultProgressWindow));
+    e.update(1, kin(33.0, 3.0), {});
+    CHECK(e.progress() == Approx(33.0));
+    // A hairpin whose legs are closer than path_radius (3 m < 4 m): a UAV on the way out, 2.9 m
+    // off it and 0.1 m from the way back, is not nearer the other leg by more than path_radius,
+    // so it does not jump there (progress 50 on the way out, not 153 on the way back).
+    SwarmBehavior h = makeBehavior(p, {Vec2(0.0, 0.0), Vec2(100.0, 0.0), Vec2(100.0, 3.0), Vec2(0.0, 3.0)});
+    h.setProgress(40.0);
+    h.update(1, kin(50.0, 2.9), {});
+    CHECK(h.progress() == Approx(50.0));
   }
 
   SECTION("non-finite own state: all zero; invalid setters ignored") {
@@ -460,6 +474,345 @@ TEST_CASE("SwarmBehavior: limits, order independence, progress, no route", "[beh
     const BehaviorTerms u = b.update(1, kin(0.0, 0.0, kInf, 1.0), {nb(2, 1.0, 1.0)});
     CHECK(finite(u));
   }
+}
+
+// =============================================================================================
+// Separation (not in the paper). How each test was checked to FAIL without the behaviour is said
+// in a comment; those checks were run once by hand (parameter or code changed, test run, change
+// reverted), they are not automated here.
+
+TEST_CASE("separation term: repulsion, a sum over the neighbours inside separation_radius", "[behaviors][separation]") {
+  // r = 20; separation_radius 8, gain 4 (the defaults). The UAVs are still except in the last two
+  // sections, so the braking and the avoidance (both on relative velocity) do not act.
+  const BehaviorParams p = handParams();
+  REQUIRE(p.separation_radius == 8.0);
+  REQUIRE(p.separation_gain == 4.0);
+  const Kinematics self = kin(1.0, 2.0);
+  // Checked to fail: separation_gain = 0 (every non-zero expectation fails; the mirrored and
+  // coincident sections' "norm > 0" too); the sum replaced by the mean in behaviors.cpp (the
+  // two-neighbour section fails: (-8, 4)).
+
+  SECTION("no neighbours, or only self: zero") {
+    CHECK(separationTerm(1, self, {}, p).norm() == 0.0);
+    CHECK(separationTerm(1, self, {nb(1, 2.0, 2.0)}, p).norm() == 0.0);
+  }
+
+  SECTION("one neighbour at 4 m: gain * (8 - 4) = 16 m/s away from it") {
+    const Vec2 t = separationTerm(1, self, {nb(2, 5.0, 2.0)}, p); // on +x
+    CHECK(t.x() == Approx(-16.0));
+    CHECK(t.y() == Approx(0.0).margin(1e-12));
+    // 5 m along (0.6, 0.8): 4 * (8 - 5) = 12 m/s along (-0.6, -0.8).
+    const Vec2 u = separationTerm(1, self, {nb(2, 4.0, 6.0)}, p);
+    CHECK(u.x() == Approx(-7.2));
+    CHECK(u.y() == Approx(-9.6));
+  }
+
+  SECTION("two neighbours: the sum, not the mean") {
+    // (+4, 0): 16 along -x ; (0, -6): 4 * (8 - 6) = 8 along +y. Sum (-16, 8); a mean would be (-8, 4).
+    const Vec2 t = separationTerm(1, self, {nb(2, 5.0, 2.0), nb(3, 1.0, -4.0)}, p);
+    CHECK(t.x() == Approx(-16.0));
+    CHECK(t.y() == Approx(8.0));
+    // A third neighbour outside separation_radius adds nothing (and is not counted in any mean).
+    const Vec2 u = separationTerm(1, self, {nb(2, 5.0, 2.0), nb(3, 1.0, -4.0), nb(4, -11.0, 2.0)}, p);
+    CHECK(u.x() == Approx(-16.0));
+    CHECK(u.y() == Approx(8.0));
+  }
+
+  SECTION("at or beyond separation_radius: no repulsion") {
+    CHECK(separationTerm(1, self, {nb(2, 1.0 + 9.0, 2.0)}, p).norm() == 0.0);
+    CHECK(separationTerm(1, self, {nb(2, 1.0 + 8.0, 2.0)}, p).norm() == 0.0); // exactly on it
+    CHECK(separationTerm(1, self, {nb(2, 1.0, 2.0 + 19.0)}, p).norm() == 0.0); // inside r, outside 8
+    // Just inside: 4 * (8 - 7.9) = 0.4.
+    CHECK(separationTerm(1, self, {nb(2, 1.0 + 7.9, 2.0)}, p).x() == Approx(-0.4));
+  }
+
+  SECTION("separation_radius beyond r: capped at r; neighbours beyond r ignored") {
+    BehaviorParams q = p;
+    q.separation_radius = 30.0;
+    const Vec2 t = separationTerm(1, self, {nb(2, 11.0, 2.0)}, q); // 10 m: 4 * (min(30, 20) - 10) = 40
+    CHECK(t.x() == Approx(-40.0));
+    CHECK(separationTerm(1, self, {nb(2, 26.0, 2.0)}, q).norm() == 0.0); // 25 m > r
+  }
+
+  SECTION("non-finite neighbours dropped") {
+    const Vec2 t = separationTerm(1, self, {nb(2, kNaN, 2.0), nb(3, kInf, 2.0), nb(4, 5.0, 2.0)}, p);
+    CHECK(t.x() == Approx(-16.0));
+    CHECK(t.y() == Approx(0.0).margin(1e-12));
+  }
+
+  SECTION("mirrored pair: exactly opposite terms (repulsion, braking, avoidance)") {
+    // a closes on b: (va - vb) . unit(qb - qa) = (7, 0.5) . (3.5, 3) / dist = 26 / dist > 0.
+    const Kinematics a = kin(1.0, 2.0, 4.0, 1.0);
+    const Kinematics b = kin(4.5, 5.0, -3.0, 0.5);
+    for (const BehaviorParams& q : {p, noAvoidance()}) {
+      const Vec2 sa = separationTerm(3, a, {Neighbour{8, b.position, b.velocity}}, q);
+      const Vec2 sb = separationTerm(8, b, {Neighbour{3, a.position, a.velocity}}, q);
+      CHECK(sa.norm() > 15.0);
+      CHECK(sa.x() == -sb.x());
+      CHECK(sa.y() == -sb.y());
+    }
+    // Hand-computed, without the avoidance part: dist = hypot(3.5, 3) = 4.61; repulsion 4 (8 - dist) = 13.56; braking
+    // a = c^2 / (2 (dist - 3)) = 9.9 > 5 -> 0.5 * 9.9 = 4.95; both along -unit(qb - qa).
+    const double dist = std::hypot(3.5, 3.0);
+    const double c = 26.0 / dist;
+    const double accel = c * c / (2.0 * (dist - 3.0));
+    REQUIRE(accel > p.separation_brake_accel);
+    const Vec2 expect = -Vec2(3.5, 3.0) / dist * (4.0 * (8.0 - dist) + p.response_time * accel);
+    const Vec2 sa = separationTerm(3, a, {Neighbour{8, b.position, b.velocity}}, noAvoidance());
+    CHECK(sa.x() == Approx(expect.x()));
+    CHECK(sa.y() == Approx(expect.y()));
+  }
+
+  SECTION("coincident neighbour: onTopDirection, gain * separation_radius, opposite for the pair") {
+    const Vec2 a = separationTerm(3, self, {nb(8, 1.0, 2.0)}, p);
+    const Vec2 b = separationTerm(8, self, {nb(3, 1.0, 2.0)}, p);
+    REQUIRE(isFinite(a));
+    const Vec2 expect = -onTopDirection(3, 8) * (4.0 * 8.0);
+    CHECK(a.x() == Approx(expect.x()));
+    CHECK(a.y() == Approx(expect.y()));
+    CHECK(a.norm() == Approx(32.0));
+    CHECK(a.x() == -b.x());
+    CHECK(a.y() == -b.y());
+  }
+
+  SECTION("bit-identical whatever the order of the neighbours") {
+    std::vector<Neighbour> o = {nb(5, 3.3, -1.7, 2.0, 0.0), nb(2, 6.1, 4.9),          nb(9, -4.2, 3.3, -1.0, 9.0),
+                                nb(4, 1.0, 2.0),            nb(6, 0.123, 7.87, 0.0, -8.0), nb(3, -3.7, -1.1),
+                                nb(4, 2.0, 2.5, -5.0, 1.0), nb(7, 30.0, 2.0)};
+    const Kinematics me = kin(1.0, 2.0, 3.0, -2.0);
+    const Vec2 ref = separationTerm(1, me, o, p);
+    REQUIRE(ref.norm() > 1.0);
+    std::mt19937 rng(11);
+    for (int k = 0; k < 30; ++k) {
+      std::shuffle(o.begin(), o.end(), rng);
+      CHECK(bitEqual(separationTerm(1, me, o, p), ref));
+    }
+  }
+}
+
+TEST_CASE("separation term: braking on the closing speed", "[behaviors][separation]") {
+  // brake 5 m/s^2, stop 3 m, response_time 0.5 s (the defaults). Avoidance off: its predicted
+  // close approach would add to the braking of these head-on approaches.
+  BehaviorParams p = noAvoidance();
+  REQUIRE(p.separation_brake_accel == 5.0);
+  REQUIRE(p.separation_stop == 3.0);
+  REQUIRE(p.response_time == 0.5);
+  p.separation_radius = 5.0; // repulsion off for the neighbours at >= 8 m: only the braking acts
+  // Checked to fail: separation_brake_accel = 1e9 (no braking): the first two sections fail.
+
+  SECTION("closing at 10 m/s at 8 m: a = 100 / (2 (8 - 3)) = 10 > 5 -> 0.5 * 10 = 5 m/s away") {
+    const Vec2 t = separationTerm(1, kin(0.0, 0.0, 10.0, 0.0), {nb(2, 8.0, 0.0)}, p);
+    CHECK(t.x() == Approx(-5.0));
+    CHECK(t.y() == Approx(0.0).margin(1e-12));
+    // The same closing speed shared between the two (6 and -4 m/s): the same braking, for both.
+    const Vec2 a = separationTerm(1, kin(0.0, 0.0, 6.0, 0.0), {nb(2, 8.0, 0.0, -4.0, 0.0)}, p);
+    const Vec2 b = separationTerm(2, kin(8.0, 0.0, -4.0, 0.0), {nb(1, 0.0, 0.0, 6.0, 0.0)}, p);
+    CHECK(a.x() == Approx(-5.0));
+    CHECK(b.x() == Approx(5.0));
+    // Only the closing component counts: a sideways 7 m/s changes nothing.
+    const Vec2 c = separationTerm(1, kin(0.0, 0.0, 10.0, 7.0), {nb(2, 8.0, 0.0)}, p);
+    CHECK(c.x() == Approx(-5.0));
+    CHECK(c.y() == Approx(0.0).margin(1e-12));
+  }
+
+  SECTION("inside the stop distance: the room floors at 1 mm, the push is large, finite, away") {
+    const Vec2 t = separationTerm(1, kin(0.0, 0.0, 10.0, 0.0), {nb(2, 2.0, 0.0)}, p); // 2 m < stop
+    REQUIRE(isFinite(t));
+    // Repulsion 4 * (5 - 2) = 12 plus braking 0.5 * 100 / (2 * 1e-3) = 25000.
+    CHECK(t.x() == Approx(-12.0 - p.response_time * 100.0 / (2.0 * 1e-3)));
+    CHECK(t.y() == Approx(0.0).margin(1e-9));
+  }
+
+  SECTION("below the braking curve: c = 2 m/s at 10 m: a = 4 / 14 = 0.29 < 5 -> nothing") {
+    CHECK(separationTerm(1, kin(0.0, 0.0, 2.0, 0.0), {nb(2, 10.0, 0.0)}, p).norm() == 0.0);
+    // Just below the curve at 8 m: c = 7 m/s, a = 49 / 10 = 4.9.
+    CHECK(separationTerm(1, kin(0.0, 0.0, 7.0, 0.0), {nb(2, 8.0, 0.0)}, p).norm() == 0.0);
+  }
+
+  SECTION("moving apart, or sideways: nothing") {
+    CHECK(separationTerm(1, kin(0.0, 0.0, -10.0, 0.0), {nb(2, 8.0, 0.0)}, p).norm() == 0.0);
+    CHECK(separationTerm(1, kin(0.0, 0.0, 0.0, 0.0), {nb(2, 8.0, 0.0, 10.0, 0.0)}, p).norm() == 0.0);
+    CHECK(separationTerm(1, kin(0.0, 0.0, 0.0, 15.0), {nb(2, 8.0, 0.0)}, p).norm() == 0.0);
+  }
+
+  SECTION("separation_brake_accel = 0: never brakes") {
+    BehaviorParams q = p;
+    q.separation_brake_accel = 0.0;
+    CHECK(separationTerm(1, kin(0.0, 0.0, 10.0, 0.0), {nb(2, 8.0, 0.0)}, q).norm() == 0.0);
+  }
+}
+
+TEST_CASE("a single close neighbour among many is pushed away", "[behaviors][separation]") {
+  // The paper's setting (defaults: d = 12, r = 15, w_neighbour = 4, v = 15). The UAV at the origin
+  // has 12 neighbours on a ring at 14 m (inside r: each pulls with 14 - 12 = 2 m/s, the ring's pulls
+  // cancel) and one at 2.5 m on +x; it migrates toward +x, i.e. toward the close neighbour.
+  // Mean term: (2.5 - 12) / 13 = -0.731 m/s, x 4 = -2.92 m/s: outweighed by the 15 m/s migration.
+  // Separation: 4 * (8 - 2.5) = 22 m/s along -x, takes the whole 20 m/s budget first.
+  // Checked to fail: w_separation = 0 in `with` (desired x = +12.08, the first CHECK fails).
+  const double pi = std::acos(-1.0);
+  std::vector<Neighbour> others;
+  for (int k = 0; k < 12; ++k) {
+    const double a = (15.0 + 30.0 * k) * pi / 180.0;
+    others.push_back(nb(static_cast<std::uint32_t>(k + 2), 14.0 * std::cos(a), 14.0 * std::sin(a)));
+  }
+  others.push_back(nb(20, 2.5, 0.0));
+
+  auto desired = [&](double w_separation) {
+    BehaviorParams p;
+    p.w_separation = w_separation;
+    SwarmBehavior b;
+    b.setParams(p);
+    b.setTarget(Vec2(200.0, 0.0));
+    const BehaviorTerms t = b.update(1, kin(0.0, 0.0), others);
+    CAPTURE(t.neighbour.x(), t.separation.x(), t.migration.x(), t.desired_velocity.x(), t.desired_velocity.y());
+    REQUIRE(t.neighbour.x() == Approx(-9.5 / 13.0));
+    REQUIRE(t.neighbour.y() == Approx(0.0).margin(1e-9));
+    return t.desired_velocity;
+  };
+  const BehaviorParams defaults;
+  const Vec2 with = desired(defaults.w_separation);
+  CHECK(with.x() < -0.5 * defaults.max_speed); // away from the close neighbour, at least 10 m/s
+  CHECK(with.x() == Approx(-defaults.max_speed));
+  CHECK(with.y() == Approx(0.0).margin(1e-9));
+  // Without separation the mean term alone is outweighed: toward the close neighbour.
+  const Vec2 without = desired(0.0);
+  CHECK(without.x() == Approx(15.0 - 4.0 * 9.5 / 13.0));
+  CHECK(without.x() > 0.0);
+}
+
+TEST_CASE("combineTerms: separation is allocated first and survives in full", "[behaviors][separation]") {
+  const BehaviorParams p; // max_speed 20, w_separation 1, w_migration 1, w_path 0.5
+  // Checked to fail: combineTerms changed to the plain clamped weighted sum (behaviors.cpp, copy
+  // built outside the tree): the first section gives (20, 0); w_separation = 0: (20, 0) too.
+  SECTION("migration at max_speed toward the neighbour, path along: the push is not clamped away") {
+    BehaviorTerms t;
+    t.separation = Vec2(-6.0, 0.0); // away from a neighbour on +x
+    t.migration = Vec2(20.0, 0.0);  // toward it, at max_speed
+    t.path = Vec2(15.0, 0.0);       // x 0.5
+    combineTerms(t, Vec2::Zero(), p);
+    // first = (-6, 0); rest = 20 + 7.5 = 27.5 clamped to 20 - 6 = 14 -> (8, 0). A plain clamped sum
+    // (21.5 -> 20) would be the same as without separation.
+    const Vec2 away(-1.0, 0.0);
+    const double first = 6.0;
+    const double rest = p.max_speed - first;
+    CHECK(t.desired_velocity.dot(away) >= first - rest - 1e-9);
+    CHECK(t.desired_velocity.x() == Approx(8.0));
+    CHECK(t.desired_velocity.y() == Approx(0.0).margin(1e-12));
+    CHECK(t.acceleration.x() == Approx(std::min(8.0 / p.response_time, p.max_accel)));
+  }
+
+  SECTION("sideways push: kept in full, the others share the rest") {
+    BehaviorTerms t;
+    t.separation = Vec2(0.0, 6.0);
+    t.migration = Vec2(20.0, 0.0);
+    combineTerms(t, Vec2::Zero(), p);
+    CHECK(t.desired_velocity.x() == Approx(14.0));
+    CHECK(t.desired_velocity.y() == Approx(6.0)); // a plain clamped sum: 20 * 6 / |(20, 6)| = 5.75
+  }
+
+  SECTION("weighted push above max_speed: all of the budget, nothing left for the others") {
+    BehaviorTerms t;
+    t.separation = Vec2(-30.0, 0.0);
+    t.migration = Vec2(20.0, 0.0);
+    t.neighbour = Vec2(0.0, 5.0);
+    combineTerms(t, Vec2::Zero(), p);
+    CHECK(t.desired_velocity.x() == Approx(-p.max_speed));
+    CHECK(t.desired_velocity.y() == Approx(0.0).margin(1e-12));
+    // w_separation 2: (-6, 0) weighs (-12, 0); the rest 27.5 -> 8: (-4, 0).
+    BehaviorParams q = p;
+    q.w_separation = 2.0;
+    BehaviorTerms u;
+    u.separation = Vec2(-6.0, 0.0);
+    u.migration = Vec2(20.0, 0.0);
+    u.path = Vec2(15.0, 0.0);
+    combineTerms(u, Vec2::Zero(), q);
+    CHECK(u.desired_velocity.x() == Approx(-4.0));
+  }
+
+  SECTION("no separation: the old weighted sum, clamped to max_speed") {
+    BehaviorTerms t;
+    t.migration = Vec2(15.0, 0.0);
+    t.neighbour = Vec2(0.0, 1.0);
+    t.settle = Vec2(0.0, 2.0);
+    combineTerms(t, Vec2::Zero(), p); // 15 + (0, 4) + (0, 2)
+    CHECK(t.desired_velocity.x() == Approx(15.0));
+    CHECK(t.desired_velocity.y() == Approx(6.0));
+  }
+}
+
+// =============================================================================================
+TEST_CASE("settle term: out of the inner disc, back into the outer one, zero between", "[behaviors][settle]") {
+  BehaviorParams p = handParams();
+  p.settle_gain = 2.0;
+  const Vec2 target(10.0, -5.0);
+  const double inner = 20.0;
+  const double outer = 35.0;
+  // Checked to fail: settle_gain = 0 (the first two sections fail).
+
+  SECTION("inside inner: gain * (inner - dist) away from the target") {
+    const Vec2 t = settleTerm(target + Vec2(3.0, 4.0), target, inner, outer, p); // dist 5: 2 * 15 = 30
+    CHECK(t.x() == Approx(18.0));
+    CHECK(t.y() == Approx(24.0));
+    const Vec2 at = settleTerm(target, target, inner, outer, p); // on the target: +x, 2 * 20
+    REQUIRE(isFinite(at));
+    CHECK(at.x() == Approx(40.0));
+    CHECK(at.y() == 0.0);
+  }
+
+  SECTION("beyond outer: gain * (dist - outer) toward the target") {
+    const Vec2 t = settleTerm(target + Vec2(0.0, -50.0), target, inner, outer, p); // 2 * 15 = 30
+    CHECK(t.x() == Approx(0.0).margin(1e-12));
+    CHECK(t.y() == Approx(30.0));
+  }
+
+  SECTION("between (edges included): zero") {
+    for (double dist : {20.0, 27.0, 35.0}) {
+      CHECK(settleTerm(target + Vec2(0.0, dist), target, inner, outer, p).norm() == 0.0);
+    }
+  }
+}
+
+TEST_CASE("SwarmBehavior: arrival latches; then no migration or path, settling instead", "[behaviors][settle]") {
+  const BehaviorParams p = handParams(); // d = 8, v = 15, path_radius 4, settle_margin 6, settle_gain 1
+  const Vec2 target(200.0, 0.0);
+  SwarmBehavior b = makeBehavior(p, {Vec2(0.0, 0.0), target});
+  b.setArrival(15.0, 10);
+  // Checked to fail: the latch removed in behaviors.cpp (arrived recomputed every update, copy
+  // built outside the tree): the "back out" part fails; settle_gain = 0: the settle values fail.
+  const double pi = std::acos(-1.0);
+  CHECK(b.settleInner() == Approx(21.0));
+  CHECK(b.settleOuter() == Approx(std::sqrt(21.0 * 21.0 + 10.0 * std::sqrt(3.0) * 64.0 / pi))); // 28.2 m
+
+  const BehaviorTerms far = b.update(1, kin(100.0, 30.0), {});
+  CHECK_FALSE(b.arrived());
+  CHECK(far.migration.norm() == Approx(p.migration_speed));
+  CHECK(far.path.norm() == Approx(p.migration_speed)); // 30 m off the route
+  CHECK(far.settle.norm() == 0.0);
+
+  const BehaviorTerms in = b.update(1, kin(190.0, 3.0), {}); // 10.44 m from the target
+  CHECK(b.arrived());
+  CHECK(in.migration.norm() == 0.0);
+  CHECK(in.path.norm() == 0.0);
+  const double dist = std::hypot(10.0, 3.0);
+  const Vec2 expect = Vec2(-10.0, 3.0) / dist * (21.0 - dist); // out of the inner disc
+  CHECK(in.settle.x() == Approx(expect.x()));
+  CHECK(in.settle.y() == Approx(expect.y()));
+  CHECK(b.migrationGoal() == target);
+
+  // Back out (pushed away by the crowd): still arrived; pulled back into the ring.
+  const BehaviorTerms out = b.update(1, kin(100.0, 30.0), {});
+  CHECK(b.arrived());
+  CHECK(out.migration.norm() == 0.0);
+  CHECK(out.path.norm() == 0.0);
+  const double d_out = std::hypot(100.0, 30.0);
+  CHECK(out.settle.norm() == Approx(d_out - b.settleOuter()));
+  CHECK(out.settle.normalized().dot(Vec2(100.0, -30.0).normalized()) == Approx(1.0));
+
+  // Without setArrival: never arrives short of the target itself.
+  SwarmBehavior never = makeBehavior(p, {Vec2(0.0, 0.0), target});
+  never.update(1, kin(199.0, 0.0), {});
+  CHECK_FALSE(never.arrived());
+  CHECK(never.settleInner() == Approx(p.settle_margin));
 }
 
 // =============================================================================================
@@ -478,6 +831,17 @@ TEST_CASE("property: random and degenerate inputs always give finite, limited co
     return specials[static_cast<std::size_t>(pick(rng)) % 12];
   };
   auto vec = [&](double scale) { return Vec2(coord(scale), coord(scale)); };
+  // A parameter: usually in [0, scale], sometimes exactly 0, huge, or (outside the validated
+  // range, which the core must survive too) NaN / inf / negative.
+  const double huge[] = {1e6, 1e150, 1e300, 1.7e308};
+  auto wild = [&](double scale) {
+    const int k = pick(rng);
+    if (k < 10) return 0.0;
+    if (k < 20) return huge[static_cast<std::size_t>(pick(rng)) % 4];
+    if (k < 23) return specials[9 + static_cast<std::size_t>(pick(rng)) % 3]; // NaN, +-inf
+    if (k < 25) return -scale * std::abs(uni(rng));
+    return scale * std::abs(uni(rng));
+  };
 
   int checked = 0;
   for (int iter = 0; iter < 3000; ++iter) {
@@ -495,15 +859,31 @@ TEST_CASE("property: random and degenerate inputs always give finite, limited co
       p.path_predict_time = 2.0 * std::abs(uni(rng));
       p.path_lookahead = 30.0 * std::abs(uni(rng));
       p.migration_lookahead = 50.0 * std::abs(uni(rng));
-      p.arrival_radius = pick(rng) < 10 ? 0.0 : 50.0 * std::abs(uni(rng));
       p.response_time = 0.01 + 2.0 * std::abs(uni(rng));
       p.w_neighbour = 3.0 * std::abs(uni(rng));
       p.w_threat = 3.0 * std::abs(uni(rng));
       p.w_migration = 3.0 * std::abs(uni(rng));
       p.w_path = 3.0 * std::abs(uni(rng));
+      // The terms that are not in the paper: 0, huge and (rarely) non-finite values included.
+      p.separation_radius = wild(20.0);
+      p.separation_gain = wild(10.0);
+      p.separation_brake_accel = wild(20.0);
+      p.separation_stop = wild(10.0);
+      p.settle_margin = wild(20.0);
+      p.settle_gain = wild(5.0);
+      p.w_separation = wild(3.0);
+      p.w_settle = wild(3.0);
+      p.avoid_horizon = wild(5.0);
+      p.avoid_distance = wild(10.0);
     }
     SwarmBehavior b;
     b.setParams(p);
+    // Arrival: often none (the default), else a radius from 0 to huge (the settle region then
+    // sized for 0 .. SIZE_MAX UAVs); the UAV may be inside it, so the settle term is exercised.
+    if (pick(rng) >= 30) {
+      const std::size_t sizes[] = {0, 1, 10, 40, 100000, std::numeric_limits<std::size_t>::max()};
+      b.setArrival(wild(100.0), sizes[static_cast<std::size_t>(pick(rng)) % 6]);
+    }
     std::vector<Threat> threats;
     for (int k = pick(rng) % 5; k > 0; --k) {
       threats.push_back(Threat{vec(100.0), pick(rng) < 90 ? 20.0 * std::abs(uni(rng)) : coord(10.0)});
@@ -546,21 +926,39 @@ TEST_CASE("property: random and degenerate inputs always give finite, limited co
     const Vec2 q = vec(50.0);
     REQUIRE(isFinite(neighbourTerm(self_id, q, others, p)));
     REQUIRE(isFinite(threatTerm(q, vec(10.0), threats, p)));
-    REQUIRE(isFinite(migrationTerm(q, vec(50.0), vec(50.0), p)));
+    REQUIRE(isFinite(migrationTerm(q, vec(50.0), p)));
     REQUIRE(isFinite(pathFollowTerm(Kinematics{q, vec(10.0)}, Polyline(route), p)));
+    REQUIRE(isFinite(separationTerm(self_id, Kinematics{q, vec(20.0)}, others, p)));
+    REQUIRE(isFinite(settleTerm(q, vec(50.0), wild(50.0), wild(100.0), p)));
+    BehaviorTerms raw; // combineTerms on its own, with arbitrary (finite or not) terms
+    raw.separation = vec(1e3);
+    raw.neighbour = vec(1e3);
+    raw.threat = vec(1e3);
+    raw.migration = vec(1e3);
+    raw.path = vec(1e3);
+    raw.settle = vec(1e3);
+    combineTerms(raw, vec(50.0), p);
+    REQUIRE(isFinite(raw.desired_velocity));
+    REQUIRE(isFinite(raw.acceleration));
+    REQUIRE(raw.desired_velocity.norm() <= p.max_speed + 1e-12);
+    REQUIRE(raw.acceleration.norm() <= p.max_accel + 1e-12);
   }
   CHECK(checked == 12000);
 }
 
 // =============================================================================================
 // Offline swarm check: 10 UAVs of the paper's section IV (scenarios/paper2012.yaml) along a
-// hand-made route, flown with a plain integrator. No DDS, no world process.
+// hand-made route, flown with a plain integrator. No DDS, no world process. Each UAV's behaviour is
+// set up as swarm-agent sets it up, arrival included (the world's target radius, the swarm size).
 namespace {
 
 struct SwarmRun {
   double all_arrived_time = -1.0;  ///< [s] when the last UAV first came within 15 m of the target
   int arrived = 0;
-  int inside_at_end = 0;           ///< UAVs within 15 m of the target at the end
+  int inside_at_end = 0;           ///< UAVs within 15 m of the target (the target disc) at the end
+  int settled_at_end = 0;          ///< UAVs in the settling ring (+- d / 4) at the end
+  double settle_inner = 0.0;       ///< [m] the ring, as SwarmBehavior sizes it
+  double settle_outer = 0.0;       ///< [m]
   double min_separation = 1e9;     ///< [m] over all pairs and steps
   double min_clearance = 1e9;      ///< [m] min(dist - radius) over threats and steps, for each UAV once it has
                                    ///< been 5 m clear of every disc (UAV 1 starts on T1's centre; the others
@@ -593,14 +991,25 @@ const std::vector<Vec2>& handRoute() {
   return r;
 }
 
-/// The parameters this check is run with: the defaults of BehaviorParams except the five below
-/// (the defaults let the swarm contract to ~2 m spacing and pairs come within 0.3 m, see the report).
-BehaviorParams recommendedParams() {
+constexpr double kPaperTargetRadius = 15.0; ///< [m] world.target_radius of scenarios/paper2012.yaml
+
+/// The parameters of scenarios/paper2012.yaml's `behavior:` block; the rest (separation and
+/// settling, which the file does not set) are the defaults. (Before separation, the defaults had
+/// d = 8, r = 20 and let the swarm contract to ~2 m spacing; this check then used these values as
+/// "recommended" ones. They are the defaults now, set here explicitly so that a later tuning of
+/// the defaults does not silently change what this check flies.)
+BehaviorParams paperParams() {
   BehaviorParams p;
   p.desired_distance = 12.0; // [m] d
   p.sense_radius = 15.0;     // [m] r = 1.25 d: only the first ring of neighbours enters the mean
-  p.w_neighbour = 4.0;       // [-]
+  p.safety_margin = 10.0;    // [m] l
+  p.migration_speed = 15.0;  // [m/s] v
+  p.max_speed = 20.0;        // [m/s]
+  p.max_accel = 10.0;        // [m/s^2]
   p.path_radius = 12.0;      // [m] about the half-width of a 10-UAV swarm at d = 12
+  p.w_neighbour = 4.0;       // [-]
+  p.w_threat = 1.0;          // [-]
+  p.w_migration = 1.0;       // [-]
   p.w_path = 0.5;            // [-]
   return p;
 }
@@ -626,6 +1035,7 @@ SwarmRun flySwarm(const BehaviorParams& p, double duration, double dt = 0.05, un
     core[i].setThreats(threats);
     core[i].setTarget(kPaperTarget);
     core[i].setRoute(handRoute());
+    core[i].setArrival(kPaperTargetRadius, n); // as swarm-agent: the world's target radius
     state[i].position = starts[i];
   }
 
@@ -647,7 +1057,7 @@ SwarmRun flySwarm(const BehaviorParams& p, double duration, double dt = 0.05, un
       if (left[i] && inside) run.reentered = true;
       if (clearance >= 5.0) clear5[i] = true;
       if (clear5[i]) run.min_clearance = std::min(run.min_clearance, clearance);
-      if (!arrived[i] && (state[i].position - kPaperTarget).norm() <= 15.0) {
+      if (!arrived[i] && (state[i].position - kPaperTarget).norm() <= kPaperTargetRadius) {
         arrived[i] = true;
         if (++run.arrived == static_cast<int>(n)) run.all_arrived_time = time;
       }
@@ -671,8 +1081,13 @@ SwarmRun flySwarm(const BehaviorParams& p, double duration, double dt = 0.05, un
     }
     observe(k * dt);
   }
+  run.settle_inner = core[0].settleInner();
+  run.settle_outer = core[0].settleOuter();
   for (std::size_t i = 0; i < n; ++i) {
-    if ((state[i].position - kPaperTarget).norm() <= 15.0) ++run.inside_at_end;
+    const double dist = (state[i].position - kPaperTarget).norm();
+    if (dist <= kPaperTargetRadius) ++run.inside_at_end;
+    const double slack = 0.25 * p.desired_distance; // [m] some are still moving at 60 s
+    if (dist >= run.settle_inner - slack && dist <= run.settle_outer + slack) ++run.settled_at_end;
   }
   return run;
 }
@@ -698,27 +1113,27 @@ TEST_CASE("offline swarm check: paper section IV along a hand-made route", "[beh
   CHECK(route_clearance >= 5.0);
 
   auto report = [&](const char* label, const SwarmRun& run) {
-    std::printf("[swarm] %s: arrived %d/10, all by %.2f s, within 15 m at 60 s: %d/10; min separation %.3f m; "
-                "UAV1 out of T1 at %.2f s; re-entry %s; min threat clearance (once 5 m clear) %.3f m\n",
-                label, run.arrived, run.all_arrived_time, run.inside_at_end, run.min_separation, run.uav1_exit_time,
-                run.reentered ? "YES" : "no", run.min_clearance);
+    std::printf("[swarm] %s: arrived %d/10, all by %.2f s; at 60 s: %d/10 in the settling ring [%.1f, %.1f] m, "
+                "%d/10 within 15 m; min separation %.3f m; UAV1 out of T1 at %.2f s; re-entry %s; "
+                "min threat clearance (once 5 m clear) %.3f m\n",
+                label, run.arrived, run.all_arrived_time, run.settled_at_end, run.settle_inner, run.settle_outer,
+                run.inside_at_end, run.min_separation, run.uav1_exit_time, run.reentered ? "YES" : "no",
+                run.min_clearance);
   };
   std::printf("[swarm] route %.1f m, clearance to every threat disc >= %.2f m\n", Polyline(route).length(),
               route_clearance);
 
-  // The defaults, for information only: they arrive, but the swarm contracts (mean of all
-  // neighbours within r = 20 m balanced at d = 8 m puts the nearest ones ~2 m away) and pairs
-  // come closer than 1 m. Not asserted; the check below uses recommendedParams().
-  report("defaults   ", flySwarm(BehaviorParams{}, 60.0));
-
-  const BehaviorParams p = recommendedParams();
+  const BehaviorParams p = paperParams();
   const SwarmRun run = flySwarm(p, 60.0);
-  report("recommended", run);
+  report("paper2012", run);
   CHECK(run.arrived == 10);
   CHECK(run.all_arrived_time >= 0.0);
   CHECK(run.all_arrived_time <= 60.0);
-  CHECK(run.inside_at_end == 10);
-  CHECK(run.min_separation >= 1.0);
+  // Arrived UAVs settle in the ring around the target (sized for 10 at d = 12) and leave the
+  // target disc free.
+  CHECK(run.settled_at_end == 10);
+  CHECK(run.inside_at_end == 0);
+  CHECK(run.min_separation >= 1.0); // the scenario's collision radius: the world's collision
   CHECK(run.uav1_exit_time >= 0.0);
   CHECK_FALSE(run.reentered);
   CHECK(run.min_clearance >= 0.0);
@@ -729,8 +1144,113 @@ TEST_CASE("offline swarm check: paper section IV along a hand-made route", "[beh
       const SwarmRun r = flySwarm(p, 60.0, dt, seed);
       INFO("seed " << seed << " dt " << dt);
       CHECK(r.arrived == 10);
+      CHECK(r.settled_at_end == 10);
+      CHECK(r.inside_at_end == 0);
       CHECK(r.min_separation >= 1.0);
       CHECK_FALSE(r.reentered);
     }
   }
+}
+
+// =============================================================================================
+// The arrival does not compress: 40 UAVs reach a target of radius 15 m one after another. Without
+// settling, the arrived UAVs stop at the disc's edge or drift into it while the others push in;
+// without separation, pairs come within centimetres while the block funnels toward the target.
+namespace {
+
+struct BlockRun {
+  bool all_arrived = false;
+  double all_arrived_time = -1.0; ///< [s] every SwarmBehavior latched arrived()
+  double min_pair = 1e9;          ///< [m] over all pairs and ticks
+  double mean_nearest = 0.0;      ///< [m] end state: mean over UAVs of the nearest neighbour's distance
+  int in_disc = 0;                ///< end state: UAVs within the target radius
+  double farthest = 0.0;          ///< [m] end state: largest distance from the target
+  double settle_outer = 0.0;      ///< [m]
+};
+
+/// A cols x rows block at spacing d, centred 150 m before the target (rows along the route), no
+/// threats, straight route from the block's centre to the target; semi-implicit Euler point masses.
+BlockRun flyBlock(const BehaviorParams& p, int cols, int rows, double d, double target_radius, double dt) {
+  const Vec2 centre(0.0, 0.0);
+  const Vec2 target(150.0, 0.0);
+  std::vector<Kinematics> state;
+  for (int c = 0; c < cols; ++c) {
+    for (int r = 0; r < rows; ++r) {
+      state.push_back(kin((r - 0.5 * (rows - 1)) * d, (c - 0.5 * (cols - 1)) * d));
+    }
+  }
+  const std::size_t n = state.size();
+  std::vector<SwarmBehavior> core(n);
+  for (SwarmBehavior& b : core) {
+    b.setParams(p);
+    b.setTarget(target);
+    b.setRoute({centre, target});
+    b.setArrival(target_radius, n);
+  }
+  BlockRun run;
+  run.settle_outer = core[0].settleOuter();
+  std::vector<Neighbour> all(n);
+  std::vector<Vec2> accel(n);
+  const double time_limit = 200.0; // [s] ample: 150 m at 15 m/s is 10 s
+  for (int k = 0;; ++k) {
+    const double t = k * dt;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        run.min_pair = std::min(run.min_pair, (state[i].position - state[j].position).norm());
+      }
+    }
+    if (!run.all_arrived &&
+        std::all_of(core.begin(), core.end(), [](const SwarmBehavior& b) { return b.arrived(); })) {
+      run.all_arrived = true;
+      run.all_arrived_time = t;
+    }
+    if ((run.all_arrived && t >= run.all_arrived_time + 20.0) || t >= time_limit) {
+      break;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      all[i] = Neighbour{static_cast<std::uint32_t>(i + 1), state[i].position, state[i].velocity};
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      accel[i] = core[i].update(static_cast<std::uint32_t>(i + 1), state[i], all).acceleration;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      state[i].velocity = clampNorm(state[i].velocity + clampNorm(accel[i], p.max_accel) * dt, p.max_speed);
+      state[i].position += state[i].velocity * dt;
+    }
+  }
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double nearest = 1e9;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j != i) nearest = std::min(nearest, (state[i].position - state[j].position).norm());
+    }
+    sum += nearest;
+    const double dist = (state[i].position - target).norm();
+    if (dist <= target_radius) ++run.in_disc;
+    run.farthest = std::max(run.farthest, dist);
+  }
+  run.mean_nearest = sum / static_cast<double>(n);
+  return run;
+}
+
+} // namespace
+
+TEST_CASE("the arrival does not compress: 40 UAVs settle around the target", "[behaviors][settle][swarm]") {
+  // Defaults (d = 12, r = 15, separation and settling on); collision radius 1 m, target radius 15 m.
+  // With the behaviour: min pair 3.1 m, mean nearest 9.8 m, 0 in the disc, farthest 48 m (ring
+  // [21, 60.1] m). Checked to fail (each run once by hand, then restored): w_settle = 0 and
+  // w_separation = 0: min pair 0.34 m, mean nearest 7.3 m, 8 UAVs in the disc (three CHECKs fail;
+  // 0.6 d = 7.2 m would not catch the spread, hence 0.7 d); w_settle = 0 alone: 10 in the disc;
+  // w_separation = 0 alone: min pair 0.14 m, mean nearest 8.3 m.
+  const BehaviorParams p;
+  const double d = 12.0;
+  REQUIRE(p.desired_distance == d);
+  const double collision_radius = 1.0;
+  const BlockRun run = flyBlock(p, 8, 5, d, 15.0, 0.05);
+  CAPTURE(run.all_arrived_time, run.min_pair, run.mean_nearest, run.in_disc, run.farthest, run.settle_outer);
+  REQUIRE(run.all_arrived);
+  CHECK(run.min_pair > 2.0 * collision_radius);
+  CHECK(run.mean_nearest >= 0.7 * d); // spread out, not compressed
+  CHECK(run.in_disc == 0);            // the target disc is left free
+  CHECK(run.farthest <= run.settle_outer + 0.5 * d); // and the swarm stays together around it
 }

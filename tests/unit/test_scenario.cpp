@@ -1,8 +1,15 @@
 #include "swarmnet/scenario.hpp"
 
+#include "swarmnet/convert.hpp"
+#include "swarmnet/params.hpp"
+
 #include <catch2/catch.hpp>
 
+#include <map>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 using Catch::Matchers::Contains;
 using swarmnet::parseScenario;
@@ -33,6 +40,37 @@ std::string replace(std::string s, const std::string& from, const std::string& t
   REQUIRE(pos != std::string::npos);
   return s.replace(pos, from.size(), to);
 }
+
+using KeyValues = std::vector<std::pair<std::string, std::string>>;
+
+/// A YAML flow mapping of (key, value text) pairs, dotted keys nested: {d: 1, weights: {path: 2}}.
+std::string flowMapping(const KeyValues& kv) {
+  std::string out;
+  std::vector<std::string> groups; // nested mappings, in order of first appearance
+  std::map<std::string, KeyValues> nested;
+  for (const auto& [key, value] : kv) {
+    const auto dot = key.find('.');
+    if (dot == std::string::npos) {
+      out += (out.empty() ? "" : ", ") + key + ": " + value;
+    } else {
+      const auto group = key.substr(0, dot);
+      if (nested.count(group) == 0) {
+        groups.push_back(group);
+      }
+      nested[group].emplace_back(key.substr(dot + 1), value);
+    }
+  }
+  for (const auto& g : groups) {
+    out += (out.empty() ? "" : ", ") + g + ": " + flowMapping(nested[g]);
+  }
+  return "{" + out + "}";
+}
+
+/// kGood with a `behavior:` mapping holding `kv` (keys as in the table, e.g. "weights.path").
+std::string withBehavior(const KeyValues& kv) { return kGood + "behavior: " + flowMapping(kv) + "\n"; }
+
+/// The value the round trip gives row i: distinct, exact in binary, increasing (so r > d holds).
+double rowValue(std::size_t i) { return 1.5 + static_cast<double>(i); }
 } // namespace
 
 TEST_CASE("the paper scenario loads with its values and one warning", "[scenario]") {
@@ -85,4 +123,117 @@ TEST_CASE("bad scenarios are rejected with the file, the key and the problem", "
 
 TEST_CASE("a missing file is named", "[scenario]") {
   CHECK_THROWS_WITH(swarmnet::loadScenarioFile("/nonexistent/x.yaml"), Contains("/nonexistent/x.yaml"));
+}
+
+TEST_CASE("the behaviour parameter table covers struct BehaviorParams, one documented row per member", "[scenario][params]") {
+  const auto& table = swarmnet::behaviorParamTable();
+  REQUIRE_FALSE(table.empty());
+  // Every member of BehaviorParams is a double with a row, in member order (the order half is also
+  // a static_assert in scenario.cpp). A member without a row is neither read, checked nor sent.
+  CHECK(sizeof(swarmnet::BehaviorParams) == table.size() * sizeof(double));
+  const swarmnet::BehaviorParams p;
+  std::set<std::string> keys, members;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const auto& row = table[i];
+    INFO("row " << i << ": " << row.yaml_key);
+    CHECK(reinterpret_cast<const char*>(&(p.*row.member)) - reinterpret_cast<const char*>(&p) ==
+          static_cast<std::ptrdiff_t>(i * sizeof(double)));
+    CHECK(std::string(row.unit) != "");
+    CHECK(std::string(row.doc) != "");
+    CHECK(std::string(row.yaml_key) != "");
+    CHECK(keys.insert(row.yaml_key).second);        // no key twice
+    CHECK(members.insert(row.member_name).second);  // no member twice
+  }
+  // A key is either a value or a nested mapping, never both ("weights" and "weights.path").
+  for (const auto& k : keys) {
+    for (const auto& other : keys) {
+      CHECK_FALSE(other.rfind(k + ".", 0) == 0);
+    }
+  }
+  // The docs text lists every row with its key.
+  const std::string docs = swarmnet::describeBehaviorParams();
+  for (const auto& row : table) {
+    CHECK_THAT(docs, Contains("| `behavior." + std::string(row.yaml_key) + "` | " + row.unit + " | "));
+  }
+  CHECK_THAT(docs, Contains("| `behavior.d` | m | > 0 | 12 | "));
+  CHECK_THAT(docs, Contains("| `behavior.weights.path` | - | >= 0 | 0.5 | "));
+}
+
+TEST_CASE("every behaviour parameter goes YAML -> scenario -> mission message -> scenario exactly", "[scenario][params]") {
+  const auto& table = swarmnet::behaviorParamTable();
+  KeyValues kv;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    kv.emplace_back(table[i].yaml_key, std::to_string(rowValue(i)));
+  }
+  const auto s = parseScenario(withBehavior(kv), "good.yaml");
+  const swarmnet::MissionMessage message(s, 42);
+  const auto back = swarmnet::scenarioFromMission(message.msg());
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    INFO("behavior." << table[i].yaml_key);
+    CHECK(s.behavior.*table[i].member == rowValue(i));
+    CHECK(back.behavior.*table[i].member == rowValue(i));
+  }
+  // The IDL side by name, for two rows whose keys differ from their field names.
+  CHECK(message.msg().behavior.desired_distance == s.behavior.desired_distance);
+  CHECK(message.msg().behavior.w_path == s.behavior.w_path);
+}
+
+TEST_CASE("every behaviour parameter's bound is enforced, naming its key", "[scenario][params]") {
+  for (const auto& row : swarmnet::behaviorParamTable()) {
+    const std::string key = std::string("behavior.") + row.yaml_key;
+    const bool positive = row.bound == swarmnet::Bound::Positive;
+    const std::string must = std::string("must be a finite number ") + (positive ? "> 0" : ">= 0") + ", got ";
+    INFO(key);
+    CHECK(errorOf(withBehavior({{row.yaml_key, "-1"}})) == "bad.yaml: key '" + key + "': " + must + "-1.000000");
+    if (positive) {
+      CHECK(errorOf(withBehavior({{row.yaml_key, "0"}})) == "bad.yaml: key '" + key + "': " + must + "0.000000");
+    } else {
+      CHECK(errorOf(withBehavior({{row.yaml_key, "0"}})) == "");
+    }
+    CHECK_THAT(errorOf(withBehavior({{row.yaml_key, ".nan"}})),
+               Contains("bad.yaml:") && Contains(": key '" + key + "': must be a finite number, got '.nan'"));
+    CHECK_THAT(errorOf(withBehavior({{row.yaml_key, "fast"}})),
+               Contains(": key '" + key + "': expected a number, got 'fast'"));
+    // The same check on a mission received over DDS.
+    auto s = parseScenario(kGood, "good.yaml");
+    s.behavior.*row.member = -1.0;
+    const swarmnet::MissionMessage message(s, 1);
+    CHECK_THROWS_WITH(swarmnet::scenarioFromMission(message.msg()),
+                      "mission topic: key '" + key + "': " + must + "-1.000000");
+  }
+}
+
+TEST_CASE("unknown behaviour keys list the table's keys of that mapping alphabetically", "[scenario][params]") {
+  std::set<std::string> top, weights;
+  for (const auto& row : swarmnet::behaviorParamTable()) {
+    const std::string key = row.yaml_key;
+    top.insert(key.substr(0, key.find('.')));
+    if (key.rfind("weights.", 0) == 0) {
+      weights.insert(key.substr(8));
+    }
+  }
+  auto list = [](const std::set<std::string>& keys) {
+    std::string out;
+    for (const auto& k : keys) {
+      out += (out.empty() ? "" : ", ") + k;
+    }
+    return out;
+  };
+  CHECK_THAT(errorOf(withBehavior({{"bogus", "1"}})),
+             Contains(": key 'behavior.bogus': unknown key (allowed: " + list(top) + ")"));
+  CHECK_THAT(errorOf(withBehavior({{"weights.bogus", "1"}})),
+             Contains(": key 'behavior.weights.bogus': unknown key (allowed: " + list(weights) + ")"));
+  CHECK_THAT(errorOf(kGood + "behavior: {weights: 3}\n"), Contains(": key 'behavior.weights': expected a mapping"));
+  // The keys scenario files use, spelt out once: the table must not lose or rename one.
+  for (const char* k : {"avoid_distance", "avoid_horizon", "d", "l", "max_accel", "max_speed", "migration_lookahead",
+                        "path_lookahead", "path_predict_time", "path_radius", "r", "response_time", "separation_brake_accel",
+                        "separation_gain", "separation_radius", "separation_stop", "settle_gain", "settle_margin",
+                        "threat_gain", "threat_push_max", "v", "weights"}) {
+    CHECK(top.count(k) == 1);
+  }
+  for (const char* k : {"migration", "neighbour", "path", "separation", "settle", "threat"}) {
+    CHECK(weights.count(k) == 1);
+  }
+  CHECK(errorOf(kGood + "behavior: {d: 30, r: 20}\n") ==
+        "bad.yaml: key 'behavior.r': the sense radius must be larger than behavior.d");
 }

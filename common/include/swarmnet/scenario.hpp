@@ -35,6 +35,9 @@ struct PlannerParams {
 };
 
 /// Bottom-level parameters. The paper gives none of them; docs/method.md says why these values.
+/// Each member (a double) also has its line in swarmnet/behavior_params.def (YAML key, bound, unit,
+/// doc: parse, validation and the mission conversion walk that list) and a field of the same name
+/// in idl/Mission.idl struct BehaviorParams, all in the same order.
 struct BehaviorParams {
   double desired_distance = 12.0;     ///< [m] d
   double sense_radius = 15.0;        ///< [m] r
@@ -48,12 +51,22 @@ struct BehaviorParams {
   double path_predict_time = 0.5;    ///< [s] Reynolds prediction time
   double path_lookahead = 10.0;      ///< [m] seek distance ahead of the projection
   double migration_lookahead = 25.0; ///< [m] migration goal distance ahead along the route
-  double arrival_radius = 25.0;      ///< [m] migration slows down inside this distance of the target
   double response_time = 0.5;        ///< [s] desired velocity -> acceleration time constant
   double w_neighbour = 4.0;
   double w_threat = 1.0;
   double w_migration = 1.0;
   double w_path = 0.5;
+  // Not in the paper (docs/method.md says why): separation, and settling once arrived.
+  double separation_radius = 8.0;      ///< [m] repulsion acts on neighbours closer than this
+  double separation_gain = 4.0;        ///< [1/s] repulsion per metre inside separation_radius
+  double separation_brake_accel = 5.0; ///< [m/s^2] braking curve of the closing-speed limit
+  double separation_stop = 3.0;        ///< [m] distance at which the allowed closing speed is 0
+  double avoid_horizon = 2.0;          ///< [s] avoidance looks this far ahead for close approaches
+  double avoid_distance = 3.0;         ///< [m] avoidance widens predicted misses to this distance
+  double settle_margin = 6.0;          ///< [m] arrived UAVs keep out of target_radius + this
+  double settle_gain = 1.0;            ///< [1/s] settling push per metre outside the region
+  double w_separation = 1.0;
+  double w_settle = 1.0;
 };
 
 struct Scenario {

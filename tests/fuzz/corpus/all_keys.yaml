@@ -30,6 +30,13 @@ behavior:
   path_predict_time: 0.2
   path_lookahead: 4
   migration_lookahead: 9
-  arrival_radius: 3
   response_time: 0.25
-  weights: {neighbour: 1, threat: 2, migration: 3, path: 0}
+  separation_radius: 4
+  separation_gain: 2
+  separation_brake_accel: 3
+  separation_stop: 1.5
+  avoid_horizon: 1.5
+  avoid_distance: 2
+  settle_margin: 4
+  settle_gain: 0.5
+  weights: {neighbour: 1, threat: 2, migration: 3, path: 0, separation: 1.5, settle: 0.5}

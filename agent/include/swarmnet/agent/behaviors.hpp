@@ -28,10 +28,12 @@ struct Neighbour {
 
 struct BehaviorTerms {
   // Each the UNWEIGHTED term, a desired-velocity contribution [m/s].
+  Vec2 separation = Vec2::Zero(); ///< not in the paper: see separationTerm()
   Vec2 neighbour = Vec2::Zero();
   Vec2 threat = Vec2::Zero();
   Vec2 migration = Vec2::Zero();
   Vec2 path = Vec2::Zero();
+  Vec2 settle = Vec2::Zero();     ///< not in the paper: see settleTerm() (arrived UAVs only)
   Vec2 desired_velocity = Vec2::Zero(); ///< [m/s] weighted sum, clamped to max_speed
   Vec2 acceleration = Vec2::Zero();     ///< [m/s^2] (desired - velocity) / response_time, clamped to max_accel
 };
@@ -65,11 +67,8 @@ Vec2 onTopDirection(std::uint32_t self_id, std::uint32_t other_id);
 Vec2 threatTerm(const Vec2& self, const Vec2& velocity, const std::vector<Threat>& threats,
                 const BehaviorParams& p);
 
-/// Arrival factor [-]: min(1, |final_target - q| / arrival_radius); 1 when arrival_radius <= 0.
-double arrivalScale(const Vec2& self, const Vec2& final_target, const BehaviorParams& p);
-
-/// Migration: v * unit(goal - q) * arrivalScale(q, final_target) [m/s]; zero at the goal.
-Vec2 migrationTerm(const Vec2& self, const Vec2& goal, const Vec2& final_target, const BehaviorParams& p);
+/// Migration: v * unit(goal - q) [m/s]; zero at the goal.
+Vec2 migrationTerm(const Vec2& self, const Vec2& goal, const BehaviorParams& p);
 
 /// Closest point of `route` to `q` among the points with arc length in [s_min, s_max]
 /// (clamped to [0, length]; ties: smallest arc length). Empty route, or one with a non-finite
@@ -87,9 +86,36 @@ Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const Behavio
 Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const BehaviorParams& p, double s_min,
                     double s_max);
 
-/// Weighted sum of the four terms, clamped to max_speed, and the acceleration toward it,
-/// (desired - velocity) / response_time clamped to max_accel. Fills desired_velocity and
-/// acceleration of `terms` from its four term fields.
+/// Separation (not in the paper; Reynolds 1987, Olfati-Saber 2006, Vasarhelyi et al. 2018): what
+/// keeps two UAVs apart whatever the rest of the swarm does. The paper's neighbour term is a mean,
+/// so one neighbour closing in is outweighed by the many that pull; this term is a SUM over the
+/// neighbours within the sense radius r, so each close neighbour counts in full:
+///  - repulsion: for |qj - qi| < separation_radius, separation_gain * (separation_radius - |qj - qi|)
+///    away from j [m/s] (Vasarhelyi's short-range repulsion: linear in the intrusion);
+///  - braking (Vasarhelyi's braking curve, used on the closing speed): with c = (vi - vj) .
+///    unit(qj - qi) > 0 the speed at which i closes on j, stopping separation_stop short of j takes
+///    the deceleration a = c^2 / (2 (|qj - qi| - separation_stop)). When a exceeds
+///    separation_brake_accel, response_time * a away from j [m/s]: the change of desired velocity
+///    that combineTerms() turns into that deceleration. Each of the pair computes the same c, so
+///    both brake; below the curve nothing (a formation that drifts together slowly is left to the
+///    repulsion and the paper's neighbour term).
+/// Zero with no neighbour inside the radii. Sorted by id before summing (bit-identical whatever the
+/// order of `others`); coincident pairs use onTopDirection().
+Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::vector<Neighbour>& others,
+                    const BehaviorParams& p);
+
+/// Settling at the target (not in the paper), for a UAV that has arrived: a region around the
+/// target sized to the swarm, [inner, outer] [m] from the target (see SwarmBehavior). Inside the
+/// inner radius the UAV is pushed out (the target disc stays free for the UAVs still coming):
+/// settle_gain * (inner - dist) away from the target; beyond the outer radius pulled back:
+/// settle_gain * (dist - outer) toward it; in between zero [m/s].
+Vec2 settleTerm(const Vec2& self, const Vec2& target, double inner, double outer, const BehaviorParams& p);
+
+/// Prioritised sum (Reynolds 1987, "prioritized acceleration allocation"): the weighted separation
+/// term, clamped to max_speed, takes the speed budget first; the weighted sum of the others
+/// (neighbour, threat, migration, path, settle) is clamped to what is left, max_speed -
+/// |separation|. Then the acceleration toward it, (desired - velocity) / response_time clamped to
+/// max_accel. Fills desired_velocity and acceleration of `terms` from its term fields.
 void combineTerms(BehaviorTerms& terms, const Vec2& velocity, const BehaviorParams& p);
 
 /// The behaviour core of one UAV.
@@ -103,10 +129,15 @@ void combineTerms(BehaviorTerms& terms, const Vec2& velocity, const BehaviorPara
 /// between the two legs of any route the planner makes). The Reynolds projection of the predicted
 /// position uses the same window, so the seek point is never behind the UAV's progress.
 ///
+/// A UAV far from the window (more than path_radius farther from it than from some point ahead)
+/// takes the nearest point anywhere ahead instead: a wide swarm's flanks and UAVs held back by
+/// the crowd while the route doubles back past them would otherwise keep a stale progress and
+/// fly back to it.
+///
 /// Migration goal: route point at progress + migration_lookahead (the "target on the swarm
-/// path"), or the target when there is no route. Arrival: the migration term AND the path
-/// following term are scaled by arrivalScale(q, target), so the UAVs slow into the target
-/// instead of being pulled onto the route's end point at full speed (see the .cpp).
+/// path"), or the target when there is no route. Arrival (setArrival()): once within the
+/// target radius, migration and path following stop and settleTerm() keeps the UAV in a ring
+/// around the target sized to the swarm, so the swarm does not compress into the target disc.
 class SwarmBehavior {
  public:
   static constexpr double kDefaultProgressWindow = 30.0; ///< [m]
@@ -131,6 +162,15 @@ class SwarmBehavior {
   bool hasRoute() const { return !route_.empty(); }
   const Polyline& route() const { return route_; }
 
+  /// Arrival as the world counts it: within target_radius [m] of the target (latched). An arrived
+  /// UAV stops migrating and following the route and settles in the ring [settleInner(),
+  /// settleOuter()] around the target, sized to hold swarm_size UAVs at spacing d. Default: never
+  /// arrives (radius 0 is reached only exactly at the target), swarm of 1.
+  void setArrival(double target_radius, std::size_t swarm_size);
+  bool arrived() const { return arrived_; }
+  double settleInner() const; ///< [m] target_radius + settle_margin
+  double settleOuter() const; ///< [m] sqrt(inner^2 + swarm_size * 2 sqrt(3) d^2 / (2 pi))
+
   /// Window [m] of the progress search (>= 0; non-finite or negative values are ignored).
   void setProgressWindow(double window);
   double progressWindow() const { return window_; }
@@ -154,6 +194,9 @@ class SwarmBehavior {
   Vec2 target_ = Vec2::Zero();
   Polyline route_;
   double window_ = kDefaultProgressWindow;
+  double arrival_radius_ = 0.0; ///< [m]
+  std::size_t swarm_size_ = 1;
+  bool arrived_ = false;
   double progress_ = 0.0;
   Vec2 goal_ = Vec2::Zero();
   std::vector<Neighbour> scratch_; ///< filtered neighbours, reused between updates

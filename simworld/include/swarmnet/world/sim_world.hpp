@@ -52,6 +52,9 @@ class SimWorld {
   void setCommand(std::uint32_t id, const Vec2& accel);
 
   /// Advances one tick: integrates every flying UAV, detects arrivals and hazards, records samples.
+  /// Hazards, the minimum separation and the threat clearance are checked continuously over the
+  /// step (each UAV on its straight segment from the previous to the new position), not only at
+  /// the tick instants; a hit's time is the tick at which it is reported (the end of the step).
   std::vector<Hazard> step();
 
   /// Every UAV still flying has arrived (and at least one flies), or none flies any more.
@@ -63,10 +66,13 @@ class SimWorld {
   const std::vector<TrajectorySample>& samples() const { return samples_; }
 
   /// The report of the run so far (route, wall time, mode and faults are the caller's to fill).
+  /// min_separation and min_threat_clearance are true minima over the run (see the members).
   RunReport report() const;
 
  private:
-  void record();
+  /// Samples and metrics at this tick; threat clearance over the step just made. prev: [m] every
+  /// UAV's position at the previous tick (at tick 0 the current ones: a zero-length step).
+  void record(const std::vector<Vec2>& prev);
 
   Scenario scenario_;
   Limits limits_;
@@ -86,7 +92,12 @@ class SimWorld {
   std::uint32_t threat_entries_ = 0;
   std::uint32_t collisions_ = 0;
   std::uint64_t tick_ = 0;
+  /// [m] true minimum over the run of the distance between two flying UAVs: at tick 0 over the
+  /// starts, then per step the closest approach within the step (UAVs move on straight segments
+  /// between ticks), found by the hazard monitor's grid sweep (exact: see HazardMonitor::update).
   double min_separation_;
+  /// [m] true minimum over the run of (distance from a threat's centre to a flying UAV's segment
+  /// of the step - the threat's radius), with the leaving_start_threat_ exception (record()).
   double min_clearance_;
   MetricSeries order_, safety_, union_, connectivity_;
   std::vector<TrajectorySample> samples_;

@@ -1,0 +1,139 @@
+#!/usr/bin/env bash
+# Flies a campaign of generated scenarios, one at a time: for every swarm size N in --uavs and
+# every seed in --seeds, swarm-scenario writes DIR/n<N>-s<S>/scenario.yaml and scripts/run_swarm.sh
+# flies it into that folder; then swarm-campaign collects every report.json into DIR/campaign.json,
+# DIR/campaign.md and DIR/campaign.svg and prints the table.
+# Exit 0 when every scenario succeeded, 1 when not (a run that crashes or writes no report is a
+# failure), 2 on bad options or a failed build, 130 when interrupted.
+set -uo pipefail
+
+usage() {
+  cat <<USAGE
+usage: scripts/campaign.sh --seeds A..B|S --uavs LIST [options]
+  --seeds A..B | S       seeds A to B (whole numbers, A <= B), or the single seed S
+  --uavs LIST            comma-separated swarm sizes, e.g. 5,10,30 (each 1..10000)
+  --threats M            threats per scenario, 0..1000 (default 10)
+  --out DIR              campaign folder (default: runs/campaign)
+  --build-dir DIR        build tree (default: build); built once at the start
+  --no-build             use the binaries in the build tree as they are
+  --mode MODE            lockstep (default) or realtime
+  --engine ENGINE        dds (default): the processes over DDS (scripts/run_swarm.sh);
+                         sim: the same cores in one process (swarm-sim), lock-step only, whose
+                         trajectories are byte-identical to the processes' lock-step run
+Run folders: DIR/n<N>-s<S> (scenario.yaml, report.json, logs, campaign-run.json).
+USAGE
+}
+
+root=$(cd "$(dirname "$0")/.." && pwd)
+# shellcheck source=lib.sh
+source "$root/scripts/lib.sh"
+
+die() { echo "campaign.sh: error: $*" >&2; usage >&2; exit 2; }
+# need OPTION ARGC WHAT NEXT: OPTION must be followed by a value (not by another option).
+need() { [ "$2" -ge 2 ] && [[ "$4" != --* ]] || die "$1 needs $3"; }
+seeds="" sizes_text="" threats=10 out="" build="$root/build" no_build=0 mode=lockstep engine=dds
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seeds) need "$1" $# "A..B or a seed" "${2-}"; seeds=$2; shift 2 ;;
+    --uavs) need "$1" $# "a comma-separated list of swarm sizes" "${2-}"; sizes_text=$2; shift 2 ;;
+    --threats) need "$1" $# "a number" "${2-}"; threats=$2; shift 2 ;;
+    --out) need "$1" $# "a folder" "${2-}"; out=$2; shift 2 ;;
+    --build-dir) need "$1" $# "a folder" "${2-}"; build=$2; shift 2 ;;
+    --no-build) no_build=1; shift ;;
+    --mode) need "$1" $# "lockstep or realtime" "${2-}"; mode=$2; shift 2 ;;
+    --engine) need "$1" $# "dds or sim" "${2-}"; engine=$2; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    -*) die "unknown option '$1'" ;;
+    *) die "unexpected argument '$1'" ;;
+  esac
+done
+
+[ -n "$seeds" ] || die "--seeds is missing"
+[ -n "$sizes_text" ] || die "--uavs is missing"
+if [[ "$seeds" =~ ^([0-9]{1,18})$ ]]; then
+  first=$((10#${BASH_REMATCH[1]})) last=$first
+elif [[ "$seeds" =~ ^([0-9]{1,18})\.\.([0-9]{1,18})$ ]]; then
+  first=$((10#${BASH_REMATCH[1]})) last=$((10#${BASH_REMATCH[2]}))
+  [ "$first" -le "$last" ] || die "--seeds A..B needs A <= B, got '$seeds'"
+else
+  die "--seeds must be A..B (whole numbers, e.g. 1..10) or a single seed, got '$seeds'"
+fi
+[ $((last - first)) -lt 10000 ] || die "--seeds: at most 10000 seeds, got '$seeds'"
+[[ "$sizes_text" =~ ^[0-9]{1,5}(,[0-9]{1,5})*$ ]] ||
+  die "--uavs must be a comma-separated list of swarm sizes (e.g. 5,10,30), got '$sizes_text'"
+sizes=()
+IFS=, read -r -a parts <<<"$sizes_text"
+for p in "${parts[@]}"; do
+  n=$((10#$p))
+  [ "$n" -ge 1 ] && [ "$n" -le 10000 ] || die "--uavs: each swarm size must be 1..10000, got '$p'"
+  for q in "${sizes[@]}"; do [ "$q" -ne "$n" ] || die "--uavs: swarm size $n given twice"; done
+  sizes+=("$n")
+done
+[[ "$threats" =~ ^[0-9]{1,4}$ ]] && [ $((10#$threats)) -le 1000 ] || die "--threats must be a whole number 0..1000, got '$threats'"
+threats=$((10#$threats))
+case "$mode" in lockstep|realtime) ;; *) die "--mode must be lockstep or realtime, got '$mode'" ;; esac
+case "$engine" in dds|sim) ;; *) die "--engine must be dds or sim, got '$engine'" ;; esac
+[ "$engine" = dds ] || [ "$mode" = lockstep ] || die "--engine sim flies lock-step only (got --mode $mode)"
+
+if [ "$no_build" -eq 0 ]; then
+  echo "campaign: building in $build"
+  swarmnet_build "$build" || { echo "campaign.sh: error: the build failed" >&2; exit 2; }
+fi
+bin="$build/bin"
+for b in swarm-scenario swarm-campaign swarm-world swarm-planner swarm-agent swarm-sim; do
+  [ -x "$bin/$b" ] || { echo "campaign.sh: error: $bin/$b is missing (build first, or drop --no-build)" >&2; exit 2; }
+done
+[ -n "$out" ] || out="$root/runs/campaign"
+mkdir -p "$out" || { echo "campaign.sh: error: cannot create '$out'" >&2; exit 2; }
+out=$(cd "$out" && pwd)
+
+json_string() { local s=${1//\\/\\\\}; s=${s//\"/\\\"}; printf '"%s"' "$s"; }
+
+interrupted=0
+trap 'interrupted=1' INT TERM
+total=$(( ${#sizes[@]} * (last - first + 1) ))
+echo "campaign: $total scenarios (UAVs ${sizes[*]}, seeds $first..$last, $threats threats, $mode, engine $engine), output $out"
+runs=() i=0
+for n in "${sizes[@]}"; do
+  for ((s = first; s <= last; s++)); do
+    i=$((i + 1))
+    dir="$out/n$n-s$s"
+    mkdir -p "$dir"
+    rm -f "$dir/report.json" "$dir/campaign-run.json"
+    scenario="$dir/scenario.yaml"
+    "$bin/swarm-scenario" --seed "$s" --uavs "$n" --threats "$threats" --out "$scenario" 2>"$dir/generate.log"
+    gen_rc=$?
+    rc=null
+    if [ "$gen_rc" -eq 0 ]; then
+      if [ "$engine" = sim ]; then
+        "$bin/swarm-sim" --scenario "$scenario" --out "$dir" >"$dir/run.log" 2>&1
+      else
+        "$root/scripts/run_swarm.sh" "$scenario" --out "$dir" --no-build --build-dir "$build" --mode "$mode" \
+          >"$dir/run.log" 2>&1
+      fi
+      rc=$?
+    fi
+    printf '{"seed": %s, "uavs": %s, "threats": %s, "scenario": %s, "generator_exit_code": %s, "exit_code": %s}\n' \
+      "$s" "$n" "$threats" "$(json_string "$scenario")" "$gen_rc" "$rc" >"$dir/campaign-run.json"
+    runs+=("$dir")
+    if [ "$gen_rc" -ne 0 ]; then
+      verdict="FAILED: scenario generation (exit $gen_rc, see $dir/generate.log)"
+    elif [ "$rc" -eq 0 ]; then
+      verdict="ok"
+    else
+      verdict="FAILED (exit $rc, see $dir/run.log)"
+    fi
+    echo "campaign: [$i/$total] n$n-s$s: $verdict"
+    if [ "$interrupted" -eq 1 ] || [ "$rc" = 130 ]; then
+      echo "campaign.sh: interrupted after $i of $total scenarios" >&2
+      exit 130
+    fi
+  done
+done
+
+echo
+"$bin/swarm-campaign" --out "$out" "${runs[@]}"
+rc=$?
+echo
+echo "campaign: $out/campaign.json, $out/campaign.md, $out/campaign.svg"
+exit "$rc"

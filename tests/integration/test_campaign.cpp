@@ -1,0 +1,234 @@
+// scripts/campaign.sh end to end: generated scenarios flown by the real processes, aggregated by
+// swarm-campaign. Asserts the bookkeeping (entries equal the reports, the rate, the exit code),
+// not that the missions succeed. Also the bad options of swarm-scenario, swarm-campaign and the script.
+#include "harness.hpp"
+
+#include "swarmnet/scenario.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace swarmnet::test;
+using Catch::Matchers::Contains;
+using nlohmann::json;
+
+namespace {
+
+const std::string kBin = std::string(SWARMNET_BUILD_DIR) + "/bin/";
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + what.size())) {
+    ++n;
+  }
+  return n;
+}
+
+/// Table rows of campaign.md: lines "| <UAVs> | <seed> | ...".
+std::vector<std::string> tableRows(const std::string& md) {
+  std::vector<std::string> rows;
+  std::istringstream in(md);
+  const std::regex row(R"(^\| [0-9]+ \| [0-9]+ \| .*\|$)");
+  for (std::string line; std::getline(in, line);) {
+    if (std::regex_match(line, row)) {
+      rows.push_back(line);
+    }
+  }
+  return rows;
+}
+
+/// A number or null from a report, compared with the campaign's copy.
+void checkSame(const json& campaign_value, const json& report_value, const std::string& what) {
+  INFO(what << ": campaign " << campaign_value.dump() << ", report " << report_value.dump());
+  if (report_value.is_null()) {
+    CHECK(campaign_value.is_null());
+  } else {
+    REQUIRE(campaign_value.is_number());
+    CHECK(campaign_value.get<double>() == report_value.get<double>());
+  }
+}
+
+} // namespace
+
+TEST_CASE("campaign.sh: 2 seeds x 2 swarm sizes, entries equal the reports", "[campaign]") {
+  const std::string out = freshDir("campaign");
+  const auto r = run("timeout -k 10 600 scripts/campaign.sh --seeds 1..2 --uavs 3,5 --out '" + out +
+                     "' --no-build --build-dir '" SWARMNET_BUILD_DIR "'");
+  INFO(r.output);
+  REQUIRE((r.exit_code == 0 || r.exit_code == 1));
+
+  const json c = readJson(out + "/campaign.json");
+  REQUIRE(c["runs"].size() == 4);
+  CHECK(c["totals"]["scenarios"] == 4);
+
+  // Swarm size outer, seed inner, each in its own folder.
+  const std::vector<std::pair<int, int>> expected = {{3, 1}, {3, 2}, {5, 1}, {5, 2}};
+  int successes = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const auto [n, seed] = expected[i];
+    const json& e = c["runs"][i];
+    INFO("entry " << i << ": " << e.dump());
+    const std::string dir = out + "/n" + std::to_string(n) + "-s" + std::to_string(seed);
+    CHECK(e["run"] == dir);
+    CHECK(e["uavs"] == n);
+    CHECK(e["seed"] == seed);
+    CHECK(e["threats"] == 10);
+    CHECK(e["generator_exit_code"] == 0);
+
+    // The generated scenario loads and is what was asked for.
+    const auto s = swarmnet::loadScenarioFile(dir + "/scenario.yaml");
+    CHECK(s.uavs.size() == static_cast<std::size_t>(n));
+    CHECK(s.threats.size() == 10);
+    CHECK(s.name == "gen-s" + std::to_string(seed) + "-n" + std::to_string(n) + "-m10");
+
+    REQUIRE(e["exit_code"].is_number_integer());
+    const int exit_code = e["exit_code"].get<int>();
+    if (std::filesystem::exists(dir + "/report.json")) {
+      // Read the report again, independently of swarm-campaign.
+      const json rep = readJson(dir + "/report.json");
+      CHECK(e["report"] == true);
+      CHECK(e["scenario"] == rep["scenario"]);
+      CHECK(e["uav_count"] == rep["uav_count"]);
+      CHECK(e["arrived"] == rep["arrived_count"]);
+      CHECK(e["entries"] == rep["threat_entries_total"]);
+      CHECK(e["collisions"] == rep["collisions"]);
+      checkSame(e["min_separation"], rep["min_separation"], "min_separation");
+      checkSame(e["min_threat_clearance"], rep["min_threat_clearance"], "min_threat_clearance");
+      checkSame(e["mission_time_s"], rep["mission_time_s"], "mission_time_s");
+      checkSame(e["wall_time_s"], rep["wall_time_s"], "wall_time_s");
+      const bool ok = rep["success"].get<bool>() && exit_code == 0;
+      CHECK(e["success"] == ok);
+      // run_swarm.sh: 0 exactly when the world reports success.
+      CHECK((exit_code == 0) == rep["success"].get<bool>());
+    } else {
+      CHECK(e["report"] == false);
+      CHECK(e["success"] == false);
+      CHECK_THAT(e["reason"].get<std::string>(), Contains("no report"));
+    }
+    CHECK(e["reason"].is_null() == e["success"].get<bool>());
+    successes += e["success"].get<bool>() ? 1 : 0;
+  }
+  CHECK(c["totals"]["successes"] == successes);
+  CHECK(c["totals"]["success_rate"].get<double>() == Approx(successes / 4.0));
+  CHECK(r.exit_code == (successes == 4 ? 0 : 1));
+
+  // The table: 4 rows and the closing line, also printed.
+  const std::string md = readFile(out + "/campaign.md");
+  CHECK(tableRows(md).size() == 4);
+  const std::string rate_line = "Success rate: " + std::to_string(successes) + "/4";
+  CHECK_THAT(md, Contains(rate_line));
+  CHECK_THAT(r.output, Contains(rate_line));
+  CHECK(tableRows(r.output).size() == 4);
+
+  // The picture: one dot per scenario.
+  const std::string svg = readFile(out + "/campaign.svg");
+  CHECK(svg.rfind("<svg", 0) == 0);
+  CHECK(count(svg, "class=\"dot ") == 4);
+  CHECK(count(svg, "class=\"dot success") == static_cast<std::size_t>(successes));
+}
+
+TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options with exit 2", "[campaign]") {
+  const std::string script = "scripts/campaign.sh ";
+  const std::vector<std::pair<std::string, std::string>> bad_script = {
+      {"--uavs 3", "--seeds is missing"},
+      {"--seeds 1..2", "--uavs is missing"},
+      {"--seeds 2..1 --uavs 3", "--seeds A..B needs A <= B"},
+      {"--seeds 1...2 --uavs 3", "--seeds must be A..B"},
+      {"--seeds 1..x --uavs 3", "--seeds must be A..B"},
+      {"--seeds -1 --uavs 3", "--seeds must be A..B"},
+      {"--seeds 1..2 --uavs 3,,5", "--uavs must be a comma-separated list"},
+      {"--seeds 1..2 --uavs 0", "--uavs: each swarm size must be 1..10000"},
+      {"--seeds 1 --uavs 3 --threats many", "--threats must be a whole number"},
+      {"--seeds 1 --uavs 3 --mode fast", "--mode must be lockstep or realtime"},
+      {"--seeds 1 --uavs 3 --bogus", "unknown option '--bogus'"},
+      {"--seeds 1 --uavs 3 stray", "unexpected argument 'stray'"},
+      {"--seeds", "--seeds needs"},
+  };
+  for (const auto& [args, message] : bad_script) {
+    const auto r = run(script + args + " --no-build --build-dir '" SWARMNET_BUILD_DIR "'");
+    INFO(args << "\n" << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains(message));
+    CHECK_THAT(r.output, Contains("usage: scripts/campaign.sh"));
+  }
+
+  const std::vector<std::pair<std::string, std::string>> bad_gen = {
+      {"--uavs 3 --threats 2", "'--seed' is required"},
+      {"--seed 1 --uavs 0 --threats 2", "option '--uavs' must be a whole number 1..10000, got '0'"},
+      {"--seed 1 --uavs 3.5 --threats 2", "option '--uavs'"},
+      {"--seed -3 --uavs 3 --threats 2", "option '--seed'"},
+      {"--seed 1 --uavs 3 --threats -2", "option '--threats'"},
+      {"--seed 1 --uavs 3 --threats 2 --spacing 0.5", "option '--spacing' must exceed the collision radius"},
+      {"--seed 1 --uavs 3 --threats 2 --spacing x", "option '--spacing'"},
+      {"--seed 1 --uavs 3 --threats 2 --clearance -1", "option '--clearance'"},
+      {"--seed 1 --uavs 3 --threats 2 --base /nonexistent.yaml", "option '--base'"},
+      {"--seed 1 --uavs 3 --threats 2 extra", "too many positional options"},
+      {"--seed 1 --uavs 3 --threats 2 --colour red", "unrecognised option '--colour'"},
+  };
+  for (const auto& [args, message] : bad_gen) {
+    const auto r = run(kBin + "swarm-scenario " + args);
+    INFO(args << "\n" << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains(message));
+    CHECK_THAT(r.output, Contains("usage: swarm-scenario"));
+  }
+
+  const auto bad_campaign = run(kBin + "swarm-campaign --out /tmp");
+  CHECK(bad_campaign.exit_code == 2);
+  CHECK_THAT(bad_campaign.output, Contains("no run folders"));
+  CHECK(run(kBin + "swarm-campaign /tmp/x").exit_code == 2); // --out missing
+}
+
+TEST_CASE("swarm-scenario writes a file that loads, with --base and --out", "[campaign]") {
+  const std::string out = freshDir("campaign-gen");
+  const auto r = run(kBin + "swarm-scenario --seed 4 --uavs 12 --threats 6 --base scenarios/paper2012.yaml --out '" +
+                     out + "/a.yaml'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto s = swarmnet::loadScenarioFile(out + "/a.yaml");
+  CHECK(s.uavs.size() == 12);
+  CHECK(s.threats.size() == 6);
+  CHECK(s.name == "gen-s4-n12-m6");
+  const std::string text = readFile(out + "/a.yaml");
+  CHECK(text.rfind("# Generated by: swarm-scenario --seed 4 --uavs 12 --threats 6 --base scenarios/paper2012.yaml", 0) == 0);
+  // Standard output: the same bytes as the file.
+  const auto again = run(kBin + "swarm-scenario --seed 4 --uavs 12 --threats 6 --base scenarios/paper2012.yaml");
+  CHECK(again.exit_code == 0);
+  CHECK(again.output == text);
+}
+
+TEST_CASE("swarm-campaign on hand-made folders: a missing report makes exit 1", "[campaign]") {
+  const std::string out = freshDir("campaign-hand");
+  const auto report = [](bool success) {
+    return json{{"scenario", "hand"},       {"uav_count", 2},         {"arrived_count", 2},
+                {"mission_time_s", 10.0},   {"wall_time_s", 1.0},     {"threat_entries_total", 0},
+                {"collisions", 0},          {"min_separation", 4.0},  {"min_threat_clearance", 2.0},
+                {"success", success},       {"end_reason", "x"}};
+  };
+  for (const std::string d : {"a", "b"}) {
+    std::filesystem::create_directories(out + "/" + d);
+    std::ofstream(out + "/" + d + "/report.json") << report(true).dump();
+  }
+  std::filesystem::create_directories(out + "/c");
+  {
+    std::ofstream list(out + "/runs.txt");
+    list << "# runs\n" << out << "/a\n\n" << out << "/b\n";
+  }
+  const auto r = run(kBin + "swarm-campaign --out '" + out + "/agg' --list '" + out + "/runs.txt' '" + out + "/c'");
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("Success rate: 2/3 (66.7 %)"));
+  const json c = readJson(out + "/agg/campaign.json");
+  REQUIRE(c["runs"].size() == 3);
+  CHECK(c["runs"][2]["reason"] == "no report");
+  const auto ok = run(kBin + "swarm-campaign --quiet --out '" + out + "/agg2' '" + out + "/a' '" + out + "/b'");
+  CHECK(ok.exit_code == 0);
+  CHECK(ok.output.empty());
+}

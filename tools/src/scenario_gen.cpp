@@ -1,0 +1,368 @@
+#include "swarmnet/tools/scenario_gen.hpp"
+
+#include "swarmnet/params.hpp"
+#include "swarmnet/planner/route_planner.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace swarmnet::tools {
+
+// scenarios/paper2012.yaml as text, from the configure step (tools/CMakeLists.txt).
+extern const char* const kPaper2012Yaml;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kFill = 0.45;          ///< [-] share of the threat box given to the threats' exclusion discs
+constexpr int kAttemptsPerThreat = 5000; ///< centre draws per threat before the field is redrawn
+
+/// Uniform doubles from a 64-bit Mersenne Twister, the same on every standard library.
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : engine_(seed) {}
+  /// [0, 1): the top 53 bits.
+  double unit() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform(double a, double b) { return a + (b - a) * unit(); }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+/// The double nearest k / scale for k = round(v * scale): prints as a short decimal. No -0.
+double roundToScale(double v, double scale) {
+  const double q = std::round(v * scale) / scale;
+  return q == 0.0 ? 0.0 : q;
+}
+double round2(double v) { return roundToScale(v, 100.0); } // 0.01 m
+double round1(double v) { return roundToScale(v, 10.0); }  // 0.1 m
+
+/// Distance from p to the axis-aligned rectangle [lo, hi] (0 inside).
+double distanceToBox(const Vec2& p, const Vec2& lo, const Vec2& hi) {
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  return std::hypot(dx, dy);
+}
+
+/// Shortest text that reads back as the same double ("12.34", "0.05", "1e-05"); "0" for -0.
+std::string num(double v) {
+  if (v == 0.0) {
+    return "0";
+  }
+  std::array<char, 64> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), r.ptr);
+}
+
+/// `text`, padded to a column, then "# comment", then a line end.
+std::string commented(const std::string& text, const std::string& comment) {
+  constexpr std::size_t kColumn = 28;
+  std::string line = text;
+  line.append(line.size() < kColumn ? kColumn - line.size() : 1, ' ');
+  return line + "# " + comment + "\n";
+}
+
+/// Writes the rows of the behaviour parameter table (swarmnet/params.hpp) whose yaml_key starts
+/// with `prefix` ("" or "weights."), as the parser reads them: this mapping's own keys in table
+/// order, then each nested mapping ("weights: ...") in the order of its first row.
+void writeBehavior(std::ostream& os, const BehaviorParams& b, const std::string& prefix, const std::string& indent) {
+  std::vector<std::string> nested;
+  for (const auto& p : behaviorParamTable()) {
+    const std::string key = p.yaml_key;
+    if (key.compare(0, prefix.size(), prefix) != 0) {
+      continue;
+    }
+    const auto dot = key.find('.', prefix.size());
+    if (dot == std::string::npos) {
+      os << indent << key.substr(prefix.size()) << ": " << num(b.*(p.member)) << "\n";
+    } else {
+      const std::string name = key.substr(prefix.size(), dot - prefix.size());
+      if (std::find(nested.begin(), nested.end(), name) == nested.end()) {
+        nested.push_back(name);
+      }
+    }
+  }
+  for (const auto& name : nested) {
+    os << indent << name << ":\n";
+    writeBehavior(os, b, prefix + name + ".", indent + "  ");
+  }
+}
+
+double effectiveSpacing(const GeneratorOptions& o, const Scenario& base) {
+  return o.spacing > 0.0 ? o.spacing : base.behavior.desired_distance;
+}
+double effectiveClearance(const GeneratorOptions& o, const Scenario& base) {
+  return o.clearance >= 0.0 ? o.clearance : base.planner.clearance;
+}
+
+} // namespace
+
+void validate(const GeneratorOptions& o, const Scenario& base) {
+  if (o.uavs < 1 || o.uavs > kMaxUavs) {
+    throw std::invalid_argument("option '--uavs' must be 1.." + std::to_string(kMaxUavs) + ", got " +
+                                std::to_string(o.uavs));
+  }
+  if (o.threats < 0 || o.threats > kMaxThreats) {
+    throw std::invalid_argument("option '--threats' must be 0.." + std::to_string(kMaxThreats) + ", got " +
+                                std::to_string(o.threats));
+  }
+  if (!std::isfinite(o.spacing) || o.spacing < 0.0) {
+    throw std::invalid_argument("option '--spacing' must be a finite number of metres > 0");
+  }
+  const double d = effectiveSpacing(o, base);
+  if (!(d > base.world.collision_radius)) {
+    throw std::invalid_argument("option '--spacing' must exceed the collision radius " +
+                                num(base.world.collision_radius) + " m, got " + num(d));
+  }
+  if (d > 1000.0) {
+    throw std::invalid_argument("option '--spacing' must be at most 1000 m, got " + num(d));
+  }
+  if (!std::isfinite(o.clearance)) {
+    throw std::invalid_argument("option '--clearance' must be a finite number of metres >= 0");
+  }
+  if (effectiveClearance(o, base) > 1000.0) {
+    throw std::invalid_argument("option '--clearance' must be at most 1000 m");
+  }
+  if (!(o.radius_min > 0.0 && o.radius_min <= o.radius_max && std::isfinite(o.radius_max))) {
+    throw std::invalid_argument("threat radii: need 0 < radius_min <= radius_max");
+  }
+  if (!(o.base_distance > 0.0 && std::isfinite(o.base_distance)) ||
+      !(o.field_margin >= 0.0 && std::isfinite(o.field_margin)) || o.max_fields < 1) {
+    throw std::invalid_argument("base_distance > 0, field_margin >= 0 and max_fields >= 1 are needed");
+  }
+}
+
+Scenario generateScenario(const GeneratorOptions& o, const Scenario& base, GeneratorInfo* info_out) {
+  validate(o, base);
+  const int n = o.uavs;
+  const int m = o.threats;
+  const double d = effectiveSpacing(o, base);
+  const double l = base.behavior.safety_margin;
+  const double required = effectiveClearance(o, base);
+
+  Scenario s;
+  s.name = generatedName(o);
+  s.source = s.name + ".yaml";
+  s.clock = base.clock;
+  s.world = base.world;
+  s.planner = base.planner;
+  s.behavior = base.behavior;
+
+  // Start block: cols = ceil(sqrt(N)), rows = ceil(N / cols), ids along the rows.
+  GeneratorInfo info;
+  info.cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)) - 1e-12));
+  info.rows = (n + info.cols - 1) / info.cols;
+  info.spacing = d;
+  info.required_clearance = required;
+  for (int i = 0; i < n; ++i) {
+    const int row = i / info.cols;
+    const int col = i % info.cols;
+    const int in_row = std::min(info.cols, n - row * info.cols);
+    const double shift = 0.5 * static_cast<double>(info.cols - in_row) * d; // centre a partial row
+    s.uavs.emplace_back(col * d + shift, row * d);
+  }
+  const Vec2 block_lo(0.0, 0.0);
+  const Vec2 block_hi((info.cols - 1) * d, (info.rows - 1) * d);
+  const Vec2 centroid = swarmStart(s);
+  const double block_diag = (block_hi - block_lo).norm();
+
+  // Keep-outs: every threat at least these distances (beyond its radius) from the block and the target.
+  const double block_keepout = l + d;
+  const double target_keepout = l + base.world.target_radius;
+  const double gap = 2.0 * l + base.behavior.desired_distance; // = 2 (l + d/2) edge to edge
+  info.min_gap = gap;
+
+  // Distance to the target: D + sqrt(N) d, and at least what gives the M threats room.
+  const Vec2 dir = Vec2(1.0, 1.0).normalized();
+  const double r_mean = 0.5 * (o.radius_min + o.radius_max);
+  const double per_threat = kPi * std::pow(r_mean + 0.5 * gap, 2) / kFill;
+  const double block_area = (block_hi.x() - block_lo.x() + 2.0 * (o.radius_max + block_keepout)) *
+                            (block_hi.y() - block_lo.y() + 2.0 * (o.radius_max + block_keepout));
+  const double target_area = kPi * std::pow(o.radius_max + target_keepout, 2);
+  const double needed_area = m * per_threat + (m > 0 ? block_area + target_area : 0.0);
+  auto boxOf = [&](double dist, Vec2& lo, Vec2& hi, Vec2& target) {
+    target = Vec2(round2(centroid.x() + dist * dir.x()), round2(centroid.y() + dist * dir.y()));
+    lo = (block_lo.cwiseMin(target).array() - o.field_margin).matrix();
+    hi = (block_hi.cwiseMax(target).array() + o.field_margin).matrix();
+  };
+  double base_dist = o.base_distance;
+  for (int i = 0; i < 10000; ++i) { // grows by 1 % a step: at most a few hundred steps
+    Vec2 lo, hi, t;
+    boxOf(base_dist, lo, hi, t);
+    if ((hi - lo).prod() >= needed_area) {
+      break;
+    }
+    base_dist *= 1.01;
+  }
+  info.distance = base_dist + std::sqrt(static_cast<double>(n)) * d;
+  Vec2 box_lo, box_hi;
+  boxOf(info.distance, box_lo, box_hi, s.target);
+  info.distance = (s.target - centroid).norm();
+
+  planner::PlannerConfig config = planner::PlannerConfig::from(s.planner);
+  config.mode = CostMode::Safe;
+
+  Random rng(o.seed);
+  for (int field = 1; field <= o.max_fields; ++field) {
+    info.fields = field;
+    std::vector<Threat> threats;
+    bool placed_all = true;
+    for (int k = 0; k < m && placed_all; ++k) {
+      bool placed = false;
+      for (int attempt = 0; attempt < kAttemptsPerThreat && !placed; ++attempt) {
+        Threat t;
+        t.center = Vec2(round2(rng.uniform(box_lo.x(), box_hi.x())), round2(rng.uniform(box_lo.y(), box_hi.y())));
+        t.radius = std::clamp(round1(rng.uniform(o.radius_min, o.radius_max)), o.radius_min, o.radius_max);
+        if ((t.center - s.target).norm() < t.radius + target_keepout) {
+          continue;
+        }
+        if (distanceToBox(t.center, block_lo, block_hi) < t.radius + block_keepout) {
+          continue;
+        }
+        bool apart = true;
+        for (const Threat& other : threats) {
+          if ((t.center - other.center).norm() - t.radius - other.radius < gap) {
+            apart = false;
+            break;
+          }
+        }
+        if (apart) {
+          threats.push_back(t);
+          placed = true;
+        }
+      }
+      placed_all = placed;
+    }
+    if (!placed_all) {
+      continue;
+    }
+    const planner::Route route = planner::plan(threats, centroid, s.target, config);
+    if (!route.found || !(route.min_clearance >= required) || route.intrusion > 0.0 ||
+        route.length > kMaxDetour * info.distance) {
+      continue;
+    }
+    s.threats = std::move(threats);
+    info.route_length = route.length;
+    info.route_clearance = route.min_clearance;
+    // The route is at most kMaxDetour * L long: the duration bounds 3 x route / v + 30 s and grows with N.
+    const double duration = 3.0 * (kMaxDetour * info.distance + block_diag) / s.behavior.migration_speed + 30.0;
+    s.world.duration = std::ceil(duration);
+    validateScenario(s);
+    if (info_out != nullptr) {
+      *info_out = info;
+    }
+    return s;
+  }
+  throw GeneratorError("no threat field with " + std::to_string(m) + " threats and a route clear by " + num(required) +
+                       " m found in " + std::to_string(o.max_fields) + " draws (try fewer threats or a smaller --clearance)");
+}
+
+std::string toYaml(const Scenario& s, const std::string& header) {
+  std::ostringstream os;
+  std::istringstream hs(header);
+  for (std::string line; std::getline(hs, line);) {
+    os << (line.empty() ? "#" : "# " + line) << "\n";
+  }
+  // The name is quoted when it would not read back as a plain string.
+  const bool plain = !s.name.empty() && s.name.find_first_of(":#'\"{}[],&*!|>%@`\n\\") == std::string::npos &&
+                     s.name.front() != ' ' && s.name.back() != ' ' && s.name.front() != '-' && s.name.front() != '?';
+  if (plain) {
+    os << "name: " << s.name << "\n";
+  } else {
+    std::string q;
+    for (const char c : s.name) {
+      if (c == '"' || c == '\\') {
+        q += '\\';
+      }
+      q += c == '\n' ? ' ' : c;
+    }
+    os << "name: \"" << q << "\"\n";
+  }
+  os << "clock: " << toString(s.clock) << "\n";
+  os << "world:\n";
+  os << commented("  dt: " + num(s.world.dt), "[s]");
+  os << commented("  duration: " + num(s.world.duration), "[s] time limit");
+  os << commented("  collision_radius: " + num(s.world.collision_radius), "[m]");
+  os << commented("  target_radius: " + num(s.world.target_radius), "[m]");
+  if (s.threats.empty()) {
+    os << "threats: []\n";
+  } else {
+    os << commented("threats:", "[x, y, radius] in m");
+    for (std::size_t i = 0; i < s.threats.size(); ++i) {
+      const auto& t = s.threats[i];
+      os << commented("  - [" + num(t.center.x()) + ", " + num(t.center.y()) + ", " + num(t.radius) + "]",
+                      "T" + std::to_string(i + 1));
+    }
+  }
+  os << "target: [" << num(s.target.x()) << ", " << num(s.target.y()) << "]\n";
+  os << commented("uavs:", "[x, y] in m, UAV id = index + 1");
+  for (std::size_t i = 0; i < s.uavs.size(); ++i) {
+    os << commented("  - [" + num(s.uavs[i].x()) + ", " + num(s.uavs[i].y()) + "]", "U" + std::to_string(i + 1));
+  }
+  os << "planner:\n"
+     << "  k: " << num(s.planner.k) << "\n"
+     << "  cost: " << toString(s.planner.mode) << "\n"
+     << "  clearance: " << num(s.planner.clearance) << "\n";
+  os << "behavior:\n";
+  writeBehavior(os, s.behavior, "", "  ");
+  return os.str();
+}
+
+Scenario defaultBase() { return parseScenario(kPaper2012Yaml, "scenarios/paper2012.yaml"); }
+
+std::string generatedName(const GeneratorOptions& o) {
+  return "gen-s" + std::to_string(o.seed) + "-n" + std::to_string(o.uavs) + "-m" + std::to_string(o.threats);
+}
+
+std::string generatorHeader(const GeneratorOptions& o, const std::string& base_path, const GeneratorInfo& info,
+                            const Scenario& s) {
+  std::ostringstream h;
+  h << "Generated by: swarm-scenario --seed " << o.seed << " --uavs " << o.uavs << " --threats " << o.threats;
+  if (!base_path.empty()) {
+    h << " --base " << base_path;
+  }
+  if (o.spacing > 0.0) {
+    h << " --spacing " << num(o.spacing);
+  }
+  if (o.clearance >= 0.0) {
+    h << " --clearance " << num(o.clearance);
+  }
+  h << "\n";
+  auto fixed1 = [](double v) {
+    std::ostringstream f;
+    f.setf(std::ios::fixed);
+    f.precision(1);
+    f << v;
+    return f.str();
+  };
+  h << "Start block: " << o.uavs << (o.uavs == 1 ? " UAV" : " UAVs") << " on " << info.rows << " x " << info.cols << " (rows x cols) at "
+    << num(info.spacing) << " m, U1 at (0, 0), ids along the rows (+x), rows upward (+y).\n";
+  h << "Target: " << fixed1(info.distance) << " m north-east of the block's centroid. ";
+  if (s.threats.empty()) {
+    h << "No threats.\n";
+  } else {
+    h << s.threats.size() << (s.threats.size() == 1 ? " threat" : " threats") << ", radius " << num(o.radius_min)
+      << ".." << num(o.radius_max) << " m, >= " << num(info.min_gap) << " m apart edge to edge,\n";
+    h << "clear of the block by r + l + d and of the target by r + l + target_radius.\n";
+  }
+  h << "Planned route (safe mode): " << fixed1(info.route_length) << " m, min clearance ";
+  if (info.route_clearance >= std::numeric_limits<double>::max()) {
+    h << "- (no threats)";
+  } else {
+    h << fixed1(info.route_clearance) << " m (>= " << num(info.required_clearance) << ")";
+  }
+  h << "; field " << info.fields << " drawn.\n";
+  h << "duration = ceil(3 (" << num(kMaxDetour) << " x distance + block diagonal) / v + 30 s). Settings (world, planner, behavior) from "
+    << (base_path.empty() ? std::string("scenarios/paper2012.yaml") : base_path) << ".";
+  return h.str();
+}
+
+} // namespace swarmnet::tools
