@@ -1,10 +1,12 @@
-# Core: kinematics, hazard detection, swarm metrics and the run report (no DDS).
+# Core: kinematics, hazard detection, the slot authority, swarm metrics and the run report (no DDS).
 add_library(swarmnet_world_core STATIC
   src/dynamics.cpp
   src/hazards.cpp
   src/sim_world.cpp
+  src/slot_authority.cpp
   src/metrics.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/output_util.cpp)
 target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core PRIVATE nlohmann_json::nlohmann_json)
 

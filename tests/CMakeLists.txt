@@ -21,7 +21,7 @@ target_compile_definitions(unit_planner PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_S
 swarmnet_unit_test(unit_behaviors unit/test_behaviors.cpp)
 target_link_libraries(unit_behaviors PRIVATE swarmnet_agent_core)
 
-swarmnet_unit_test(unit_world unit/test_dynamics.cpp unit/test_metrics.cpp unit/test_report.cpp)
+swarmnet_unit_test(unit_world unit/test_dynamics.cpp unit/test_metrics.cpp unit/test_report.cpp unit/test_slot_authority.cpp)
 target_link_libraries(unit_world PRIVATE swarmnet_world_core nlohmann_json::nlohmann_json)
 
 add_subdirectory(integration)
@@ -31,3 +31,7 @@ add_subdirectory(docker)
 swarmnet_unit_test(unit_tools unit/test_scenario_gen.cpp unit/test_campaign.cpp)
 target_link_libraries(unit_tools PRIVATE swarmnet_scenario_gen swarmnet_planner_core swarmnet_campaign nlohmann_json::nlohmann_json)
 target_compile_definitions(unit_tools PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The agent's core beyond the behaviours: the lock-step tick barrier (no DDS).
+swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp)
+target_link_libraries(unit_agent PRIVATE swarmnet_agent_core)

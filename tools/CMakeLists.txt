@@ -29,7 +29,7 @@ target_link_libraries(swarm-scenario PRIVATE swarmnet_scenario_gen swarmnet_dds 
 # swarm-campaign: collects a campaign's run folders (scripts/campaign.sh) into campaign.json/.md/.svg.
 add_library(swarmnet_campaign STATIC src/campaign.cpp)
 target_include_directories(swarmnet_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarmnet_campaign PUBLIC swarmnet_core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(swarmnet_campaign PUBLIC swarmnet_core PRIVATE swarmnet_world_core nlohmann_json::nlohmann_json)
 
 add_executable(swarm-campaign src/campaign_main.cpp)
 target_link_libraries(swarm-campaign PRIVATE swarmnet_campaign swarmnet_dds Boost::program_options) # swarmnet_dds: cli.hpp's headers

@@ -1,6 +1,7 @@
 #include "swarmnet/agent/agent_app.hpp"
 
 #include "swarmnet/agent/behaviors.hpp"
+#include "swarmnet/agent/tick_barrier.hpp"
 #include "swarmnet/convert.hpp"
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
@@ -19,18 +20,6 @@ constexpr dds_attach_t kData = 2;
 } // namespace
 
 struct AgentApp::Impl {
-  struct Peer {
-    std::uint64_t tick = 0;
-    Vec2 position = Vec2::Zero();
-    Vec2 velocity = Vec2::Zero();
-  };
-  struct Status {
-    std::uint64_t run_id = 0;
-    std::uint64_t tick = 0;
-    swarmnet_msg_RunPhase phase = swarmnet_msg_RUN_WAITING;
-    std::vector<std::uint32_t> active;
-  };
-
   Impl(AgentOptions o, std::shared_ptr<spdlog::logger> l)
       : opt(o),
         log(std::move(l)),
@@ -103,7 +92,8 @@ struct AgentApp::Impl {
   std::optional<RouteData> pending_route; // a route seen before its mission
   // Flight state
   bool flying = false;
-  std::optional<std::uint64_t> own_tick; // tick of the newest own world state not yet answered
+  /// Lock-step: when the command of a tick may be computed (status, neighbours' states, own state).
+  TickBarrier barrier;
   Vec2 position = Vec2::Zero();
   Vec2 velocity = Vec2::Zero();
   double t = 0.0;
@@ -113,10 +103,8 @@ struct AgentApp::Impl {
   Clock::time_point waiting_since{};
   swarmnet_msg_SteeringCommand last_cmd{};
   Clock::time_point last_cmd_time{};
-  std::map<std::uint32_t, Peer> peers;
   std::map<std::uint32_t, swarmnet_msg_WorldUavState> early_world; ///< world states seen before the start
   std::map<std::uint32_t, swarmnet_msg_UavState> early_peers;      ///< neighbour states seen before the start
-  std::optional<Status> status;
   bool finished = false;
   DroppedSamples dropped{log};
 
@@ -161,10 +149,9 @@ struct AgentApp::Impl {
     route_version = 0;
     flying = false;
     finished = false;
-    own_tick.reset();
+    barrier.start(run_id, id, mission->clock); // no own state, no neighbours' states (the status is kept)
     state_tick = 0;
     last_commanded = -1;
-    peers.clear();
     position = mission->uavs[id - 1];
     velocity = Vec2::Zero();
     t = 0.0;
@@ -253,15 +240,11 @@ struct AgentApp::Impl {
         return;
       }
       // Kept even before the start (it may come before the grant); used only for its own run.
-      Status s;
-      s.run_id = m.run_id;
-      s.tick = m.tick;
-      s.phase = m.phase;
-      s.active.assign(m.active_ids._buffer, m.active_ids._buffer + m.active_ids._length);
-      if (mission && s.run_id == run_id && s.phase == swarmnet_msg_RUN_FINISHED) {
+      if (mission && m.run_id == run_id && m.phase == swarmnet_msg_RUN_FINISHED) {
         finished = true;
       }
-      status = std::move(s);
+      barrier.onStatus(m.run_id, m.tick,
+                       std::vector<std::uint32_t>(m.active_ids._buffer, m.active_ids._buffer + m.active_ids._length));
     });
     r_world.take([&](const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
       if (!info.valid_data) {
@@ -288,7 +271,7 @@ struct AgentApp::Impl {
     r_peer.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
       if (!info.valid_data) {
         if (info.instance_state != DDS_IST_ALIVE) {
-          peers.erase(m.id); // its agent is gone: its state is no longer used
+          barrier.onPeerGone(m.id); // its agent is gone: its state is no longer used
           early_peers.erase(m.id);
         }
         return;
@@ -320,7 +303,7 @@ struct AgentApp::Impl {
       position = {m.x, m.y};
       velocity = {m.vx, m.vy};
       t = m.t;
-      own_tick = m.tick;
+      barrier.onOwnState({m.tick, position, velocity});
       state_tick = m.tick;
       if (world_gone_logged) {
         log->info("the world is back (run {:#018x})", run_id);
@@ -345,12 +328,9 @@ struct AgentApp::Impl {
       if (m.run_id != run_id || m.phase != swarmnet_msg_AGENT_FLYING) {
         return;
       }
-      if (const auto it = peers.find(m.id); it != peers.end() && m.tick < it->second.tick) {
-        dropSample("neighbour state: UAV " + std::to_string(m.id) + " for tick " + std::to_string(m.tick) +
-                   ", older than its newest (" + std::to_string(it->second.tick) + ")");
-        return;
+      if (const auto older = barrier.onPeerState(m.id, {m.tick, {m.x, m.y}, {m.vx, m.vy}})) {
+        dropSample("neighbour state: " + *older);
       }
-      peers[m.id] = Peer{m.tick, {m.x, m.y}, {m.vx, m.vy}};
   }
 
   void publishState() {
@@ -369,34 +349,22 @@ struct AgentApp::Impl {
     w_state.write(s);
   }
 
-  /// Computes and sends the command for own_tick when its inputs are complete.
+  /// Computes and sends the command for the pending own state's tick when the barrier says its
+  /// inputs are complete.
   void maybeCommand() {
-    if (!flying || !own_tick || !status || status->run_id != run_id || finished) {
+    if (!flying || finished) {
       return;
     }
-    const std::uint64_t k = *own_tick;
-    const bool lockstep = mission->clock == ClockMode::Lockstep;
-    std::vector<Neighbour> others;
-    if (lockstep && status->tick != k) {
-      noteWaiting(k, "the status of this tick");
+    const TickBarrier::Answer a = barrier.check();
+    if (a.kind == TickBarrier::Answer::Kind::Idle) {
       return;
     }
-    for (std::uint32_t other : status->active) {
-      if (other == id) {
-        continue;
-      }
-      const auto it = peers.find(other);
-      if (lockstep) {
-        if (it == peers.end() || it->second.tick != k) {
-          noteWaiting(k, "the state of UAV " + std::to_string(other));
-          return; // not every neighbour's state of tick k is in yet
-        }
-      } else if (it == peers.end()) {
-        continue;
-      }
-      others.push_back(Neighbour{other, it->second.position, it->second.velocity});
+    if (a.kind == TickBarrier::Answer::Kind::Waiting) {
+      noteWaiting(a.tick, a.waiting_for);
+      return;
     }
-    const BehaviorTerms terms = behavior.update(id, Kinematics{position, velocity}, others);
+    const std::uint64_t k = a.tick;
+    const BehaviorTerms terms = behavior.update(id, Kinematics{position, velocity}, a.neighbours);
     swarmnet_msg_SteeringCommand c{};
     c.id = id;
     c.agent_nonce = nonce;
@@ -408,7 +376,7 @@ struct AgentApp::Impl {
     last_cmd = c;
     last_cmd_time = Clock::now();
     last_commanded = static_cast<std::int64_t>(k);
-    own_tick.reset();
+    barrier.clearOwnState();
   }
 
   /// Says (at most every 2 s) what a lock-step tick has been waiting for.
@@ -428,7 +396,7 @@ struct AgentApp::Impl {
   /// Lock-step watchdog: if the world has not moved on for a while, send the last command again
   /// (harmless when it had it; a cure when a sample was lost to a peer that matched late).
   void resendIfStalled() {
-    if (!flying || finished || last_commanded < 0 || own_tick || mission->clock != ClockMode::Lockstep) {
+    if (!flying || finished || last_commanded < 0 || barrier.pendingTick() || mission->clock != ClockMode::Lockstep) {
       return;
     }
     const auto now = Clock::now();
@@ -448,7 +416,7 @@ struct AgentApp::Impl {
       world_gone_logged = true;
     }
     flying = false;
-    own_tick.reset();
+    barrier.clearOwnState();
   }
 
   int run(ShutdownSignal& shutdown) {

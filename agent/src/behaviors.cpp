@@ -193,9 +193,11 @@ Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::ve
           const Vec2 miss = diff + w * t_star; // [m] j relative to i at the closest approach
           const double m = safeNorm(miss);
           if (m < avoid) {
-            // Head-on (no miss direction): each keeps to its right of the relative motion.
-            const Vec2 right(w.y(), -w.x());
-            const Vec2 dir = unitOr(miss, unitOr(-right, Vec2::UnitX()));
+            // Head-on (no miss direction): take j as passing on i's left, so i steps to its
+            // right, as ships do; j, seeing -w, does the same. (w.y, -w.x) is the left of i's
+            // motion relative to j, -w.
+            const Vec2 left(w.y(), -w.x());
+            const Vec2 dir = unitOr(miss, unitOr(left, Vec2::UnitX()));
             // Half the change of relative velocity that makes the miss `avoid` at t*.
             sum -= dir * (0.5 * (avoid - m) / t_star);
           }
@@ -204,6 +206,31 @@ Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::ve
     }
   }
   return finiteOr0(sum);
+}
+
+Vec2 yieldToThreats(const Vec2& separation, const Vec2& self, const std::vector<Threat>& threats,
+                    const BehaviorParams& p) {
+  if (!isFinite(self) || !isFinite(separation)) {
+    return Vec2::Zero();
+  }
+  const double l = nonNeg(p.safety_margin);
+  Vec2 out = separation;
+  for (const Threat& t : threats) {
+    if (!isFinite(t.center) || !std::isfinite(t.radius) || t.radius < 0.0) {
+      continue;
+    }
+    const Vec2 diff = t.center - self;
+    const double dist = safeNorm(diff);
+    if (!(dist <= t.radius + l)) {
+      continue;
+    }
+    const Vec2 inward = unitOr(diff, Vec2::Zero());
+    const double into = out.dot(inward);
+    if (into > 0.0) {
+      out -= inward * into; // keep the sideways part, drop the part toward the threat
+    }
+  }
+  return finiteOr0(out);
 }
 
 Vec2 settleTerm(const Vec2& self, const Vec2& target, double inner, double outer, const BehaviorParams& p) {
@@ -438,7 +465,7 @@ BehaviorTerms SwarmBehavior::update(std::uint32_t self_id, const Kinematics& sel
     }
   }
   t.neighbour = neighbourTerm(self_id, q, scratch_, params_);
-  t.separation = separationTerm(self_id, self, scratch_, params_);
+  t.separation = yieldToThreats(separationTerm(self_id, self, scratch_, params_), q, threats_, params_);
   t.threat = threatTerm(q, self.velocity, threats_, params_);
 
   if (!arrived_ && safeNorm(q - target_) <= arrival_radius_) {

@@ -1,5 +1,7 @@
 #include "swarmnet/world/report.hpp"
 
+#include "swarmnet/world/output_util.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -78,22 +80,6 @@ Json series(const MetricSeries& s) {
 // ---------------------------------------------------------------------------------------------
 // SVG helpers
 
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 /// One colour per UAV (id 1 -> first). Avoids the threat red and the route blue.
 const char* uavColour(std::uint32_t id) {
   static constexpr std::array<const char*, 12> kPalette = {
@@ -125,15 +111,6 @@ struct Bounds {
   }
   bool valid() const { return xmin <= xmax && ymin <= ymax; }
 };
-
-/// 1, 2 or 5 times a power of ten, giving about `count` intervals over `span` [m].
-double niceStep(double span, double count) {
-  const double raw = std::max(span, 1e-9) / count;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double norm = raw / mag;
-  const double f = norm < 1.5 ? 1.0 : norm < 3.5 ? 2.0 : norm < 7.5 ? 5.0 : 10.0;
-  return f * mag;
-}
 
 /// World [m] -> SVG pixels, same scale in x and y, y up on screen.
 struct Frame {
@@ -435,18 +412,6 @@ std::vector<std::uint32_t> uavIds(const SceneGeometry& scene,
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   return ids;
-}
-
-void writeFile(const std::filesystem::path& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw std::runtime_error("cannot open " + path.string() + " for writing");
-  }
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  out.flush();
-  if (!out) {
-    throw std::runtime_error("cannot write " + path.string());
-  }
 }
 
 } // namespace

@@ -4,12 +4,12 @@
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
 #include "swarmnet/world/sim_world.hpp"
+#include "swarmnet/world/slot_authority.hpp"
 
 #include <spdlog/fmt/ranges.h>
 
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <random>
 #include <thread>
 
@@ -44,11 +44,9 @@ swarmnet_msg_UavStatus toMsg(UavStatus s) {
 
 struct WorldApp::Impl {
   struct AgentView {
-    std::uint64_t holder = 0;        ///< nonce of the agent holding the slot (0: free)
     std::uint64_t state_nonce = 0;   ///< nonce of the newest agent state seen
     std::uint32_t route_version = 0; ///< route the holder has
     std::uint64_t state_tick = 0;    ///< tick of the holder's newest flying state
-    bool join_pending = false;       ///< granted while running: joins at the next tick
   };
   struct InjectedFault {
     FaultRecord record;
@@ -80,6 +78,7 @@ struct WorldApp::Impl {
         g_stop(pp),
         ws(pp),
         sim(scenario),
+        slots(sim),
         run_id(newRunId()),
         agents(scenario.uavs.size()),
         cmd_tick(scenario.uavs.size(), -1) {
@@ -112,6 +111,7 @@ struct WorldApp::Impl {
   dds::GuardCondition g_stop;
   dds::WaitSet ws;
   SimWorld sim;
+  SlotAuthority slots; ///< who flies which UAV (reads sim)
   std::uint64_t run_id;
   std::vector<AgentView> agents;
   std::vector<std::int64_t> cmd_tick;
@@ -120,7 +120,6 @@ struct WorldApp::Impl {
   bool status_dirty = true;
   DroppedSamples dropped{log};
   std::vector<InjectedFault> faults;
-  std::map<std::uint64_t, std::uint32_t> slot_of; ///< agent nonce -> UAV id it holds
 
   void dropSample(const std::string& why) { dropped.drop(why); }
 
@@ -140,19 +139,12 @@ struct WorldApp::Impl {
 
   /// The agent holding `nonce` is gone (liveliness lost, or it left).
   void agentGone(std::uint64_t nonce, const char* how) {
-    const auto it = slot_of.find(nonce);
-    if (it == slot_of.end()) {
+    const auto loss = slots.holderLost(nonce);
+    if (!loss) {
       return;
     }
-    const std::uint32_t id = it->second;
-    slot_of.erase(it);
-    auto& a = agents[id - 1];
-    if (a.holder != nonce) {
-      return;
-    }
-    a.holder = 0;
-    a.join_pending = false;
-    if (running && sim.flying(id)) {
+    const std::uint32_t id = loss->id;
+    if (loss->was_flying) {
       sim.markLost(id);
       publishState(id);
       log->warn("UAV {} lost at t = {:.2f} s: its agent {}; the airframe holds for {:.1f} s", id, sim.time(), how,
@@ -173,86 +165,33 @@ struct WorldApp::Impl {
     }
   }
 
-  void answer(std::uint64_t nonce, std::uint32_t id, const std::string& reason) {
+  /// Writes a slot decision as a SlotGrant sample (and says why when it is a refusal).
+  void answer(const SlotAuthority::Decision& d) {
     swarmnet_msg_SlotGrant g{};
-    g.agent_nonce = nonce;
+    g.agent_nonce = d.nonce;
     g.run_id = run_id;
-    g.id = reason.empty() ? id : 0;
-    g.granted = reason.empty();
-    std::string text = reason;
+    g.id = d.granted ? d.id : 0;
+    g.granted = d.granted;
+    std::string text = d.reason;
     g.reason = const_cast<char*>(text.c_str());
     w_grant.write(g);
-    if (!reason.empty()) {
-      log->warn("slot request of agent {:#018x} refused: {}", nonce, reason);
+    if (!d.granted) {
+      log->warn("slot request of agent {:#018x} refused: {}", d.nonce, d.reason);
     }
   }
 
-  /// Slot allocation: the world is the one authority on who flies which UAV.
-  void handleRequest(std::uint64_t nonce, std::uint32_t requested) {
-    const std::uint32_t n = sim.uavCount();
-    if (const auto it = slot_of.find(nonce); it != slot_of.end()) {
-      answer(nonce, it->second, ""); // already holds it: the same answer again
-      return;
-    }
-    auto available = [&](std::uint32_t id) {
-      if (agents[id - 1].holder != 0) {
-        return false;
-      }
-      if (!running) {
-        return true;
-      }
-      const auto st = sim.status(id);
-      return st == UavStatus::Waiting || st == UavStatus::Absent || sim.reclaimable(id);
-    };
-    std::uint32_t id = 0;
-    if (requested != 0) {
-      if (requested > n) {
-        answer(nonce, 0, "UAV id " + std::to_string(requested) + " is not in the mission (it has UAVs 1.." + std::to_string(n) + ")");
-        return;
-      }
-      if (agents[requested - 1].holder != 0) {
-        answer(nonce, 0, "UAV id " + std::to_string(requested) + " is held by a live agent");
-        return;
-      }
-      if (!available(requested)) {
-        answer(nonce, 0, "UAV id " + std::to_string(requested) + " is out of the mission (lost at t = " +
-                             fmt::format("{:.2f}", sim.lostTime(requested)) + " s, grace period over)");
-        return;
-      }
-      id = requested;
-    } else {
-      for (std::uint32_t k = 1; k <= n && id == 0; ++k) {
-        if (available(k) && (!running || !sim.reclaimable(k))) {
-          id = k; // never-flown slots first
-        }
-      }
-      for (std::uint32_t k = 1; k <= n && id == 0; ++k) {
-        if (available(k)) {
-          id = k;
-        }
-      }
-      if (id == 0) {
-        answer(nonce, 0, "no free slot: all " + std::to_string(n) + " UAV slots are held or out of the mission");
-        return;
-      }
-    }
-    agents[id - 1].holder = nonce;
-    slot_of[nonce] = id;
-    answer(nonce, id, "");
-    log->info("UAV {} granted to agent {:#018x}{}", id, nonce, requested == 0 ? " (auto)" : "");
-    if (running) {
-      agents[id - 1].join_pending = true; // flies from the next tick on
+  /// Slot allocation: the world is the one authority on who flies which UAV (SlotAuthority decides).
+  void handleRequest(const SlotAuthority::Request& r) {
+    const SlotAuthority::Decision d = slots.request(r);
+    answer(d);
+    if (d.granted && !d.repeat) {
+      log->info("UAV {} granted to agent {:#018x}{}", d.id, d.nonce, d.automatic ? " (auto)" : "");
     }
   }
 
   /// Grants made while running take effect at a tick boundary, so a tick's set of UAVs never changes mid-tick.
   void applyJoins() {
-    for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-      auto& a = agents[id - 1];
-      if (!a.join_pending) {
-        continue;
-      }
-      a.join_pending = false;
+    for (const std::uint32_t id : slots.takeJoins()) {
       cmd_tick[id - 1] = -1;
       if (sim.reclaim(id)) {
         log->info("UAV {} taken back by its agent (restarted, or back from a partition) at t = {:.2f} s", id, sim.time());
@@ -302,7 +241,7 @@ struct WorldApp::Impl {
         }
         return;
       }
-      handleRequest(m.agent_nonce, m.requested_id);
+      handleRequest(SlotAuthority::Request{m.agent_nonce, m.requested_id, m.attempt});
     });
     r_fault.take([&](const swarmnet_msg_FaultEvent& m, const dds_sample_info_t& info) {
       if (!info.valid_data || !std::isfinite(m.t)) {
@@ -337,7 +276,8 @@ struct WorldApp::Impl {
         return;
       }
       auto& a = agents[m.id - 1];
-      if (a.holder == 0 || m.agent_nonce != a.holder) {
+      const std::uint64_t holder = slots.holder(m.id);
+      if (holder == 0 || m.agent_nonce != holder) {
         return; // not from the agent that holds this UAV
       }
       if (a.state_nonce != m.agent_nonce && !running) {
@@ -369,7 +309,7 @@ struct WorldApp::Impl {
         dropSample(why);
         return;
       }
-      if (c.run_id != run_id || !running || !sim.flying(c.id) || c.agent_nonce != agents[c.id - 1].holder) {
+      if (c.run_id != run_id || !running || !sim.flying(c.id) || c.agent_nonce != slots.holder(c.id)) {
         return;
       }
       const auto tick = static_cast<std::int64_t>(c.tick);
@@ -475,8 +415,10 @@ struct WorldApp::Impl {
       }
       std::uint32_t up = 0;
       std::uint32_t ready = 0;
-      for (const auto& a : agents) {
-        const bool holds = a.holder != 0 && a.state_nonce == a.holder;
+      for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
+        const auto& a = agents[id - 1];
+        const std::uint64_t holder = slots.holder(id);
+        const bool holds = holder != 0 && a.state_nonce == holder;
         up += holds ? 1 : 0;
         ready += (holds && route && a.route_version == route->version) ? 1 : 0;
       }
@@ -501,7 +443,7 @@ struct WorldApp::Impl {
       }
     }
     for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-      if (agents[id - 1].holder != 0 && agents[id - 1].state_nonce == agents[id - 1].holder) {
+      if (slots.holder(id) != 0 && agents[id - 1].state_nonce == slots.holder(id)) {
         sim.activate(id);
       } else {
         sim.markAbsent(id);
@@ -557,6 +499,7 @@ struct WorldApp::Impl {
       end_reason = "no agent came";
     }
     running = true;
+    slots.setRunning(true);
     const bool lockstep = scenario.clock == ClockMode::Lockstep;
     double next_progress = 0.0;
     auto next_tick_time = Clock::now();

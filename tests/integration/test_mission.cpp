@@ -81,6 +81,10 @@ TEST_CASE("paper scenario in lock-step: all arrive, no threat entry, no collisio
   REQUIRE(res.exit_code == 0);
   const auto report = readJson(out + "/report.json");
   checkSuccessfulMission(report, "lockstep");
+  // The paper's figure 6 has the swarm at the target by about 14.6 s: the whole swarm arrives
+  // between 13 and 18 s.
+  CHECK(report["mission_time_s"].get<double>() >= 13.0);
+  CHECK(report["mission_time_s"].get<double>() <= 18.0);
   // Every UAV's trajectory is in the CSV, one row per UAV per tick.
   const auto csv = readFile(out + "/trajectories.csv");
   CHECK(csv.rfind("t,id,x,y,vx,vy\n", 0) == 0);

@@ -1254,3 +1254,50 @@ TEST_CASE("the arrival does not compress: 40 UAVs settle around the target", "[b
   CHECK(run.in_disc == 0);            // the target disc is left free
   CHECK(run.farthest <= run.settle_outer + 0.5 * d); // and the swarm stays together around it
 }
+
+// =============================================================================================
+TEST_CASE("separation's avoidance: a predicted close pass is widened, reciprocally", "[behaviors][separation]") {
+  BehaviorParams p; // r = 15, separation_radius 8 (no repulsion at 12 m), avoid_horizon 2 s, avoid_distance 3 m
+  p.separation_brake_accel = 0.0; // braking off: the avoidance alone
+  SECTION("offset head-on pass, hand-computed") {
+    // i at the origin at (10, 0) m/s, j at (12, 1) at (-10, 0): w = (-20, 0), t* = 240 / 400 = 0.6 s,
+    // miss = (12, 1) + 0.6 (-20, 0) = (0, 1), 1 m < 3 m: i moves by -(0, 1) * 0.5 (3 - 1) / 0.6.
+    const Vec2 si = separationTerm(1, kin(0, 0, 10, 0), {nb(2, 12, 1, -10, 0)}, p);
+    CHECK(si.x() == Approx(0.0).margin(1e-12));
+    CHECK(si.y() == Approx(-5.0 / 3.0).epsilon(1e-12));
+    const Vec2 sj = separationTerm(2, kin(12, 1, -10, 0), {nb(1, 0, 0, 10, 0)}, p);
+    CHECK(sj.x() == Approx(0.0).margin(1e-12));
+    CHECK(sj.y() == Approx(5.0 / 3.0).epsilon(1e-12)); // j moves the other way
+  }
+  SECTION("exactly head-on: each steps to its right") {
+    const Vec2 si = separationTerm(1, kin(0, 0, 10, 0), {nb(2, 12, 0, -10, 0)}, p);
+    const Vec2 sj = separationTerm(2, kin(12, 0, -10, 0), {nb(1, 0, 0, 10, 0)}, p);
+    CHECK(si.y() == Approx(-2.5).epsilon(1e-12)); // heading +x, its right is -y: 0.5 * 3 / 0.6
+    CHECK(sj.y() == Approx(2.5).epsilon(1e-12));  // heading -x, its right is +y
+  }
+  SECTION("a pass that misses by more than avoid_distance, one beyond the horizon, or moving apart: nothing") {
+    CHECK(separationTerm(1, kin(0, 0, 10, 0), {nb(2, 12, 4, -10, 0)}, p).norm() == 0.0);  // misses by 4 m
+    CHECK(separationTerm(1, kin(0, 0, 1, 0), {nb(2, 14, 1, -1, 0)}, p).norm() == 0.0);    // t* = 7 s > 2 s
+    CHECK(separationTerm(1, kin(0, 0, -10, 0), {nb(2, 12, 1, 10, 0)}, p).norm() == 0.0);  // apart
+  }
+  SECTION("avoid_horizon 0 switches it off") {
+    p.avoid_horizon = 0.0;
+    CHECK(separationTerm(1, kin(0, 0, 10, 0), {nb(2, 12, 1, -10, 0)}, p).norm() == 0.0);
+  }
+}
+
+TEST_CASE("separation yields to threats: no push toward a threat whose margin holds the UAV", "[behaviors][separation]") {
+  BehaviorParams p; // l = 10
+  const std::vector<Threat> threats{{Vec2(10, 0), 5.0}}; // the UAV at the origin is 10 m from it, inside 5 + 10
+  // (3, 4): 3 m/s toward the threat is dropped, the sideways 4 m/s stays.
+  const Vec2 y = yieldToThreats(Vec2(3, 4), Vec2(0, 0), threats, p);
+  CHECK(y.x() == Approx(0.0).margin(1e-12));
+  CHECK(y.y() == Approx(4.0).epsilon(1e-12));
+  // Away from the threat: unchanged.
+  CHECK(yieldToThreats(Vec2(-3, 4), Vec2(0, 0), threats, p) == Vec2(-3, 4));
+  // Outside the margin: unchanged.
+  CHECK(yieldToThreats(Vec2(3, 4), Vec2(0, 0), {{Vec2(30, 0), 5.0}}, p) == Vec2(3, 4));
+  // With l = 0 the UAV at 10 m is outside the 5 m disc's margin too.
+  p.safety_margin = 0.0;
+  CHECK(yieldToThreats(Vec2(3, 4), Vec2(0, 0), threats, p) == Vec2(3, 4));
+}

@@ -1,6 +1,7 @@
 #include "swarmnet/tools/campaign.hpp"
 
 #include "swarmnet/scenario.hpp"
+#include "swarmnet/world/output_util.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,9 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
+using world::niceStep;
+using world::writeFile;
+using world::xmlEscape;
 
 // ---------------------------------------------------------------------------------------------
 // Reading
@@ -107,20 +111,6 @@ std::string intText(const std::optional<T>& v) {
   return v ? std::to_string(*v) : "-";
 }
 
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string mdCell(const std::string& s) {
   std::string out;
@@ -141,26 +131,7 @@ Json orNull(const std::optional<T>& v) {
   return v ? Json(*v) : Json(nullptr);
 }
 
-/// 1, 2 or 5 times a power of ten, about `count` intervals over `span`.
-double niceStep(double span, double count) {
-  const double raw = std::max(span, 1e-9) / count;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double norm = raw / mag;
-  const double f = norm < 1.5 ? 1.0 : norm < 3.5 ? 2.0 : norm < 7.5 ? 5.0 : 10.0;
-  return f * mag;
-}
 
-void writeFile(const fs::path& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw std::runtime_error("cannot open " + path.string() + " for writing");
-  }
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  out.close();
-  if (!out) {
-    throw std::runtime_error("cannot write " + path.string());
-  }
-}
 
 } // namespace
 
@@ -341,28 +312,30 @@ std::string campaignMarkdown(const Campaign& c) {
 }
 
 std::string campaignSvg(const Campaign& c) {
-  constexpr double kLeft = 80.0, kTop = 56.0, kPlotW = 560.0, kPlotH = 360.0, kLegendW = 260.0;
+  constexpr double kLeft = 92.0, kTop = 56.0, kPlotW = 560.0, kPlotH = 360.0, kLegendW = 260.0;
   constexpr double kWidth = kLeft + kPlotW + 30.0 + kLegendW;
   constexpr double kHeight = kTop + kPlotH + 70.0;
   constexpr const char* kOk = "#2e7d32";
   constexpr const char* kFail = "#c62828";
   constexpr const char* kLine = "#ef6c00";
 
-  // Axes: swarm size from 0, separation from 0; both cover every value, the collision radius too.
-  double xmax_v = 1.0, ymax_v = c.collision_radius;
+  // Axes: swarm size on a log scale (campaigns span 1 to 1000 UAVs), separation from 0; both
+  // cover every value, the collision radius too.
+  double xmin_v = 1e9, xmax_v = 1.0, ymax_v = c.collision_radius;
   for (const auto& e : c.entries) {
-    if (e.uavs) {
+    if (e.uavs && *e.uavs > 0) {
       xmax_v = std::max(xmax_v, static_cast<double>(*e.uavs));
+      xmin_v = std::min(xmin_v, static_cast<double>(*e.uavs));
     }
     if (e.min_separation) {
       ymax_v = std::max(ymax_v, *e.min_separation);
     }
   }
-  const double xstep = std::max(1.0, niceStep(xmax_v * 1.08, 6.0));
-  const double xmax = std::ceil(xmax_v * 1.08 / xstep) * xstep;
+  xmin_v = std::min(xmin_v, xmax_v);
+  const double lxmin = std::log10(xmin_v) - 0.25, lxmax = std::log10(xmax_v) + 0.25; // [log10 UAVs]
   const double ystep = niceStep(std::max(ymax_v, 1e-3) * 1.15, 6.0);
   const double ymax = std::ceil(std::max(ymax_v, 1e-3) * 1.15 / ystep) * ystep;
-  auto X = [&](double x) { return kLeft + x / xmax * kPlotW; };
+  auto X = [&](double n) { return kLeft + (std::log10(std::max(n, 1.0)) - lxmin) / (lxmax - lxmin) * kPlotW; };
   auto Y = [&](double y) { return kTop + kPlotH - y / ymax * kPlotH; };
   const int ydec = ystep >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(ystep)));
 
@@ -381,11 +354,18 @@ std::string campaignSvg(const Campaign& c) {
 
   // Grid, ticks and labels.
   s << "<g id=\"axes\" font-size=\"12\" fill=\"#333333\">\n";
-  const auto nx = static_cast<long>(std::llround(xmax / xstep));
-  for (long i = 0; i <= nx; ++i) {
-    const double v = i * xstep;
+  std::vector<double> xticks; // 1, 2, 5, 10, 20, 50, ... inside the axis
+  for (double decade = 1.0; decade <= 1e6; decade *= 10.0) {
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double l = std::log10(m * decade);
+      if (l >= lxmin && l <= lxmax) {
+        xticks.push_back(m * decade);
+      }
+    }
+  }
+  for (const double v : xticks) {
     const double x = X(v);
-    if (i > 0 && i < nx) {
+    {
       s << "<line x1=\"" << fx(x, 2) << "\" y1=\"" << fx(kTop, 2) << "\" x2=\"" << fx(x, 2) << "\" y2=\""
         << fx(kTop + kPlotH, 2) << "\" stroke=\"#e6e6e6\"/>\n";
     }
@@ -408,8 +388,8 @@ std::string campaignSvg(const Campaign& c) {
       << "</text>\n";
   }
   s << "<text x=\"" << fx(kLeft + kPlotW / 2, 1) << "\" y=\"" << fx(kTop + kPlotH + 44, 1)
-    << "\" font-size=\"13\" text-anchor=\"middle\">swarm size N [UAVs]</text>\n";
-  const double ylx = kLeft - 50.0, yly = kTop + kPlotH / 2;
+    << "\" font-size=\"13\" text-anchor=\"middle\">swarm size N [UAVs] (log scale)</text>\n";
+  const double ylx = kLeft - 60.0, yly = kTop + kPlotH / 2;
   s << "<text x=\"" << fx(ylx, 1) << "\" y=\"" << fx(yly, 1) << "\" font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 "
     << fx(ylx, 1) << " " << fx(yly, 1) << ")\">minimum separation [m]</text>\n";
   s << "</g>\n";
@@ -431,7 +411,9 @@ std::string campaignSvg(const Campaign& c) {
   for (const auto& e : c.entries) {
     const int n = e.uavs.value_or(0);
     const int k = placed[n]++;
-    const double x = X(static_cast<double>(n)) + (k - 0.5 * (per_size[n] - 1)) * 9.0;
+    // Runs of one size spread over at most 30 px around their size.
+    const double gap = per_size[n] > 1 ? std::min(9.0, 30.0 / (per_size[n] - 1)) : 0.0;
+    const double x = X(static_cast<double>(n)) + (k - 0.5 * (per_size[n] - 1)) * gap;
     const bool have = e.min_separation.has_value();
     const double y = have ? Y(std::clamp(*e.min_separation, 0.0, ymax)) : Y(0.0);
     const char* colour = e.success ? kOk : kFail;

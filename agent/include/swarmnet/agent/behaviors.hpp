@@ -98,10 +98,23 @@ Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const Behavio
 ///    separation_brake_accel, response_time * a away from j [m/s]: the change of desired velocity
 ///    that combineTerms() turns into that deceleration. Each of the pair computes the same c, so
 ///    both brake; below the curve nothing (a formation that drifts together slowly is left to the
-///    repulsion and the paper's neighbour term).
+///    repulsion and the paper's neighbour term);
+///  - avoidance (Reynolds 1999's unaligned collision avoidance, reciprocal as in ORCA): with
+///    w = vj - vi, the closest approach at t* = clamp(-(qj - qi).w / |w|^2, 0, avoid_horizon); when
+///    t* > 0 and j would pass closer than avoid_distance (miss m = |qj - qi + w t*|), half the
+///    change of relative velocity that widens the miss to avoid_distance at t*, (avoid_distance -
+///    m) / (2 t*), away from j's position at t* [m/s]. Exactly head-on, j is taken as passing on
+///    i's left, so each steps to its right.
 /// Zero with no neighbour inside the radii. Sorted by id before summing (bit-identical whatever the
 /// order of `others`); coincident pairs use onTopDirection().
 Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::vector<Neighbour>& others,
+                    const BehaviorParams& p);
+
+/// Separation yields to threats: for every threat whose margin (radius + l) holds the UAV, the
+/// part of `separation` that points toward the threat's centre is removed (the sideways part
+/// stays). A crowd's pressure, which separation passes on with priority, then cannot shove a UAV
+/// into a threat disc; the neighbour that pushes feels the same repulsion and gives way instead.
+Vec2 yieldToThreats(const Vec2& separation, const Vec2& self, const std::vector<Threat>& threats,
                     const BehaviorParams& p);
 
 /// Settling at the target (not in the paper), for a UAV that has arrived: a region around the

@@ -1,0 +1,19 @@
+#pragma once
+// Small pieces every writer of run outputs shares (report.cpp, the campaign's aggregation): XML
+// text escaping for SVG, "nice" axis steps, and writing a whole file or throwing.
+#include <filesystem>
+#include <string>
+
+namespace swarmnet::world {
+
+/// `s` with & < > " ' replaced by their XML entities.
+std::string xmlEscape(const std::string& s);
+
+/// 1, 2 or 5 times a power of ten, giving about `count` intervals over `span`.
+double niceStep(double span, double count);
+
+/// Writes `content` to `path` (binary, truncating). Throws std::runtime_error naming the path
+/// that could not be opened or written.
+void writeFile(const std::filesystem::path& path, const std::string& content);
+
+} // namespace swarmnet::world
