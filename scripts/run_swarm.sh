@@ -35,21 +35,23 @@ source "$root/scripts/lib.sh"
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
 scenario="" out="" mode="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
 order=normal planner=1 loss="" grace="" faults=()
+# need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
+need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --out) out=${2:?--out needs a folder}; shift 2 ;;
-    --mode) mode=${2:?--mode needs lockstep or realtime}; shift 2 ;;
-    --domain) domain=${2:?--domain needs a number}; shift 2 ;;
-    --build-dir) build=${2:?--build-dir needs a folder}; shift 2 ;;
+    --out) need "$1" "a folder" $# "${2-}"; out=$2; shift 2 ;;
+    --mode) need "$1" "lockstep or realtime" $# "${2-}"; mode=$2; shift 2 ;;
+    --domain) need "$1" "a number" $# "${2-}"; domain=$2; shift 2 ;;
+    --build-dir) need "$1" "a folder" $# "${2-}"; build=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
-    --start-timeout) start_timeout=${2:?--start-timeout needs seconds}; shift 2 ;;
-    --cost) cost=${2:?--cost needs safe or paper}; shift 2 ;;
-    --start-order) order=${2:?--start-order needs normal or reverse}; shift 2 ;;
+    --start-timeout) need "$1" "seconds" $# "${2-}"; start_timeout=$2; shift 2 ;;
+    --cost) need "$1" "safe or paper" $# "${2-}"; cost=$2; shift 2 ;;
+    --start-order) need "$1" "normal or reverse" $# "${2-}"; order=$2; shift 2 ;;
     --no-planner) planner=0; shift ;;
-    --kill|--restart|--pause|--resume) faults+=("${1#--} ${2:?$1 needs WHO@T}"); shift 2 ;;
-    --loss) loss=${2:?--loss needs packets per 1000}; shift 2 ;;
-    --grace) grace=${2:?--grace needs seconds}; shift 2 ;;
-    --log-level) level=${2:?--log-level needs a level}; shift 2 ;;
+    --kill|--restart|--pause|--resume) need "$1" "WHO@T" $# "${2-}"; faults+=("${1#--} $2"); shift 2 ;;
+    --loss) need "$1" "packets per 1000" $# "${2-}"; loss=$2; shift 2 ;;
+    --grace) need "$1" "seconds" $# "${2-}"; grace=$2; shift 2 ;;
+    --log-level) need "$1" "a level" $# "${2-}"; level=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "run_swarm.sh: error: unknown option '$1'" >&2; usage >&2; exit 2 ;;
     *) [ -z "$scenario" ] || die "one scenario only ('$scenario', then '$1')"

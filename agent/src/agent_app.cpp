@@ -296,6 +296,18 @@ struct AgentApp::Impl {
       if (m.run_id != run_id) {
         return;
       }
+      if (static_cast<std::int64_t>(m.tick) == last_commanded) {
+        // The world offers the tick again: it did not get the command (or this agent took a
+        // lapsed lease for the world's death). Answer again; the world is there.
+        if (world_gone_logged) {
+          log->info("the world is back (run {:#018x})", run_id);
+          world_gone_logged = false;
+        }
+        flying = true;
+        w_cmd.write(last_cmd);
+        publishState();
+        return;
+      }
       if (static_cast<std::int64_t>(m.tick) <= last_commanded) {
         dropSample("world state for tick " + std::to_string(m.tick) + " already answered");
         return;

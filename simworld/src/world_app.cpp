@@ -457,6 +457,7 @@ struct WorldApp::Impl {
   bool collectCommands(ShutdownSignal& shutdown) {
     const auto tick = static_cast<std::int64_t>(sim.tick());
     auto next_report = Clock::now() + std::chrono::seconds(2);
+    auto next_offer = Clock::now() + std::chrono::seconds(1);
     for (;;) {
       std::vector<std::uint32_t> missing;
       for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
@@ -470,6 +471,15 @@ struct WorldApp::Impl {
       if (Clock::now() >= next_report) {
         log->warn("tick {} waits for the commands of UAVs {}", tick, fmt::join(missing, ", "));
         next_report = Clock::now() + std::chrono::seconds(2);
+      }
+      if (Clock::now() >= next_offer) {
+        // A stalled tick is offered again to the UAVs whose command is missing: an agent that took
+        // a starved host's lapsed lease for the world's death holds still until the world's next
+        // sample, and one whose command was lost answers again. Without this, both wait forever.
+        for (std::uint32_t id : missing) {
+          publishState(id);
+        }
+        next_offer = Clock::now() + std::chrono::seconds(1);
       }
       if (!waitAndPoll(DDS_MSECS(100), shutdown)) {
         return false;

@@ -218,6 +218,9 @@ TEST_CASE("bad options: run_swarm.sh gives a clear error and exit code 2 and lea
       {kPaper + " --domain 999", {"--domain must be 0..232, got '999'"}},
       {kPaper + " --domain " + d + " --mode sideways", {"--mode must be lockstep or realtime, got 'sideways'"}},
       {kPaper + " --domain " + d + " --cost cheap", {"--cost must be safe or paper, got 'cheap'"}},
+      // An option without its value (at the end, or followed by another option): a usage error.
+      {kPaper + " --domain " + d + " --grace", {"run_swarm.sh: error: --grace needs seconds", "usage: scripts/run_swarm.sh"}},
+      {kPaper + " --domain " + d + " --kill --no-planner", {"run_swarm.sh: error: --kill needs WHO@T"}},
       // Not checked by the script itself: the world is started and refuses the level; nothing may survive it.
       {kPaper + " --domain " + d + " --log-level loud", {"run_swarm.sh: error: --log-level must be", "'loud'"}},
   };
