@@ -299,13 +299,9 @@ struct AgentApp::Impl {
       if (static_cast<std::int64_t>(m.tick) == last_commanded) {
         // The world offers the tick again: it did not get the command (or this agent took a
         // lapsed lease for the world's death). Answer again; the world is there.
-        if (world_gone_logged) {
-          log->info("the world is back (run {:#018x})", run_id);
-          world_gone_logged = false;
-        }
+        worldBack();
         flying = true;
-        w_cmd.write(last_cmd);
-        publishState();
+        resendLast();
         return;
       }
       if (static_cast<std::int64_t>(m.tick) <= last_commanded) {
@@ -317,10 +313,7 @@ struct AgentApp::Impl {
       t = m.t;
       barrier.onOwnState({m.tick, position, velocity});
       state_tick = m.tick;
-      if (world_gone_logged) {
-        log->info("the world is back (run {:#018x})", run_id);
-        world_gone_logged = false;
-      }
+      worldBack();
       if (!flying) {
         log->info("flying from tick {}", m.tick);
       }
@@ -413,9 +406,22 @@ struct AgentApp::Impl {
     }
     const auto now = Clock::now();
     if (now - last_cmd_time > std::chrono::milliseconds(500)) {
-      w_cmd.write(last_cmd);
-      publishState();
+      resendLast();
       last_cmd_time = now;
+    }
+  }
+
+  /// The last command and this UAV's state, again.
+  void resendLast() {
+    w_cmd.write(last_cmd);
+    publishState();
+  }
+
+  /// A sample of the world's arrived: if it had been taken for gone, say it is back.
+  void worldBack() {
+    if (world_gone_logged) {
+      log->info("the world is back (run {:#018x})", run_id);
+      world_gone_logged = false;
     }
   }
 

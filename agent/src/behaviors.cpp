@@ -85,6 +85,25 @@ bool neighbourLess(const Neighbour& a, const Neighbour& b) {
   return a.position.y() < b.position.y();
 }
 
+/// The neighbours UAV self_id senses: id != self_id, finite position, closer than r (which also
+/// rejects an overflowed +inf distance); sorted by (id, x, y), so every sum over them is
+/// independent of the order of `others`.
+std::vector<const Neighbour*> sensed(std::uint32_t self_id, const Vec2& self, const std::vector<Neighbour>& others,
+                                     double r) {
+  std::vector<const Neighbour*> nb;
+  nb.reserve(others.size());
+  for (const Neighbour& o : others) {
+    if (o.id == self_id || !isFinite(o.position)) {
+      continue;
+    }
+    if (safeNorm(o.position - self) < r) {
+      nb.push_back(&o);
+    }
+  }
+  std::sort(nb.begin(), nb.end(), [](const Neighbour* a, const Neighbour* b) { return neighbourLess(*a, *b); });
+  return nb;
+}
+
 } // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -106,22 +125,10 @@ Vec2 neighbourTerm(std::uint32_t self_id, const Vec2& self, const std::vector<Ne
   const double r = nonNeg(p.sense_radius);
   const double d = nonNeg(p.desired_distance);
 
-  // Select, then sort: the sum below is then independent of the order of `others`.
-  std::vector<const Neighbour*> nb;
-  nb.reserve(others.size());
-  for (const Neighbour& o : others) {
-    if (o.id == self_id || !isFinite(o.position)) {
-      continue;
-    }
-    const double dist = safeNorm(o.position - self);
-    if (dist < r) { // also rejects +inf (overflowed difference)
-      nb.push_back(&o);
-    }
-  }
+  const std::vector<const Neighbour*> nb = sensed(self_id, self, others, r);
   if (nb.empty()) {
     return Vec2::Zero();
   }
-  std::sort(nb.begin(), nb.end(), [](const Neighbour* a, const Neighbour* b) { return neighbourLess(*a, *b); });
 
   Vec2 sum = Vec2::Zero();
   for (const Neighbour* o : nb) {
@@ -149,20 +156,9 @@ Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::ve
   const double horizon = nonNeg(p.avoid_horizon);
   const double avoid = nonNeg(p.avoid_distance);
 
-  std::vector<const Neighbour*> nb;
-  nb.reserve(others.size());
-  for (const Neighbour& o : others) {
-    if (o.id == self_id || !isFinite(o.position)) {
-      continue;
-    }
-    if (safeNorm(o.position - self.position) < r) {
-      nb.push_back(&o);
-    }
-  }
-  std::sort(nb.begin(), nb.end(), [](const Neighbour* a, const Neighbour* b) { return neighbourLess(*a, *b); });
-
   Vec2 sum = Vec2::Zero();
-  for (const Neighbour* o : nb) {
+  for (const Neighbour* o : sensed(self_id, self.position, others, r)) {
+    const Vec2 vj = isFinite(o->velocity) ? o->velocity : Vec2(Vec2::Zero());
     const Vec2 diff = o->position - self.position;
     const double dist = safeNorm(diff);
     const Vec2 toward = unitOr(diff, onTopDirection(self_id, o->id)); // unit(qj - qi)
@@ -170,7 +166,6 @@ Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::ve
       sum -= toward * (gain * (rs - dist)); // repulsion, in full for each neighbour
     }
     if (brake > 0.0) {
-      const Vec2 vj = isFinite(o->velocity) ? o->velocity : Vec2(Vec2::Zero());
       const double closing = (vi - vj).dot(toward); // [m/s] > 0: coming closer
       if (closing > 0.0) {
         const double room = std::max(dist - stop, 1e-3); // [m]
@@ -184,7 +179,6 @@ Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::ve
       // Avoidance of a predicted close approach (Reynolds 1999's unaligned collision avoidance,
       // reciprocal as in van den Berg et al.'s ORCA): j's position relative to i, diff + w t,
       // with w = vj - vi; closest approach at t* within the horizon.
-      const Vec2 vj = isFinite(o->velocity) ? o->velocity : Vec2(Vec2::Zero());
       const Vec2 w = vj - vi;
       const double w2 = w.squaredNorm();
       if (w2 > kCoincidentEps) {

@@ -53,10 +53,7 @@ struct PlannerApp::Impl {
     if (opt.k) {
       s.planner.k = *opt.k;
     }
-    planner.setThreats(s.threats);
-    planner.setStart(swarmStart(s));
-    planner.setTarget(s.target);
-    planner.setConfig(PlannerConfig::from(s.planner));
+    planner.setMission(s);
     planner.update();
     const Route& r = planner.route();
     if (!r.found) {

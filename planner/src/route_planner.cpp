@@ -697,6 +697,13 @@ void RoutePlanner::setStart(const Vec2& start) { start_ = start; }
 void RoutePlanner::setTarget(const Vec2& target) { target_ = target; }
 void RoutePlanner::setConfig(const PlannerConfig& config) { config_ = config; }
 
+void RoutePlanner::setMission(const Scenario& s) {
+  setThreats(s.threats);
+  setStart(swarmStart(s));
+  setTarget(s.target);
+  setConfig(PlannerConfig::from(s.planner));
+}
+
 bool RoutePlanner::update() {
   if (planned_ && sameThreats(threats_, planned_threats_) && sameBits(start_, planned_start_) &&
       sameBits(target_, planned_target_) && sameConfig(config_, planned_config_)) {

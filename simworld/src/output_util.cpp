@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
+#include <system_error>
 
 namespace swarmnet::world {
 
@@ -29,6 +30,15 @@ double niceStep(double span, double count) {
   const double norm = raw / mag;
   const double f = norm < 1.5 ? 1.0 : norm < 3.5 ? 2.0 : norm < 7.5 ? 5.0 : 10.0;
   return f * mag;
+}
+
+void ensureDirectory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir, ec)) {
+    throw std::runtime_error("cannot create output directory " + dir.string() +
+                             (ec ? ": " + ec.message() : std::string(": not a directory")));
+  }
 }
 
 void writeFile(const std::filesystem::path& path, const std::string& content) {

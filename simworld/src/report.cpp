@@ -844,12 +844,7 @@ void writeRunOutputs(const std::string& dir, const RunReport& report, const Scen
                      const std::vector<double>& snapshot_times) {
   namespace fs = std::filesystem;
   const fs::path root(dir.empty() ? "." : dir);
-  std::error_code ec;
-  fs::create_directories(root, ec);
-  if (ec || !fs::is_directory(root, ec)) {
-    throw std::runtime_error("cannot create output directory " + root.string() +
-                             (ec ? ": " + ec.message() : std::string(": not a directory")));
-  }
+  ensureDirectory(root);
   const std::string title = report.scenario.empty() ? std::string("run") : report.scenario;
   writeFile(root / "report.json", reportJson(report));
   {

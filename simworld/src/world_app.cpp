@@ -137,6 +137,12 @@ struct WorldApp::Impl {
     return nullptr;
   }
 
+  /// UAV id's slot is held and its holder's agent has sent a state: the agent is up.
+  bool agentUp(std::uint32_t id) const {
+    const std::uint64_t holder = slots.holder(id);
+    return holder != 0 && agents[id - 1].state_nonce == holder;
+  }
+
   /// The agent holding `nonce` is gone (liveliness lost, or it left).
   void agentGone(std::uint64_t nonce, const char* how) {
     const auto loss = slots.holderLost(nonce);
@@ -416,11 +422,9 @@ struct WorldApp::Impl {
       std::uint32_t up = 0;
       std::uint32_t ready = 0;
       for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-        const auto& a = agents[id - 1];
-        const std::uint64_t holder = slots.holder(id);
-        const bool holds = holder != 0 && a.state_nonce == holder;
+        const bool holds = agentUp(id);
         up += holds ? 1 : 0;
-        ready += (holds && route && a.route_version == route->version) ? 1 : 0;
+        ready += (holds && route && agents[id - 1].route_version == route->version) ? 1 : 0;
       }
       const auto now = Clock::now();
       if (ready == agents.size()) {
@@ -443,7 +447,7 @@ struct WorldApp::Impl {
       }
     }
     for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-      if (slots.holder(id) != 0 && agents[id - 1].state_nonce == slots.holder(id)) {
+      if (agentUp(id)) {
         sim.activate(id);
       } else {
         sim.markAbsent(id);

@@ -462,12 +462,7 @@ std::string campaignSvg(const Campaign& c) {
 
 void writeCampaign(const std::string& dir, const Campaign& c) {
   const fs::path root(dir.empty() ? "." : dir);
-  std::error_code ec;
-  fs::create_directories(root, ec);
-  if (ec || !fs::is_directory(root, ec)) {
-    throw std::runtime_error("cannot create output directory " + root.string() +
-                             (ec ? ": " + ec.message() : std::string(": not a directory")));
-  }
+  world::ensureDirectory(root);
   writeFile(root / "campaign.json", campaignJson(c));
   writeFile(root / "campaign.md", campaignMarkdown(c));
   writeFile(root / "campaign.svg", campaignSvg(c));

@@ -16,10 +16,7 @@ OfflineRun flyOffline(const Scenario& scenario) {
 
   // Top level, as swarm-planner: the swarm's start is the centroid of the start positions.
   planner::RoutePlanner planner;
-  planner.setThreats(s.threats);
-  planner.setStart(swarmStart(s));
-  planner.setTarget(s.target);
-  planner.setConfig(planner::PlannerConfig::from(s.planner));
+  planner.setMission(s);
   planner.update();
   const planner::Route& route = planner.route();
   if (!route.found) {

@@ -141,6 +141,9 @@ class RoutePlanner {
   void setStart(const Vec2& start);
   void setTarget(const Vec2& target);
   void setConfig(const PlannerConfig& config);
+  /// All four from a scenario: its threats, the swarm's start (swarmStart: the centroid of the
+  /// UAVs' start positions), its target and PlannerConfig::from(its planner parameters).
+  void setMission(const Scenario& s);
 
   /// Replans when nothing has been planned yet or any input differs (bitwise) from the last plan's.
   /// Returns true when it replanned (check route().found), false when nothing changed.
