@@ -24,6 +24,11 @@ usage: scripts/run_swarm.sh SCENARIO [options]
   --grace S              simulated seconds a lost UAV's airframe waits for a restarted agent (default 5)
   --loss PERMILLE        Cyclone transmit-loss injection (Internal/Test/XmitLossiness), packets per 1000
   --log-level LEVEL      log level of every process (default info)
+  --agents-per-process K fly K UAVs in each swarm-agent process (swarm-agent --ids; default 1);
+                         --kill/--pause/--resume of a UAV then act on its whole process
+  --cells                UAV states in per-cell DDS partitions (swarm-agent --cells)
+  --time-limit S         end the run after S wall seconds: the world stops and writes its report
+                         (end reason 'wall time limit'); everything is killed S + 60 s in
 DDS stays on loopback unless CYCLONEDDS_URI points elsewhere.
 USAGE
 }
@@ -34,7 +39,7 @@ source "$root/scripts/lib.sh"
 
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
 scenario="" out="" mode="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
-order=normal planner=1 loss="" grace="" faults=()
+order=normal planner=1 loss="" grace="" faults=() per_process=1 cells=0 time_limit=
 # need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
 need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -52,6 +57,9 @@ while [ $# -gt 0 ]; do
     --loss) need "$1" "packets per 1000" $# "${2-}"; loss=$2; shift 2 ;;
     --grace) need "$1" "seconds" $# "${2-}"; grace=$2; shift 2 ;;
     --log-level) need "$1" "a level" $# "${2-}"; level=$2; shift 2 ;;
+    --agents-per-process) need "$1" "a number" $# "${2-}"; per_process=$2; shift 2 ;;
+    --cells) cells=1; shift ;;
+    --time-limit) need "$1" "seconds" $# "${2-}"; time_limit=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "run_swarm.sh: error: unknown option '$1'" >&2; usage >&2; exit 2 ;;
     *) [ -z "$scenario" ] || die "one scenario only ('$scenario', then '$1')"
@@ -67,6 +75,10 @@ case "$cost" in ""|safe|paper) ;; *) die "--cost must be safe or paper, got '$co
 if [ -n "$domain" ] && ! [[ "$domain" =~ ^[0-9]+$ && "$domain" -le 232 ]]; then die "--domain must be 0..232, got '$domain'"; fi
 if [ -n "$loss" ] && ! [[ "$loss" =~ ^[0-9]+$ && "$loss" -le 1000 ]]; then die "--loss must be 0..1000 packets per 1000, got '$loss'"; fi
 [[ "$start_timeout" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--start-timeout must be a number of seconds, got '$start_timeout'"
+[[ "$per_process" =~ ^[1-9][0-9]*$ ]] || die "--agents-per-process must be a whole number >= 1, got '$per_process'"
+if [ -n "$time_limit" ] && ! [[ "$time_limit" =~ ^[0-9]+$ && "$time_limit" -ge 1 ]]; then
+  die "--time-limit must be a whole number of seconds >= 1, got '$time_limit'"
+fi
 for f in "${faults[@]}"; do
   what=${f%% *} spec=${f#* }
   who=${spec%@*} at=${spec#*@}
@@ -74,7 +86,8 @@ for f in "${faults[@]}"; do
   case "$what" in
     kill) [[ "$who" =~ ^[1-9][0-9]*$ || "$who" == planner || "$who" == world ]] ||
             die "--kill: WHO must be a UAV id, 'planner' or 'world', got '$who'" ;;
-    restart) [[ "$who" =~ ^[1-9][0-9]*$ || "$who" == planner ]] || die "--restart: WHO must be a UAV id or 'planner', got '$who'" ;;
+    restart) [[ "$who" =~ ^[1-9][0-9]*$ || "$who" == planner ]] || die "--restart: WHO must be a UAV id or 'planner', got '$who'"
+             [[ "$who" == planner || "$per_process" -eq 1 ]] || die "--restart of a UAV needs one agent per process (--agents-per-process 1)" ;;
     *) [[ "$who" =~ ^[1-9][0-9]*$ ]] || die "--$what: ID must be a UAV id, got '$who'" ;;
   esac
 done
@@ -143,6 +156,15 @@ common=(--domain "$domain" --log-level "$level")
 world_args=(--scenario "$scenario" --out "$out" --start-timeout "$start_timeout")
 [ -n "$mode" ] && world_args+=(--mode "$mode")
 [ -n "$grace" ] && world_args+=(--grace "$grace")
+[ -n "$time_limit" ] && world_args+=(--wall-limit "$time_limit")
+agent_args=()
+[ "$cells" -eq 1 ] && agent_args+=(--cells)
+# With many more agent processes than cores, the agents run at a lower CPU priority than the world
+# and the planner: the world (the one serial step of a tick, and the judge of every agent's lease)
+# must not be starved by them, or it takes a starved swarm for a dead one. (With few, a lower
+# priority only slows the tick: about 25% at 10 UAVs on 2 cores.)
+agent_nice=0
+[ $(( (uavs + per_process - 1) / per_process )) -gt $(( 4 * $(nproc) )) ] && agent_nice=10
 planner_args=()
 [ -n "$cost" ] && planner_args+=(--cost "$cost")
 start_world() {
@@ -157,18 +179,37 @@ start_planner() {
   echo $! >"$out/pids/planner.pid"
 }
 start_agent() {
-  "$bin/swarm-agent" --id "$1" "${common[@]}" 2>>"$out/logs/agent-$1.log" &
+  nice -n "$agent_nice" "$bin/swarm-agent" --id "$1" "${agent_args[@]}" "${common[@]}" 2>>"$out/logs/agent-$1.log" &
   echo $! >"$out/pids/agent-$1.$!.pid"
   echo $! >"$out/pids/agent-$1.pid"
+}
+# start_agents FIRST LAST: UAVs FIRST..LAST in one process (logs/agent-FIRST-LAST.log); each UAV's
+# pid file names that process, so a fault on one UAV acts on the process that flies it.
+start_agents() {
+  local a=$1 b=$2 id
+  if [ "$a" -eq "$b" ] && [ "$per_process" -eq 1 ]; then start_agent "$a"; return; fi
+  nice -n "$agent_nice" "$bin/swarm-agent" --ids "$a-$b" "${agent_args[@]}" "${common[@]}" 2>>"$out/logs/agent-$a-$b.log" &
+  echo $! >"$out/pids/agent-$a-$b.$!.pid"
+  for ((id = a; id <= b; id++)); do echo $! >"$out/pids/agent-$id.pid"; done
+}
+start_all_agents() {
+  local first ids=()
+  for ((first = 1; first <= uavs; first += per_process)); do ids+=("$first"); done
+  [ "$order" = reverse ] && ids=($(printf '%s\n' "${ids[@]}" | sort -rn))
+  for first in "${ids[@]}"; do
+    local last=$((first + per_process - 1))
+    [ "$last" -le "$uavs" ] || last=$uavs
+    start_agents "$first" "$last"
+  done
 }
 
 echo "swarm: $scenario, $uavs UAVs, domain $domain, output $out${loss:+, transmit loss $loss/1000}"
 if [ "$order" = normal ]; then
   start_world
   [ "$planner" -eq 1 ] && start_planner
-  for ((id = 1; id <= uavs; id++)); do start_agent "$id"; done
+  start_all_agents
 else
-  for ((id = uavs; id >= 1; id--)); do start_agent "$id"; done
+  start_all_agents
   [ "$planner" -eq 1 ] && start_planner
   start_world
 fi
@@ -196,6 +237,15 @@ for f in "${faults[@]}"; do
   fi
 done
 
+if [ -n "$time_limit" ]; then
+  # The world ends the run itself at the limit; this is for a world that cannot.
+  ( trap 'kill "$nap" 2>/dev/null; exit 0' TERM
+    sleep $((time_limit + 60)) & nap=$!
+    wait "$nap"
+    echo "run_swarm.sh: the world is still up $((time_limit + 60)) s in: stopping it" >&2
+    kill -TERM "$world" 2>/dev/null ) &
+  jobs_pids+=($!)
+fi
 wait "$world"
 rc=$?
 cleanup

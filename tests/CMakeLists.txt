@@ -9,7 +9,7 @@ function(swarmnet_unit_test name)
   catch_discover_tests(${name} PROPERTIES LABELS unit)
 endfunction()
 
-swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp)
+swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp unit/test_interest.cpp)
 # swarmnet_dds for convert.hpp: the behaviour parameters' YAML -> mission message -> scenario round trip.
 target_link_libraries(unit_common PRIVATE swarmnet_core swarmnet_dds)
 target_compile_definitions(unit_common PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -33,5 +33,5 @@ target_link_libraries(unit_tools PRIVATE swarmnet_scenario_gen swarmnet_planner_
 target_compile_definitions(unit_tools PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The agent's core beyond the behaviours: the lock-step tick barrier (no DDS).
-swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp)
+swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp unit/test_id_list.cpp)
 target_link_libraries(unit_agent PRIVATE swarmnet_agent_core)

@@ -3,12 +3,18 @@
 #include "swarmnet/agent/behaviors.hpp"
 #include "swarmnet/agent/tick_barrier.hpp"
 #include "swarmnet/convert.hpp"
+#include "swarmnet/interest.hpp"
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
 
+#include <cctype>
 #include <chrono>
+#include <stdexcept>
+#include <functional>
 #include <map>
 #include <optional>
+#include <algorithm>
+#include <atomic>
 #include <random>
 
 namespace swarmnet::agent {
@@ -17,63 +23,208 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr dds_attach_t kStop = 1;
 constexpr dds_attach_t kData = 2;
+
+std::uint64_t newNonce() {
+  std::random_device rd;
+  std::uint64_t n = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
+                    static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
+  return n == 0 ? 1 : n;
+}
+
+/// The world's state of this UAV, out of its (loaned) sample.
+struct WorldState {
+  std::uint32_t id = 0;
+  std::uint64_t run_id = 0;
+  std::uint64_t tick = 0;
+  double t = 0.0;
+  Vec2 position = Vec2::Zero();
+  Vec2 velocity = Vec2::Zero();
+  swarmnet_msg_UavStatus status = swarmnet_msg_UAV_WAITING;
+  std::vector<std::uint32_t> reach;
+};
+
+WorldState fromMsg(const swarmnet_msg_WorldUavState& m) {
+  WorldState w;
+  w.id = m.id;
+  w.run_id = m.run_id;
+  w.tick = m.tick;
+  w.t = m.t;
+  w.position = {m.x, m.y};
+  w.velocity = {m.vx, m.vy};
+  w.status = m.status;
+  w.reach.assign(m.reach_ids._buffer, m.reach_ids._buffer + m.reach_ids._length);
+  return w;
+}
 } // namespace
 
-struct AgentApp::Impl {
-  Impl(AgentOptions o, std::shared_ptr<spdlog::logger> l)
-      : opt(o),
-        log(std::move(l)),
+struct Pilot;
+
+/// The content filter of a UAV's neighbour reader: lets through only the states that can matter
+/// to it (interest::mayMatter around its newest own position), and every sample it cannot judge
+/// (no own position yet, a non-finite field: the glue checks and drops those, with a warning).
+/// Runs on Cyclone's receive thread, hence the atomics.
+struct NearFilter {
+  std::atomic<double> x{0.0}, y{0.0};
+  std::atomic<bool> known{false};
+  double radius = 0.0; ///< [m] interest::filterRadius
+  void set(const Vec2& p) {
+    x.store(p.x(), std::memory_order_relaxed);
+    y.store(p.y(), std::memory_order_relaxed);
+    known.store(true, std::memory_order_release);
+  }
+  static bool accept(const void* sample, void* arg) {
+    const auto& m = *static_cast<const swarmnet_msg_UavState*>(sample);
+    const auto& f = *static_cast<const NearFilter*>(arg);
+    if (!f.known.load(std::memory_order_acquire) || m.phase != swarmnet_msg_AGENT_FLYING) {
+      return true;
+    }
+    return interest::mayMatter(Vec2(f.x.load(std::memory_order_relaxed), f.y.load(std::memory_order_relaxed)),
+                               Vec2(m.x, m.y), f.radius);
+  }
+};
+
+/// What all the UAVs of this process share: the participant, the topics, the shared writers and
+/// readers (mission, route, status, grants), the waitset.
+struct Shared {
+  Shared(const AgentOptions& opt, std::shared_ptr<spdlog::logger> l)
+      : log(std::move(l)),
         lease(dds::leaseFromSeconds(opt.lease_s)),
-        pp(opt.dds),
+        batched(opt.ids.size() > 1 && !opt.cells),
+        pp(batched ? batchedDomain(opt.dds) : opt.dds),
         topics(pp, lease),
-        w_state(pp, topics.uav_state, qos::state(lease)),
-        w_cmd(pp, topics.command, qos::command(lease)),
-        w_req(pp, topics.slot_request, qos::claim(lease)),
-        r_mission(pp, topics.mission, qos::mission()),
-        r_route(pp, topics.route, qos::route()),
-        r_peer(pp, topics.uav_state, qos::state(lease)),
-        r_world(pp, topics.world_state, qos::state(lease)),
-        r_status(pp, topics.status, qos::status()),
-        r_grant(pp, topics.slot_grant, qos::grant()),
-        c_mission(r_mission.get()),
-        c_route(r_route.get()),
-        c_peer(r_peer.get()),
-        c_world(r_world.get()),
-        c_status(r_status.get()),
-        c_grant(r_grant.get()),
+        w_cmd(pp, topics.command, qos::commandWriter(lease)),
+        w_req(pp, topics.slot_request, qos::claimWriter(lease)),
         g_stop(pp),
-        ws(pp) {
-    ws.attach(g_stop.get(), kStop);
-    std::random_device rd;
-    nonce = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
-            static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
-    nonce = nonce == 0 ? 1 : nonce;
-    requested_id = opt.id;
-    for (auto e : {c_mission.get(), c_route.get(), c_peer.get(), c_world.get(), c_status.get(), c_grant.get()}) {
-      ws.attach(e, kData);
+        ws(pp),
+        cells(opt.cells),
+        filter(opt.filter) {}
+  /// Several UAVs in one partition: they share one state writer and one neighbours' reader, and
+  /// the process's writes go out in batches (Cyclone's Internal/WriteBatch), flushed once a round:
+  /// K states of a tick in one packet instead of K.
+  static dds::DomainOptions batchedDomain(dds::DomainOptions d) {
+    d.config = dds::resolvedConfig(d) +
+               ",<CycloneDDS><Domain id=\"any\"><Internal><WriteBatch>true</WriteBatch></Internal></Domain></CycloneDDS>";
+    return d;
+  }
+  std::shared_ptr<spdlog::logger> log;
+  dds_duration_t lease;
+  bool batched;
+  dds::Participant pp;
+  dds::SwarmTopics topics;
+  dds::Writer<swarmnet_msg_SteeringCommand> w_cmd;
+  dds::Writer<swarmnet_msg_SlotRequest> w_req;
+  dds::GuardCondition g_stop;
+  dds::WaitSet ws;
+  bool cells;  ///< states in per-cell partitions (else all in one)
+  bool filter; ///< neighbour states through a content filter around the UAV
+  DroppedSamples dropped{log};
+  std::uint64_t peer_samples = 0;  ///< neighbour states taken (all UAVs of the process)
+  std::uint64_t world_samples = 0; ///< world states taken
+  std::uint64_t status_samples = 0;
+  /// The world's states of this process's UAVs: one reader, a content filter on the id range
+  /// (Cyclone drops the others' states before they are stored: they wake nothing).
+  struct IdRange {
+    std::atomic<std::uint32_t> lo{0}, hi{UINT32_MAX};
+    static bool accept(const void* sample, void* arg) {
+      const auto& m = *static_cast<const swarmnet_msg_WorldUavState*>(sample);
+      const auto& r = *static_cast<const IdRange*>(arg);
+      return m.id >= r.lo.load(std::memory_order_relaxed) && m.id <= r.hi.load(std::memory_order_relaxed);
+    }
+  };
+  IdRange world_ids;
+  struct WorldIn {
+    explicit WorldIn(Shared& s)
+        : sub(s.pp, dds::Qos().partition({interest::kWorldPartition})),
+          topic(filtered(s)),
+          r(sub, topic, qos::state(s.lease)),
+          c(r.get()) {}
+    static dds::Topic<swarmnet_msg_WorldUavState> filtered(Shared& s) {
+      dds::Topic<swarmnet_msg_WorldUavState> t(s.pp, qos::state(s.lease));
+      t.setFilter(&IdRange::accept, &s.world_ids);
+      return t;
+    }
+    dds::Subscriber sub;
+    dds::Topic<swarmnet_msg_WorldUavState> topic;
+    dds::Reader<swarmnet_msg_WorldUavState> r;
+    dds::ReadCondition c;
+  };
+  std::unique_ptr<WorldIn> world;
+  /// The newest world state of each id not (yet) held here, with its info: the first state of a
+  /// UAV can come before its grant.
+  std::map<std::uint32_t, std::pair<swarmnet_msg_WorldUavState, dds_sample_info_t>> unclaimed;
+  std::function<void(Pilot&)> on_granted;
+  void onGranted(Pilot& p) {
+    if (on_granted) {
+      on_granted(p);
+    }
+  }
+  /// batched: the state writer and neighbours' reader of all the UAVs of the process.
+  struct SharedIo {
+    explicit SharedIo(Shared& s)
+        : pub(s.pp, dds::Qos().partition({interest::kOnePartition})),
+          w(pub, s.topics.uav_state, qos::neighbourState()),
+          sub(s.pp, dds::Qos().partition({interest::kOnePartition})),
+          r(sub, s.topics.uav_state, qos::neighbourState()),
+          c(r.get()) {}
+    dds::Publisher pub;
+    dds::Writer<swarmnet_msg_UavState> w;
+    dds::Subscriber sub;
+    dds::Reader<swarmnet_msg_UavState> r;
+    dds::ReadCondition c;
+  };
+  std::unique_ptr<SharedIo> io;
+  /// Sends what the batch holds (batched only).
+  void flush() {
+    if (!batched) {
+      return;
+    }
+    if (io) {
+      dds_write_flush(io->w.get());
+    }
+    dds_write_flush(w_cmd.get());
+    dds_write_flush(w_req.get());
+  }
+};
+
+/// One UAV of the process: its slot, its readers and writers of per-UAV data, its behaviour.
+struct Pilot {
+  Pilot(Shared& sh, std::uint32_t wanted) : s(sh), nonce(newNonce()), requested_id(wanted) {}
+  ~Pilot() {
+    if (cell) {
+      s.ws.detach(cell->c.get());
+      cell.reset(); // its reader's filter reads `near`: the reader goes first
     }
   }
 
-  AgentOptions opt;
-  std::shared_ptr<spdlog::logger> log;
-  dds_duration_t lease;
-  dds::Participant pp;
-  dds::SwarmTopics topics;
-  dds::Writer<swarmnet_msg_UavState> w_state;
-  dds::Writer<swarmnet_msg_SteeringCommand> w_cmd;
-  dds::Writer<swarmnet_msg_SlotRequest> w_req;
-  dds::Reader<swarmnet_msg_Mission> r_mission;
-  dds::Reader<swarmnet_msg_Route> r_route;
-  dds::Reader<swarmnet_msg_UavState> r_peer;
-  dds::Reader<swarmnet_msg_WorldUavState> r_world;
-  dds::Reader<swarmnet_msg_SwarmStatus> r_status;
-  dds::Reader<swarmnet_msg_SlotGrant> r_grant;
-  dds::ReadCondition c_mission, c_route, c_peer, c_world, c_status, c_grant;
-  dds::GuardCondition g_stop;
-  dds::WaitSet ws;
+  /// The state writer in the UAV's cell and the neighbours' reader of the 3 x 3 cells around it
+  /// (or both in the one partition), the reader behind a content filter of the UAV's own.
+  struct CellIo {
+    CellIo(Shared& s, const std::string& write_in, const std::vector<std::string>& read_in, NearFilter* near)
+        : pub(s.pp, dds::Qos().partition({write_in})),
+          // No dispose when this writer goes for the next cell's: the UAV is not gone.
+          w(pub, s.topics.uav_state, qos::neighbourState()),
+          sub(s.pp, dds::Qos().partition(read_in)),
+          topic(filtered(s, near)),
+          r(sub, topic, qos::neighbourState()),
+          c(r.get()) {}
+    static dds::Topic<swarmnet_msg_UavState> filtered(Shared& s, NearFilter* near) {
+      dds::Topic<swarmnet_msg_UavState> t(s.pp, qos::state(s.lease));
+      if (near != nullptr) {
+        t.setFilter(&NearFilter::accept, near);
+      }
+      return t;
+    }
+    dds::Publisher pub;
+    dds::Writer<swarmnet_msg_UavState> w;
+    dds::Subscriber sub;
+    dds::Topic<swarmnet_msg_UavState> topic;
+    dds::Reader<swarmnet_msg_UavState> r;
+    dds::ReadCondition c;
+  };
 
+  Shared& s;
   // Slot
-  std::uint64_t nonce = 0;           ///< this agent process
+  std::uint64_t nonce = 0;           ///< this UAV's agent (one per UAV, also several in a process)
   std::uint32_t requested_id = 0;    ///< 0: any free slot
   std::uint32_t attempt = 0;
   std::uint32_t id = 0;              ///< granted UAV id (0: none yet)
@@ -82,10 +233,13 @@ struct AgentApp::Impl {
   std::string refusal;               ///< set when the agent must give up
   bool world_gone_logged = false;
   dds_instance_handle_t world_writer = 0; ///< the writer of this UAV's world states (the world's)
+  std::unique_ptr<CellIo> cell;
+  NearFilter near; ///< the filter of cell's reader (~Pilot deletes that reader first)
+  std::optional<interest::CellTracker> cells;
   // Mission state
-  std::optional<Scenario> offered;   ///< newest mission seen, not yet flown
+  std::shared_ptr<const Scenario> offered; ///< newest mission seen, not yet flown
   std::uint64_t offered_run_id = 0;
-  std::optional<Scenario> mission;
+  std::shared_ptr<const Scenario> mission;
   std::uint64_t run_id = 0;
   SwarmBehavior behavior;
   std::uint32_t route_version = 0;
@@ -103,14 +257,39 @@ struct AgentApp::Impl {
   Clock::time_point waiting_since{};
   swarmnet_msg_SteeringCommand last_cmd{};
   Clock::time_point last_cmd_time{};
-  std::map<std::uint32_t, swarmnet_msg_WorldUavState> early_world; ///< world states seen before the start
-  std::map<std::uint32_t, swarmnet_msg_UavState> early_peers;      ///< neighbour states seen before the start
+  std::optional<WorldState> early_world; ///< the world state seen before the start
   bool finished = false;
-  DroppedSamples dropped{log};
+  std::uint64_t commands = 0;
 
-  void dropSample(const std::string& why) { dropped.drop(why); }
+  void dropSample(const std::string& why) { s.dropped.drop(why); }
 
   std::uint32_t uavCount() const { return mission ? static_cast<std::uint32_t>(mission->uavs.size()) : 0; }
+
+  /// The UAV is at `p`: moves its state writer and neighbours' reader when its cell changes.
+  void moveTo(const Vec2& p) {
+    if (s.io) {
+      return; // the process's shared writer and reader
+    }
+    if (!s.cells) {
+      if (!cell) {
+        cell = std::make_unique<CellIo>(s, interest::kOnePartition, std::vector<std::string>{interest::kOnePartition},
+                                        s.filter ? &near : nullptr);
+        s.ws.attach(cell->c.get(), kData);
+      }
+      return;
+    }
+    if (!cells || !cells->update(p)) {
+      return;
+    }
+    // The new cell's first, then the old one goes.
+    auto next = std::make_unique<CellIo>(s, interest::cellPartition(*cells->cell()), cells->neighbourhood(),
+                                         s.filter ? &near : nullptr);
+    s.ws.attach(next->c.get(), kData);
+    if (cell) {
+      s.ws.detach(cell->c.get());
+    }
+    cell = std::move(next);
+  }
 
   void applyRoute(const RouteData& r) {
     if (route_version == r.version) {
@@ -121,8 +300,19 @@ struct AgentApp::Impl {
       // A route that arrives mid-flight (no planner at the start, or a replan): start from where the UAV is.
       behavior.setProgress(Polyline(r.waypoints).project(position).s);
     }
-    log->info("route {:#010x}: {} waypoints, {:.1f} m", r.version, r.waypoints.size(), r.length);
+    s.log->info("route {:#010x}: {} waypoints, {:.1f} m", r.version, r.waypoints.size(), r.length);
     route_version = r.version;
+    if (id != 0) {
+      sendRequest(); // the world starts once every agent holds the route: say so now
+    }
+  }
+
+  void onRoute(const RouteData& r) {
+    if (mission && r.run_id == run_id) {
+      applyRoute(r);
+    } else {
+      pending_route = r;
+    }
   }
 
   void sendRequest() {
@@ -130,7 +320,45 @@ struct AgentApp::Impl {
     q.agent_nonce = nonce;
     q.requested_id = id != 0 ? id : requested_id;
     q.attempt = attempt;
-    w_req.write(q);
+    q.route_version = mission ? route_version : 0;
+    s.w_req.write(q);
+  }
+
+  void onMission(const std::shared_ptr<const Scenario>& m, std::uint64_t mission_run_id) {
+    if (mission_run_id == run_id) {
+      return;
+    }
+    offered = m;
+    offered_run_id = mission_run_id;
+  }
+
+  void onGrant(const swarmnet_msg_SlotGrant& g, double lease_s) {
+    if (g.granted) {
+      if (id != g.id || grant_run_id != g.run_id) {
+        s.log->info("UAV {} granted by the world (run {:#018x})", g.id, g.run_id);
+      }
+      id = g.id;
+      grant_run_id = g.run_id;
+      first_refusal.reset();
+      s.onGranted(*this);
+      return;
+    }
+    const std::string reason = g.reason != nullptr ? g.reason : "refused";
+    const bool held = reason.find("held by a live agent") != std::string::npos;
+    if (held && requested_id != 0) {
+      // The holder may be a killed agent whose lease has not run out yet: ask again for a while.
+      const auto now = Clock::now();
+      if (!first_refusal) {
+        first_refusal = now;
+        s.log->warn("{}; asking again until the holder's lease runs out", reason);
+      }
+      const auto patience = std::chrono::duration<double>(2.0 * lease_s + 2.0);
+      if (now - *first_refusal > patience) {
+        refusal = reason;
+      }
+      return;
+    }
+    refusal = reason;
   }
 
   /// Flies the offered mission once the world that published it has granted a slot.
@@ -138,7 +366,7 @@ struct AgentApp::Impl {
     if (!offered || id == 0 || grant_run_id != offered_run_id || offered_run_id == run_id) {
       return;
     }
-    mission = std::move(*offered);
+    mission = std::move(offered);
     offered.reset();
     run_id = offered_run_id;
     behavior = SwarmBehavior();
@@ -156,202 +384,163 @@ struct AgentApp::Impl {
     velocity = Vec2::Zero();
     t = 0.0;
     world_gone_logged = false;
-    log->info("mission '{}' (run {:#018x}): UAV {} of {}, start ({:.1f}, {:.1f})", mission->name, run_id, id,
-              mission->uavs.size(), position.x(), position.y());
+    cells.emplace(interest::reach(mission->behavior, mission->world.dt));
+    near.radius = interest::filterRadius(mission->behavior, mission->world.dt);
+    near.set(position);
+    if (cell) {
+      s.ws.detach(cell->c.get());
+      cell.reset();
+    }
+    moveTo(position);
+    s.log->info("mission '{}' (run {:#018x}): UAV {} of {}, start ({:.1f}, {:.1f})", mission->name, run_id, id,
+                mission->uavs.size(), position.x(), position.y());
     if (pending_route && pending_route->run_id == run_id) {
       applyRoute(*pending_route);
     }
     pending_route.reset();
-    // What came before the start, in order: neighbours first, then this UAV's first state.
-    for (const auto& [other, m] : early_peers) {
-      onPeerState(m);
+    if (early_world && early_world->id == id) {
+      onWorldState(*early_world);
     }
-    early_peers.clear();
-    if (const auto it = early_world.find(id); it != early_world.end()) {
-      onWorldState(it->second);
+    early_world.reset();
+  }
+
+  void onStatus(const swarmnet_msg_SwarmStatus& m, const std::vector<std::uint32_t>& active) {
+    // Kept even before the start (it may come before the grant); used only for its own run.
+    if (mission && m.run_id == run_id && m.phase == swarmnet_msg_RUN_FINISHED) {
+      finished = true;
     }
-    early_world.clear();
+    if (m.phase != swarmnet_msg_RUN_RUNNING) {
+      // Only a running world's status says who flies a tick: one from before the start has tick 0
+      // and no UAV active, and taken for tick 0's it would let a UAV answer tick 0 alone.
+      return;
+    }
+    barrier.onStatus(m.run_id, m.tick, active);
+  }
+
+  void onStatusGone() {
+    if (mission && flying && !finished) {
+      worldGone();
+    }
+  }
+
+  /// A sample of the world's state of this UAV (the process's reader hands it over by id).
+  void onWorldSample(const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
+    if (!info.valid_data) {
+      if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished && m.id == id) {
+        // Only the world's own writer can say the world is gone (its liveliness lost, or it
+        // left); a dispose from any other writer is a rogue sample.
+        if (info.publication_handle != 0 && world_writer != 0 && info.publication_handle != world_writer) {
+          dropSample("world state: a dispose of UAV " + std::to_string(m.id) + " from a writer that is not the world's");
+        } else {
+          worldGone();
+        }
+      }
+      return;
+    }
+    std::string why;
+    if (!checkWorldState(m, mission ? uavCount() : UINT32_MAX, mission ? mission->behavior.max_speed : 1e300, &why)) {
+      dropSample("world state: " + why);
+      return;
+    }
+    world_writer = info.publication_handle;
+    onWorldState(fromMsg(m));
   }
 
   void poll() {
-    r_mission.take([&](const swarmnet_msg_Mission& m, const dds_sample_info_t& info) {
-      if (!info.valid_data || m.run_id == run_id) {
-        return;
-      }
-      try {
-        offered = scenarioFromMission(m);
-        offered_run_id = m.run_id;
-      } catch (const ScenarioError& e) {
-        dropSample(std::string("mission: ") + e.what());
-      }
-    });
-    r_grant.take([&](const swarmnet_msg_SlotGrant& g, const dds_sample_info_t& info) {
-      if (!info.valid_data || g.agent_nonce != nonce) {
-        return;
-      }
-      if (g.granted) {
-        if (id != g.id || grant_run_id != g.run_id) {
-          log->info("UAV {} granted by the world (run {:#018x})", g.id, g.run_id);
-        }
-        id = g.id;
-        grant_run_id = g.run_id;
-        first_refusal.reset();
-        return;
-      }
-      const std::string reason = g.reason != nullptr ? g.reason : "refused";
-      const bool held = reason.find("held by a live agent") != std::string::npos;
-      if (held && requested_id != 0) {
-        // The holder may be a killed agent whose lease has not run out yet: ask again for a while.
-        const auto now = Clock::now();
-        if (!first_refusal) {
-          first_refusal = now;
-          log->warn("{}; asking again until the holder's lease runs out", reason);
-        }
-        const auto patience = std::chrono::duration<double>(2.0 * opt.lease_s + 2.0);
-        if (now - *first_refusal > patience) {
-          refusal = reason;
-        }
-        return;
-      }
-      refusal = reason;
-    });
-    maybeStart(); // before the states: the world may grant and send the first state together
-    r_route.take([&](const swarmnet_msg_Route& m, const dds_sample_info_t& info) {
-      if (!info.valid_data) {
-        return;
-      }
-      std::string why;
-      auto r = routeFromMsg(m, &why);
-      if (!r) {
-        dropSample("route: " + why);
-        return;
-      }
-      if (mission && r->run_id == run_id) {
-        applyRoute(*r);
-      } else {
-        pending_route = std::move(r);
-      }
-    });
-    r_status.take([&](const swarmnet_msg_SwarmStatus& m, const dds_sample_info_t& info) {
-      if (!info.valid_data) {
-        if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished) {
-          worldGone();
-        }
-        return;
-      }
-      // Kept even before the start (it may come before the grant); used only for its own run.
-      if (mission && m.run_id == run_id && m.phase == swarmnet_msg_RUN_FINISHED) {
-        finished = true;
-      }
-      barrier.onStatus(m.run_id, m.tick,
-                       std::vector<std::uint32_t>(m.active_ids._buffer, m.active_ids._buffer + m.active_ids._length));
-    });
-    r_world.take([&](const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
-      if (!info.valid_data) {
-        if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished && m.id == id) {
-          // Only the world's own writer can say the world is gone (its liveliness lost, or it
-          // left); a dispose from any other writer is a rogue sample.
-          if (info.publication_handle != 0 && world_writer != 0 && info.publication_handle != world_writer) {
-            dropSample("world state: a dispose of UAV " + std::to_string(m.id) + " from a writer that is not the world's");
-          } else {
-            worldGone();
+    if (cell) {
+      s.peer_samples += cell->r.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
+        if (!info.valid_data) {
+          if (info.instance_state != DDS_IST_ALIVE) {
+            barrier.onPeerGone(m.id); // its agent is gone (or left these cells): its state is no longer used
           }
+          return;
         }
-        return;
-      }
-      if (m.id == id) {
-        world_writer = info.publication_handle;
-      }
-      if (!mission) {
-        early_world[m.id] = m; // the first state can come before the grant: keep it for the start
-        return;
-      }
-      onWorldState(m);
-    });
-    r_peer.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
-      if (!info.valid_data) {
-        if (info.instance_state != DDS_IST_ALIVE) {
-          barrier.onPeerGone(m.id); // its agent is gone: its state is no longer used
-          early_peers.erase(m.id);
-        }
-        return;
-      }
-      if (!mission) {
-        early_peers[m.id] = m; // neighbours' states from before the start (transient-local history)
-        return;
-      }
-      onPeerState(m);
-    });
+        onPeerState(m);
+      });
+    }
   }
 
-  void onWorldState(const swarmnet_msg_WorldUavState& m) {
-      if (m.id != id || (m.status != swarmnet_msg_UAV_ACTIVE && m.status != swarmnet_msg_UAV_ARRIVED)) {
-        return; // not (or no longer) flying: e.g. the last state of a UAV that was lost
-      }
-      std::string why;
-      if (!checkWorldState(m, uavCount(), mission->behavior.max_speed, &why)) {
-        dropSample("world state: " + why);
-        return;
-      }
-      if (m.run_id != run_id) {
-        return;
-      }
-      if (static_cast<std::int64_t>(m.tick) == last_commanded) {
-        // The world offers the tick again: it did not get the command (or this agent took a
-        // lapsed lease for the world's death). Answer again; the world is there.
-        worldBack();
-        flying = true;
-        resendLast();
-        return;
-      }
-      if (static_cast<std::int64_t>(m.tick) <= last_commanded) {
-        dropSample("world state for tick " + std::to_string(m.tick) + " already answered");
-        return;
-      }
-      position = {m.x, m.y};
-      velocity = {m.vx, m.vy};
-      t = m.t;
-      barrier.onOwnState({m.tick, position, velocity});
-      state_tick = m.tick;
+  void onWorldState(const WorldState& m) {
+    if (!mission) {
+      early_world = m; // the first state can come before the mission: kept for the start
+      return;
+    }
+    if (m.id != id || (m.status != swarmnet_msg_UAV_ACTIVE && m.status != swarmnet_msg_UAV_ARRIVED)) {
+      return; // not (or no longer) flying: e.g. the last state of a UAV that was lost
+    }
+    if (m.run_id != run_id) {
+      return;
+    }
+    if (static_cast<std::int64_t>(m.tick) == last_commanded) {
+      // The world offers the tick again: it did not get the command (or this agent took a
+      // lapsed lease for the world's death). Answer again; the world is there.
       worldBack();
-      if (!flying) {
-        log->info("flying from tick {}", m.tick);
-      }
       flying = true;
-      publishState();
+      resendLast();
+      return;
+    }
+    if (static_cast<std::int64_t>(m.tick) <= last_commanded) {
+      dropSample("world state for tick " + std::to_string(m.tick) + " already answered");
+      return;
+    }
+    position = m.position;
+    velocity = m.velocity;
+    t = m.t;
+    barrier.onOwnState({m.tick, position, velocity}, m.reach);
+    state_tick = m.tick;
+    worldBack();
+    if (!flying) {
+      s.log->info("flying from tick {}", m.tick);
+    }
+    flying = true;
+    near.set(position);
+    moveTo(position);
+    publishState();
   }
 
-  void onPeerState(const swarmnet_msg_UavState& m) {
-      if (m.id == id) {
-        return;
-      }
-      std::string why;
-      if (!checkUavState(m, uavCount(), mission->behavior.max_speed, &why)) {
-        dropSample("neighbour state: " + why);
-        return;
-      }
-      if (m.run_id != run_id || m.phase != swarmnet_msg_AGENT_FLYING) {
-        return;
-      }
-      if (const auto older = barrier.onPeerState(m.id, {m.tick, {m.x, m.y}, {m.vx, m.vy}})) {
-        dropSample("neighbour state: " + *older);
-      }
+  /// A neighbour's state from the process's shared reader, checked there (`bad`: why it is not
+  /// sound, or empty): what this UAV's own filter would take.
+  void onSharedPeerState(const swarmnet_msg_UavState& m, const std::string& bad) {
+    if (mission && (!s.filter || NearFilter::accept(&m, &near))) {
+      onPeerState(m, &bad);
+    }
+  }
+
+  /// `bad`: the check's verdict when the caller made it already.
+  void onPeerState(const swarmnet_msg_UavState& m, const std::string* bad = nullptr) {
+    if (m.id == id || !mission) {
+      return;
+    }
+    std::string why;
+    if (bad != nullptr ? !bad->empty() : !checkUavState(m, uavCount(), mission->behavior.max_speed, &why)) {
+      dropSample("neighbour state: " + (bad != nullptr ? *bad : why));
+      return;
+    }
+    if (m.run_id != run_id || m.phase != swarmnet_msg_AGENT_FLYING) {
+      return;
+    }
+    if (const auto older = barrier.onPeerState(m.id, {m.tick, {m.x, m.y}, {m.vx, m.vy}})) {
+      dropSample("neighbour state: " + *older);
+    }
   }
 
   void publishState() {
-    swarmnet_msg_UavState s{};
-    s.id = id;
-    s.agent_nonce = nonce;
-    s.run_id = run_id;
-    s.tick = state_tick;
-    s.t = t;
-    s.x = position.x();
-    s.y = position.y();
-    s.vx = velocity.x();
-    s.vy = velocity.y();
-    s.phase = flying ? swarmnet_msg_AGENT_FLYING : swarmnet_msg_AGENT_WAITING;
-    s.route_version = route_version;
-    w_state.write(s);
+    if (!cell && !s.io) {
+      return;
+    }
+    swarmnet_msg_UavState st{};
+    st.id = id;
+    st.agent_nonce = nonce;
+    st.run_id = run_id;
+    st.tick = state_tick;
+    st.t = t;
+    st.x = position.x();
+    st.y = position.y();
+    st.vx = velocity.x();
+    st.vy = velocity.y();
+    st.phase = flying ? swarmnet_msg_AGENT_FLYING : swarmnet_msg_AGENT_WAITING;
+    st.route_version = route_version;
+    (s.io ? s.io->w : cell->w).write(st);
   }
 
   /// Computes and sends the command for the pending own state's tick when the barrier says its
@@ -377,7 +566,8 @@ struct AgentApp::Impl {
     c.tick = k;
     c.ax = terms.acceleration.x();
     c.ay = terms.acceleration.y();
-    w_cmd.write(c);
+    s.w_cmd.write(c);
+    ++commands;
     last_cmd = c;
     last_cmd_time = Clock::now();
     last_commanded = static_cast<std::int64_t>(k);
@@ -393,34 +583,38 @@ struct AgentApp::Impl {
       return;
     }
     if (now - waiting_since > std::chrono::seconds(2)) {
-      log->warn("tick {} has waited {:.1f} s for {}", k, std::chrono::duration<double>(now - waiting_since).count(), what);
+      s.log->warn("UAV {}: tick {} has waited {:.1f} s for {}", id, k,
+                  std::chrono::duration<double>(now - waiting_since).count(), what);
       waiting_since = now;
     }
   }
 
   /// Lock-step watchdog: if the world has not moved on for a while, send the last command again
-  /// (harmless when it had it; a cure when a sample was lost to a peer that matched late).
+  /// (harmless when the world had it). Only the command: it goes to the world alone, while this
+  /// UAV's state goes to every neighbour, who all have it (reliable, transient-local); with
+  /// hundreds of agents stalled behind one slow neighbour, re-sent states were a storm that kept
+  /// the slow one slow. The world asks for a state again itself (it re-offers a stalled tick).
   void resendIfStalled() {
     if (!flying || finished || last_commanded < 0 || barrier.pendingTick() || mission->clock != ClockMode::Lockstep) {
       return;
     }
     const auto now = Clock::now();
-    if (now - last_cmd_time > std::chrono::milliseconds(500)) {
-      resendLast();
+    if (now - last_cmd_time > std::chrono::seconds(2)) {
+      s.w_cmd.write(last_cmd);
       last_cmd_time = now;
     }
   }
 
   /// The last command and this UAV's state, again.
   void resendLast() {
-    w_cmd.write(last_cmd);
+    s.w_cmd.write(last_cmd);
     publishState();
   }
 
   /// A sample of the world's arrived: if it had been taken for gone, say it is back.
   void worldBack() {
     if (world_gone_logged) {
-      log->info("the world is back (run {:#018x})", run_id);
+      s.log->info("the world is back (run {:#018x})", run_id);
       world_gone_logged = false;
     }
   }
@@ -430,73 +624,292 @@ struct AgentApp::Impl {
   /// the same run) or when a new world publishes a new mission (a new run).
   void worldGone() {
     if (!world_gone_logged) {
-      log->warn("the world is gone (run {:#018x}): holding still until it is back or a world starts a new run", run_id);
+      s.log->warn("the world is gone (run {:#018x}): holding still until it is back or a world starts a new run", run_id);
       world_gone_logged = true;
     }
     flying = false;
     barrier.clearOwnState();
   }
+};
+
+struct AgentApp::Impl {
+  Impl(AgentOptions o, std::shared_ptr<spdlog::logger> l)
+      : opt(std::move(o)),
+        sh(opt, std::move(l)),
+        r_mission(sh.pp, sh.topics.mission, qos::mission()),
+        r_route(sh.pp, sh.topics.route, qos::route()),
+        r_status(sh.pp, sh.topics.status, qos::status()),
+        r_grant(sh.pp, sh.topics.slot_grant, qos::grant()),
+        c_mission(r_mission.get()),
+        c_route(r_route.get()),
+        c_status(r_status.get()),
+        c_grant(r_grant.get()) {
+    sh.ws.attach(sh.g_stop.get(), kStop);
+    for (auto e : {c_mission.get(), c_route.get(), c_status.get(), c_grant.get()}) {
+      sh.ws.attach(e, kData);
+    }
+    const std::vector<std::uint32_t> wanted = opt.ids.empty() ? std::vector<std::uint32_t>{opt.id} : opt.ids;
+    for (const std::uint32_t w : wanted) {
+      pilots.push_back(std::make_unique<Pilot>(sh, w));
+    }
+    if (sh.batched) {
+      sh.io = std::make_unique<Shared::SharedIo>(sh);
+      sh.ws.attach(sh.io->c.get(), kData);
+    }
+    if (wanted.front() != 0) {
+      sh.world_ids.lo = *std::min_element(wanted.begin(), wanted.end());
+      sh.world_ids.hi = *std::max_element(wanted.begin(), wanted.end());
+    }
+    sh.world = std::make_unique<Shared::WorldIn>(sh);
+    sh.ws.attach(sh.world->c.get(), kData);
+    sh.on_granted = [this](Pilot& p) { granted(p); };
+  }
+
+  /// A slot granted: its UAV's world state may have come already.
+  void granted(Pilot& p) {
+    if (pilots.size() == 1) {
+      sh.world_ids.lo = p.id; // an auto slot: now the one id is known
+      sh.world_ids.hi = p.id;
+    }
+    by_id.clear();
+    for (const auto& q : pilots) {
+      if (q->id != 0) {
+        by_id[q->id] = q.get();
+      }
+    }
+    if (const auto it = sh.unclaimed.find(p.id); it != sh.unclaimed.end()) {
+      const auto [m, info] = it->second;
+      sh.unclaimed.erase(it);
+      p.onWorldSample(m, info);
+    }
+  }
+  std::map<std::uint32_t, Pilot*> by_id;
+  ~Impl() {
+    pilots.clear(); // their readers first (filters read the pilots)
+    if (sh.io) {
+      sh.ws.detach(sh.io->c.get());
+    }
+    if (sh.world) {
+      sh.ws.detach(sh.world->c.get());
+    }
+  }
+
+  AgentOptions opt;
+  Shared sh;
+  dds::Reader<swarmnet_msg_Mission> r_mission;
+  dds::Reader<swarmnet_msg_Route> r_route;
+  dds::Reader<swarmnet_msg_SwarmStatus> r_status;
+  dds::Reader<swarmnet_msg_SlotGrant> r_grant;
+  dds::ReadCondition c_mission, c_route, c_status, c_grant;
+  std::vector<std::unique_ptr<Pilot>> pilots;
+
+  void poll() {
+    r_mission.take([&](const swarmnet_msg_Mission& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        return;
+      }
+      bool wanted = false;
+      for (const auto& p : pilots) {
+        wanted = wanted || m.run_id != p->run_id;
+      }
+      if (!wanted) {
+        return;
+      }
+      try {
+        auto sc = std::make_shared<const Scenario>(scenarioFromMission(m));
+        for (const auto& p : pilots) {
+          p->onMission(sc, m.run_id);
+        }
+      } catch (const ScenarioError& e) {
+        sh.dropped.drop(std::string("mission: ") + e.what());
+      }
+    });
+    r_grant.take([&](const swarmnet_msg_SlotGrant& g, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        return;
+      }
+      for (const auto& p : pilots) {
+        if (g.agent_nonce == p->nonce) {
+          p->onGrant(g, opt.lease_s);
+        }
+      }
+    });
+    for (const auto& p : pilots) {
+      p->maybeStart(); // before the states: the world may grant and send the first state together
+    }
+    r_route.take([&](const swarmnet_msg_Route& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        return;
+      }
+      std::string why;
+      auto r = routeFromMsg(m, &why);
+      if (!r) {
+        sh.dropped.drop("route: " + why);
+        return;
+      }
+      for (const auto& p : pilots) {
+        p->onRoute(*r);
+      }
+    });
+    sh.status_samples += r_status.take([&](const swarmnet_msg_SwarmStatus& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE) {
+          for (const auto& p : pilots) {
+            p->onStatusGone();
+          }
+        }
+        return;
+      }
+      const std::vector<std::uint32_t> active(m.active_ids._buffer, m.active_ids._buffer + m.active_ids._length);
+      for (const auto& p : pilots) {
+        p->onStatus(m, active);
+      }
+    });
+    sh.world_samples += sh.world->r.take([&](const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
+      if (const auto it = by_id.find(m.id); it != by_id.end()) {
+        it->second->onWorldSample(m, info);
+      } else if (info.valid_data) {
+        swarmnet_msg_WorldUavState kept = m;
+        kept.reach_ids = {0, 0, nullptr, false}; // the sample is a loan: the list is not kept
+        sh.unclaimed[m.id] = {kept, info};
+      }
+    });
+    for (const auto& p : pilots) {
+      p->poll();
+    }
+    if (sh.io) {
+      std::string bad;
+      sh.peer_samples += sh.io->r.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
+        bad.clear();
+        const Scenario* ms = nullptr; // one mission for all: the process's
+        for (const auto& p : pilots) {
+          if (p->mission) {
+            ms = p->mission.get();
+            break;
+          }
+        }
+        if (info.valid_data && ms != nullptr &&
+            !checkUavState(m, static_cast<std::uint32_t>(ms->uavs.size()), ms->behavior.max_speed, &bad) && bad.empty()) {
+          bad = "not sound";
+        }
+        for (const auto& p : pilots) {
+          if (!info.valid_data) {
+            if (info.instance_state != DDS_IST_ALIVE) {
+              p->barrier.onPeerGone(m.id);
+            }
+          } else {
+            p->onSharedPeerState(m, bad);
+          }
+        }
+      });
+    }
+  }
+
+  std::string describe() const {
+    if (pilots.size() == 1) {
+      const auto& p = *pilots.front();
+      return p.requested_id != 0 ? "UAV " + std::to_string(p.requested_id) : "any free UAV slot";
+    }
+    return std::to_string(pilots.size()) + " UAVs";
+  }
 
   int run(ShutdownSignal& shutdown) {
     shutdown.onSignal([this](int) {
       try {
-        g_stop.set(true);
+        sh.g_stop.set(true);
       } catch (...) {
       }
     });
-    if (requested_id != 0) {
-      log->info("agent up on domain {}, asking the world for UAV {}", opt.dds.domain_id, requested_id);
-    } else {
-      log->info("agent up on domain {}, asking the world for any free UAV slot", opt.dds.domain_id);
-    }
-    auto next_hello = Clock::now();
+    sh.log->info("agent up on domain {}, asking the world for {}", opt.dds.domain_id, describe());
     auto next_request = Clock::now();
+    auto next_assert = Clock::now();
     auto next_wait_log = Clock::now() + std::chrono::seconds(5);
+    const auto t_start = Clock::now();
+    int rc = 0;
     while (!shutdown.requested()) {
-      ws.wait(DDS_MSECS(100));
+      sh.ws.wait(DDS_MSECS(100));
       poll();
-      if (!refusal.empty()) {
-        log->error("the world refused a UAV slot: {}", refusal);
-        return kRefused;
-      }
-      maybeStart();
-      maybeCommand();
-      resendIfStalled();
-      const auto now = Clock::now();
-      if (now >= next_request) {
-        // A heartbeat, and how a world that (re)starts or a healed partition learns of this agent.
-        if (first_refusal) {
-          ++attempt;
+      bool refused = false;
+      for (const auto& p : pilots) {
+        if (!p->refusal.empty()) {
+          sh.log->error("the world refused a UAV slot: {}", p->refusal);
+          refused = true;
         }
-        sendRequest();
-        next_request = now + (first_refusal ? std::chrono::milliseconds(500) : std::chrono::seconds(1));
       }
-      if (!mission && now >= next_wait_log) {
-        log->info("waiting for {}", id == 0 ? "a world to grant a UAV slot" : "the world's mission");
+      if (refused) {
+        rc = kRefused;
+        break;
+      }
+      bool all_finished = true;
+      bool any_waiting_mission = false;
+      bool any_without_slot = false;
+      const auto now = Clock::now();
+      const bool request_now = now >= next_request;
+      bool any_refused_once = false;
+      for (const auto& p : pilots) {
+        p->maybeStart();
+        p->maybeCommand();
+        p->resendIfStalled();
+        if (request_now) {
+          // A heartbeat, and how a world that (re)starts or a healed partition learns of this agent.
+          if (p->first_refusal) {
+            ++p->attempt;
+            any_refused_once = true;
+          }
+          p->sendRequest();
+        }
+        all_finished = all_finished && p->finished;
+        any_waiting_mission = any_waiting_mission || !p->mission;
+        any_without_slot = any_without_slot || p->id == 0;
+      }
+      sh.flush();
+      if (now >= next_assert) {
+        // MANUAL_BY_TOPIC liveliness (qos::commandWriter): the world takes a silent agent for gone.
+        sh.w_cmd.assertLiveliness();
+        sh.w_req.assertLiveliness();
+        next_assert = now + std::chrono::nanoseconds(qos::livelinessAssertPeriod(sh.lease));
+      }
+      if (request_now) {
+        next_request = now + (any_refused_once ? std::chrono::milliseconds(500) : std::chrono::seconds(1));
+      }
+      if (any_waiting_mission && now >= next_wait_log) {
+        sh.log->info("waiting for {}", any_without_slot ? "a world to grant a UAV slot" : "the world's mission");
         next_wait_log = now + std::chrono::seconds(5);
       }
-      if (finished) {
-        log->info("run finished");
+      if (all_finished) {
+        sh.log->info("run finished");
+        logSamples(t_start);
         if (!opt.persist) {
           return 0;
         }
-        mission.reset();
-        flying = false;
-        finished = false;
-      }
-      // While waiting, say so a few times a second: the world counts agents that are up and hold the route.
-      if (mission && !flying && Clock::now() >= next_hello) {
-        publishState();
-        next_hello = Clock::now() + std::chrono::milliseconds(200);
+        for (const auto& p : pilots) {
+          p->mission.reset();
+          p->flying = false;
+          p->finished = false;
+        }
       }
     }
-    log->info("stopping on signal {}", shutdown.signal());
-    return 0;
+    if (rc == 0) {
+      sh.log->info("stopping on signal {}", shutdown.signal());
+    }
+    logSamples(t_start);
+    return rc;
+  }
+
+  /// What this process took from DDS, for bench/scale.sh.
+  void logSamples(Clock::time_point since) {
+    std::uint64_t ticks = 0;
+    for (const auto& p : pilots) {
+      ticks = std::max(ticks, p->commands);
+    }
+    sh.log->info("samples taken: peers {}, world {}, status {} over {} ticks ({} UAVs, {:.2f} s)", sh.peer_samples,
+                 sh.world_samples, sh.status_samples, ticks, pilots.size(),
+                 std::chrono::duration<double>(Clock::now() - since).count());
   }
 };
 
 AgentApp::AgentApp(AgentOptions options, std::shared_ptr<spdlog::logger> log)
-    : impl_(std::make_unique<Impl>(options, std::move(log))) {}
+    : impl_(std::make_unique<Impl>(std::move(options), std::move(log))) {}
 AgentApp::~AgentApp() = default;
 int AgentApp::run(ShutdownSignal& shutdown) { return impl_->run(shutdown); }
 

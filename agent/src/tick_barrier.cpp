@@ -4,6 +4,11 @@
 
 namespace swarmnet::agent {
 
+namespace {
+/// Ids are 1..N with N at most 100000 (the scenario's limit): the flat table never grows beyond.
+constexpr std::uint32_t kMaxId = 100001;
+} // namespace
+
 void TickBarrier::start(std::uint64_t run_id, std::uint32_t self, ClockMode clock) {
   run_id_ = run_id;
   self_ = self;
@@ -13,7 +18,9 @@ void TickBarrier::start(std::uint64_t run_id, std::uint32_t self, ClockMode cloc
 }
 
 void TickBarrier::onStatus(std::uint64_t run_id, std::uint64_t tick, std::vector<std::uint32_t> active) {
-  std::sort(active.begin(), active.end());
+  if (!std::is_sorted(active.begin(), active.end())) { // the world sends them ascending
+    std::sort(active.begin(), active.end());
+  }
   active.erase(std::unique(active.begin(), active.end()), active.end());
   status_ = Status{run_id, tick, std::move(active)};
 }
@@ -22,17 +29,34 @@ std::optional<std::string> TickBarrier::onPeerState(std::uint32_t id, const Stat
   if (id == self_) {
     return std::nullopt;
   }
-  if (const auto it = peers_.find(id); it != peers_.end() && s.tick < it->second.tick) {
+  if (id >= kMaxId) {
+    return "UAV " + std::to_string(id) + ": no such id";
+  }
+  if (id < peers_.size() && peers_[id] && s.tick < peers_[id]->tick) {
     return "UAV " + std::to_string(id) + " for tick " + std::to_string(s.tick) + ", older than its newest (" +
-           std::to_string(it->second.tick) + ")";
+           std::to_string(peers_[id]->tick) + ")";
+  }
+  if (id >= peers_.size()) {
+    peers_.resize(id + 1);
   }
   peers_[id] = s;
   return std::nullopt;
 }
 
-void TickBarrier::onPeerGone(std::uint32_t id) { peers_.erase(id); }
+void TickBarrier::onPeerGone(std::uint32_t id) {
+  if (id < peers_.size()) {
+    peers_[id].reset();
+  }
+}
 
-void TickBarrier::onOwnState(const State& s) { own_ = s; }
+void TickBarrier::onOwnState(const State& s, std::optional<std::vector<std::uint32_t>> reach) {
+  own_ = s;
+  if (reach) {
+    std::sort(reach->begin(), reach->end());
+    reach->erase(std::unique(reach->begin(), reach->end()), reach->end());
+  }
+  reach_ = std::move(reach);
+}
 
 std::optional<std::uint64_t> TickBarrier::pendingTick() const {
   if (!own_) {
@@ -42,8 +66,7 @@ std::optional<std::uint64_t> TickBarrier::pendingTick() const {
 }
 
 const TickBarrier::State* TickBarrier::peer(std::uint32_t id) const {
-  const auto it = peers_.find(id);
-  return it == peers_.end() ? nullptr : &it->second;
+  return id < peers_.size() && peers_[id] ? &*peers_[id] : nullptr;
 }
 
 TickBarrier::Answer TickBarrier::check() const {
@@ -59,14 +82,16 @@ TickBarrier::Answer TickBarrier::check() const {
     a.waiting_for = "the status of this tick";
     return a;
   }
-  for (const std::uint32_t other : status_->active) {
+  // The UAVs that matter: the active ones in reach (both lists ascending: the shorter one is walked).
+  const std::vector<std::uint32_t>& walk = reach_ ? *reach_ : status_->active;
+  for (const std::uint32_t other : walk) {
     if (other == self_) {
       continue;
     }
-    const State* p = peer(other);
-    if (relevant_ && !relevant_(*own_, other, p)) {
-      continue; // does not matter to this UAV: neither waited for nor a neighbour
+    if (reach_ && !std::binary_search(status_->active.begin(), status_->active.end(), other)) {
+      continue; // in reach but not flying this tick (lost, or not started)
     }
+    const State* p = peer(other);
     if (lockstep) {
       if (p == nullptr || p->tick != k) {
         a.kind = Answer::Kind::Waiting;

@@ -157,7 +157,20 @@ bool checkUavState(const swarmnet_msg_UavState& s, std::uint32_t uav_count, doub
 }
 
 bool checkWorldState(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_count, double max_speed, std::string* why) {
-  return checkKinematics(s.id, uav_count, s.x, s.y, s.vx, s.vy, s.t, max_speed, why);
+  if (!checkKinematics(s.id, uav_count, s.x, s.y, s.vx, s.vy, s.t, max_speed, why)) {
+    return false;
+  }
+  std::uint32_t prev = 0;
+  for (std::uint32_t i = 0; i < s.reach_ids._length; ++i) {
+    const std::uint32_t r = s.reach_ids._buffer[i];
+    if (r < 1 || r > uav_count || r == s.id || r <= prev) {
+      *why = "world state of UAV " + std::to_string(s.id) + ": reach ids not ascending ids 1.." +
+             std::to_string(uav_count) + " without its own (" + std::to_string(r) + ")";
+      return false;
+    }
+    prev = r;
+  }
+  return true;
 }
 
 bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count, double max_accel, std::string* why) {

@@ -77,6 +77,10 @@ Qos& Qos::livelinessManualByParticipant(dds_duration_t lease) {
   dds_qset_liveliness(qos_, DDS_LIVELINESS_MANUAL_BY_PARTICIPANT, lease);
   return *this;
 }
+Qos& Qos::livelinessManualByTopic(dds_duration_t lease) {
+  dds_qset_liveliness(qos_, DDS_LIVELINESS_MANUAL_BY_TOPIC, lease);
+  return *this;
+}
 Qos& Qos::ownershipExclusive(std::int32_t strength) {
   dds_qset_ownership(qos_, DDS_OWNERSHIP_EXCLUSIVE);
   dds_qset_ownership_strength(qos_, strength);
@@ -88,6 +92,16 @@ Qos& Qos::resourceLimits(std::int32_t max_samples, std::int32_t max_instances, s
 }
 Qos& Qos::autodispose(bool on) {
   dds_qset_writer_data_lifecycle(qos_, on);
+  return *this;
+}
+
+Qos& Qos::partition(const std::vector<std::string>& names) {
+  std::vector<const char*> ps;
+  ps.reserve(names.size());
+  for (const auto& n : names) {
+    ps.push_back(n.c_str());
+  }
+  dds_qset_partition(qos_, static_cast<uint32_t>(ps.size()), ps.data());
   return *this;
 }
 
@@ -105,6 +119,12 @@ std::string resolvedConfig(const DomainOptions& options) {
     return env;
   }
   return loopbackConfig();
+}
+
+DomainOptions withWriteBatch(DomainOptions options) {
+  options.config = resolvedConfig(options) +
+                   ",<CycloneDDS><Domain id=\"any\"><Internal><WriteBatch>true</WriteBatch></Internal></Domain></CycloneDDS>";
+  return options;
 }
 
 Participant::Participant(const DomainOptions& options) {

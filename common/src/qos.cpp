@@ -8,9 +8,15 @@ dds::Qos route() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keep
 dds::Qos state(dds_duration_t lease) {
   return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
 }
+dds::Qos neighbourState() {
+  // Liveliness set explicitly: unset, it would come from the topic QoS (a lease).
+  return dds::Qos().bestEffort().volatileDurability().keepLast(1).livelinessAutomatic(DDS_INFINITY).autodispose(false);
+}
 dds::Qos command(dds_duration_t lease) {
   return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
 }
+dds::Qos commandWriter(dds_duration_t lease) { return command(lease).livelinessManualByTopic(lease); }
+dds::Qos claimWriter(dds_duration_t lease) { return claim(lease).livelinessManualByTopic(lease); }
 dds::Qos event() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepAll(); }
 dds::Qos status() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
 dds::Qos claim(dds_duration_t lease) {

@@ -1,5 +1,7 @@
 // swarm-world: loads the scenario, publishes the mission, integrates the UAVs, reports the run.
 #include "swarmnet/cli.hpp"
+
+#include <cmath>
 #include "swarmnet/logging.hpp"
 #include "swarmnet/shutdown.hpp"
 #include "swarmnet/world/world_app.hpp"
@@ -24,6 +26,9 @@ int main(int argc, char** argv) {
         ("lease", po::value<double>(&opt.lease_s)->default_value(1.0), "[s] liveliness lease of the world's writers")
         ("grace", po::value<double>(&opt.grace_s)->default_value(5.0),
          "[s] simulated time a lost UAV's airframe is kept (braked to a hover) for a restarted agent")
+        ("wall-limit", po::value<double>(&opt.wall_limit_s)->default_value(0.0),
+         "[s] end the run after this much wall time from the start of the world, with its report "
+         "(end reason 'wall time limit'); 0: none")
         ("progress", po::value<double>(&opt.progress_interval_s)->default_value(1.0),
          "[s] simulated time between progress lines");
     swarmnet::cli::addCommonOptions(desc, common);
@@ -43,6 +48,9 @@ int main(int argc, char** argv) {
     }
     if (!(opt.start_timeout_s > 0.0) || !(opt.lease_s > 0.0) || !(opt.progress_interval_s > 0.0) || !(opt.grace_s >= 0.0)) {
       return swarmnet::cli::usageError("swarm-world", synopsis, "--start-timeout, --lease and --progress must be > 0, --grace >= 0");
+    }
+    if (!(opt.wall_limit_s >= 0.0) || !std::isfinite(opt.wall_limit_s)) {
+      return swarmnet::cli::usageError("swarm-world", synopsis, "option '--wall-limit' must be a number of seconds >= 0");
     }
     opt.dds = common.dds;
     auto log = swarmnet::makeLogger("world", common.log_level);

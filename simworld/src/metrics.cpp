@@ -1,5 +1,7 @@
 #include "swarmnet/world/metrics.hpp"
 
+#include "swarmnet/world/hazards.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -37,31 +39,58 @@ std::size_t findRoot(std::vector<std::size_t>& parent, std::size_t i) {
   return i;
 }
 
-} // namespace
+/// For each UAV, the UAVs closer than `within` [m], ascending: the candidates of the exact tests
+/// below, from the uniform grid of sweptPairsWithin (O(N) for a spread swarm instead of O(N^2)).
+/// The grid is asked for a slightly larger distance, so rounding can never drop a candidate; a
+/// UAV with a non-finite position has none. The exact tests then run in the same order (ascending
+/// j for each i) as a loop over all j, so every sum is bit for bit what that loop gives.
+std::vector<std::vector<std::size_t>> candidates(const std::vector<Vec2>& pos, double within) {
+  const std::size_t n = pos.size();
+  std::vector<bool> present(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    present[i] = std::isfinite(pos[i].x()) && std::isfinite(pos[i].y());
+  }
+  std::vector<std::vector<std::size_t>> out(n);
+  const double wide = std::isfinite(within) ? within * (1.0 + 1e-9) + 1e-9 : within;
+  for (const auto& pr : sweptPairsWithin(pos, pos, present, wide)) {
+    out[pr.i].push_back(pr.j);
+    out[pr.j].push_back(pr.i);
+  }
+  for (auto& c : out) {
+    std::sort(c.begin(), c.end());
+  }
+  return out;
+}
 
-std::size_t senseComponents(const std::vector<Vec2>& pos, double sense_radius) {
+std::size_t components(const std::vector<Vec2>& pos, double sense_radius, const std::vector<std::vector<std::size_t>>& near) {
   const std::size_t n = pos.size();
   std::vector<std::size_t> parent(n);
   std::iota(parent.begin(), parent.end(), std::size_t{0});
-  std::size_t components = n;
+  std::size_t count = n;
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (!senses(pos[i], pos[j], sense_radius)) {
+    for (const std::size_t j : near[i]) {
+      if (j <= i || !senses(pos[i], pos[j], sense_radius)) {
         continue;
       }
       const std::size_t ri = findRoot(parent, i);
       const std::size_t rj = findRoot(parent, j);
       if (ri != rj) {
         parent[std::max(ri, rj)] = std::min(ri, rj);
-        --components;
+        --count;
       }
     }
   }
-  return components;
+  return count;
+}
+
+} // namespace
+
+std::size_t senseComponents(const std::vector<Vec2>& pos, double sense_radius) {
+  return components(pos, sense_radius, candidates(pos, sense_radius));
 }
 
 SwarmMetrics computeMetrics(const std::vector<Vec2>& pos, const std::vector<Vec2>& vel,
-                            double sense_radius, double collision_radius) {
+                            double sense_radius, double collision_radius, bool with_connectivity) {
   if (pos.size() != vel.size()) {
     throw std::invalid_argument("computeMetrics: " + std::to_string(pos.size()) +
                                 " positions but " + std::to_string(vel.size()) + " velocities");
@@ -76,22 +105,17 @@ SwarmMetrics computeMetrics(const std::vector<Vec2>& pos, const std::vector<Vec2
     return m;
   }
 
+  const double close_distance = 2.0 * collision_radius; // [m]
+  const auto near = candidates(pos, std::max(sense_radius, close_distance));
   // Order: per UAV the mean cosine with its neighbours, then the mean over UAVs that have any.
   double order_sum = 0.0;
   std::size_t order_count = 0;
   // Safety: pairs closer than twice the collision radius.
   std::size_t close_pairs = 0;
-  // Unweighted Laplacian of the sense graph.
-  Eigen::MatrixXd laplacian = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n),
-                                                    static_cast<Eigen::Index>(n));
-  const double close_distance = 2.0 * collision_radius; // [m]
   for (std::size_t i = 0; i < n; ++i) {
     double cos_sum = 0.0;
     std::size_t neighbours = 0;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) {
-        continue;
-      }
+    for (const std::size_t j : near[i]) {
       const double d = (pos[i] - pos[j]).norm(); // [m]
       if (j > i && d < close_distance) {
         ++close_pairs;
@@ -99,10 +123,6 @@ SwarmMetrics computeMetrics(const std::vector<Vec2>& pos, const std::vector<Vec2
       if (d < sense_radius) {
         cos_sum += velocityCosine(vel[i], vel[j]);
         ++neighbours;
-        const auto ei = static_cast<Eigen::Index>(i);
-        const auto ej = static_cast<Eigen::Index>(j);
-        laplacian(ei, ej) = -1.0;
-        laplacian(ei, ei) += 1.0;
       }
     }
     if (neighbours > 0) {
@@ -122,14 +142,26 @@ SwarmMetrics computeMetrics(const std::vector<Vec2>& pos, const std::vector<Vec2
   const double pairs = static_cast<double>(n) * static_cast<double>(n - 1) / 2.0;
   m.safety = std::clamp(1.0 - static_cast<double>(close_pairs) / pairs, 0.0, 1.0);
 
-  const std::size_t components = senseComponents(pos, sense_radius);
-  m.union_ = static_cast<double>(n - components) / static_cast<double>(n - 1);
+  const std::size_t parts = components(pos, sense_radius, near);
+  m.union_ = static_cast<double>(n - parts) / static_cast<double>(n - 1);
 
-  if (components > 1) {
+  if (parts > 1 || !with_connectivity) {
     // lambda_2 of a disconnected graph is exactly 0; do not let round-off make it 1e-16.
     m.connectivity = 0.0;
   } else {
-    // Connected: lambda_2 >= 4 / (N * diameter) >= 4 / N^2, far above round-off.
+    // Connected: lambda_2 >= 4 / (N * diameter) >= 4 / N^2, far above round-off. Unweighted
+    // Laplacian of the sense graph; the dense solver is O(N^3) (SimWorld samples it sparingly
+    // for large swarms).
+    Eigen::MatrixXd laplacian = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      for (const std::size_t j : near[i]) {
+        if ((pos[i] - pos[j]).norm() < sense_radius) {
+          const auto ei = static_cast<Eigen::Index>(i);
+          laplacian(ei, static_cast<Eigen::Index>(j)) = -1.0;
+          laplacian(ei, ei) += 1.0;
+        }
+      }
+    }
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(laplacian,
                                                                 Eigen::EigenvaluesOnly);
     double lambda2 = 0.0;

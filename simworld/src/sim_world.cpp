@@ -5,6 +5,11 @@
 
 namespace swarmnet::world {
 
+namespace {
+/// Swarms up to this size get their algebraic connectivity computed every tick.
+constexpr std::size_t kConnectivityEveryTickUpTo = 100;
+} // namespace
+
 const char* toString(UavStatus s) {
   switch (s) {
     case UavStatus::Waiting: return "waiting";
@@ -125,11 +130,17 @@ void SimWorld::record(const std::vector<Vec2>& prev) {
   if (pos.empty()) {
     return;
   }
-  const auto m = computeMetrics(pos, vel, scenario_.behavior.sense_radius, scenario_.world.collision_radius);
+  // The algebraic connectivity costs O(N^3): for large swarms it is sampled every
+  // (N / kConnectivityEveryTickUpTo)^2 ticks (every tick up to that size), the rest every tick.
+  const std::size_t every = std::max<std::size_t>(1, (pos.size() / kConnectivityEveryTickUpTo) * (pos.size() / kConnectivityEveryTickUpTo));
+  const bool connectivity = tick_ % every == 0;
+  const auto m = computeMetrics(pos, vel, scenario_.behavior.sense_radius, scenario_.world.collision_radius, connectivity);
   order_.add(m.order);
   safety_.add(m.safety);
   union_.add(m.union_);
-  connectivity_.add(m.connectivity);
+  if (connectivity) {
+    connectivity_.add(m.connectivity);
+  }
   if (tick_ == 0) {
     // The start, a zero-length step. After a step the hazard monitor's sweep has already lowered
     // min_separation_ to the step's closest approach (step()).

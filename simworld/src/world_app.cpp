@@ -1,8 +1,10 @@
 #include "swarmnet/world/world_app.hpp"
 
 #include "swarmnet/convert.hpp"
+#include "swarmnet/interest.hpp"
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
+#include "swarmnet/world/hazards.hpp"
 #include "swarmnet/world/sim_world.hpp"
 #include "swarmnet/world/slot_authority.hpp"
 
@@ -43,10 +45,10 @@ swarmnet_msg_UavStatus toMsg(UavStatus s) {
 } // namespace
 
 struct WorldApp::Impl {
+  /// What the slot requests say of a slot's holder.
   struct AgentView {
-    std::uint64_t state_nonce = 0;   ///< nonce of the newest agent state seen
+    std::uint64_t nonce = 0;         ///< the holder that sent it
     std::uint32_t route_version = 0; ///< route the holder has
-    std::uint64_t state_tick = 0;    ///< tick of the holder's newest flying state
   };
   struct InjectedFault {
     FaultRecord record;
@@ -58,20 +60,19 @@ struct WorldApp::Impl {
         scenario(std::move(s)),
         log(std::move(l)),
         lease(dds::leaseFromSeconds(opt.lease_s)),
-        pp(opt.dds),
+        pp(dds::withWriteBatch(opt.dds)), // flushed after each burst and before each wait
         topics(pp, lease),
         w_mission(pp, topics.mission, qos::mission()),
-        w_world(pp, topics.world_state, qos::state(lease)),
+        pub_world(pp, dds::Qos().partition({interest::kWorldPartition})),
+        w_world(pub_world, topics.world_state, qos::state(lease)),
         w_hit(pp, topics.hit, qos::event()),
         w_status(pp, topics.status, qos::status()),
         w_grant(pp, topics.slot_grant, qos::grant()),
         r_route(pp, topics.route, qos::route()),
-        r_agent(pp, topics.uav_state, qos::state(lease)),
         r_cmd(pp, topics.command, qos::command(lease)),
         r_req(pp, topics.slot_request, qos::claim(lease)),
         r_fault(pp, topics.fault, qos::event()),
         c_route(r_route.get()),
-        c_agent(r_agent.get()),
         c_cmd(r_cmd.get()),
         c_req(r_req.get()),
         c_fault(r_fault.get()),
@@ -84,7 +85,6 @@ struct WorldApp::Impl {
         cmd_tick(scenario.uavs.size(), -1) {
     ws.attach(g_stop.get(), kStop);
     ws.attach(c_route.get(), kData);
-    ws.attach(c_agent.get(), kData);
     ws.attach(c_cmd.get(), kData);
     ws.attach(c_req.get(), kData);
     ws.attach(c_fault.get(), kData);
@@ -98,16 +98,16 @@ struct WorldApp::Impl {
   dds::Participant pp;
   dds::SwarmTopics topics;
   dds::Writer<swarmnet_msg_Mission> w_mission;
+  dds::Publisher pub_world; ///< partition swarmnet.world
   dds::Writer<swarmnet_msg_WorldUavState> w_world;
   dds::Writer<swarmnet_msg_HitEvent> w_hit;
   dds::Writer<swarmnet_msg_SwarmStatus> w_status;
   dds::Writer<swarmnet_msg_SlotGrant> w_grant;
   dds::Reader<swarmnet_msg_Route> r_route;
-  dds::Reader<swarmnet_msg_UavState> r_agent;
   dds::Reader<swarmnet_msg_SteeringCommand> r_cmd;
   dds::Reader<swarmnet_msg_SlotRequest> r_req;
   dds::Reader<swarmnet_msg_FaultEvent> r_fault;
-  dds::ReadCondition c_route, c_agent, c_cmd, c_req, c_fault;
+  dds::ReadCondition c_route, c_cmd, c_req, c_fault;
   dds::GuardCondition g_stop;
   dds::WaitSet ws;
   SimWorld sim;
@@ -120,6 +120,9 @@ struct WorldApp::Impl {
   bool status_dirty = true;
   DroppedSamples dropped{log};
   std::vector<InjectedFault> faults;
+  double reach_radius = interest::reach(scenario.behavior, scenario.world.dt); ///< [m]
+  std::vector<std::vector<std::uint32_t>> reach; ///< [id - 1]: the UAVs within reach at reach_tick
+  std::uint64_t reach_tick = UINT64_MAX;
 
   void dropSample(const std::string& why) { dropped.drop(why); }
 
@@ -140,7 +143,7 @@ struct WorldApp::Impl {
   /// UAV id's slot is held and its holder's agent has sent a state: the agent is up.
   bool agentUp(std::uint32_t id) const {
     const std::uint64_t holder = slots.holder(id);
-    return holder != 0 && agents[id - 1].state_nonce == holder;
+    return holder != 0 && agents[id - 1].nonce == holder;
   }
 
   /// The agent holding `nonce` is gone (liveliness lost, or it left).
@@ -186,13 +189,15 @@ struct WorldApp::Impl {
     }
   }
 
-  /// Slot allocation: the world is the one authority on who flies which UAV (SlotAuthority decides).
-  void handleRequest(const SlotAuthority::Request& r) {
+  /// Slot allocation: the world is the one authority on who flies which UAV (SlotAuthority
+  /// decides). Returns the UAV granted (0: refused).
+  std::uint32_t handleRequest(const SlotAuthority::Request& r) {
     const SlotAuthority::Decision d = slots.request(r);
     answer(d);
     if (d.granted && !d.repeat) {
       log->info("UAV {} granted to agent {:#018x}{}", d.id, d.nonce, d.automatic ? " (auto)" : "");
     }
+    return d.granted ? d.id : 0;
   }
 
   /// Grants made while running take effect at a tick boundary, so a tick's set of UAVs never changes mid-tick.
@@ -247,7 +252,15 @@ struct WorldApp::Impl {
         }
         return;
       }
-      handleRequest(SlotAuthority::Request{m.agent_nonce, m.requested_id, m.attempt});
+      const std::uint32_t id = handleRequest(SlotAuthority::Request{m.agent_nonce, m.requested_id, m.attempt});
+      if (id != 0 && slots.holder(id) == m.agent_nonce) {
+        auto& a = agents[id - 1];
+        if (a.nonce != m.agent_nonce && !running) {
+          log->info("agent of UAV {} is up", id);
+        }
+        a.nonce = m.agent_nonce;
+        a.route_version = m.route_version;
+      }
     });
     r_fault.take([&](const swarmnet_msg_FaultEvent& m, const dds_sample_info_t& info) {
       if (!info.valid_data || !std::isfinite(m.t)) {
@@ -263,43 +276,6 @@ struct WorldApp::Impl {
       faults.push_back(std::move(f));
     });
     const auto n = sim.uavCount();
-    r_agent.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
-      if (m.id < 1 || m.id > n) {
-        if (info.valid_data) {
-          dropSample("agent state for unknown UAV id " + std::to_string(m.id));
-        }
-        return;
-      }
-      if (!info.valid_data) {
-        return; // who is gone is told by the slot requests' liveliness
-      }
-      std::string why;
-      if (!checkUavState(m, n, scenario.behavior.max_speed, &why)) {
-        dropSample(why);
-        return;
-      }
-      if (m.run_id != run_id) {
-        return;
-      }
-      auto& a = agents[m.id - 1];
-      const std::uint64_t holder = slots.holder(m.id);
-      if (holder == 0 || m.agent_nonce != holder) {
-        return; // not from the agent that holds this UAV
-      }
-      if (a.state_nonce != m.agent_nonce && !running) {
-        log->info("agent of UAV {} is up", m.id);
-      }
-      if (m.phase == swarmnet_msg_AGENT_FLYING && a.state_nonce == m.agent_nonce && m.tick < a.state_tick) {
-        dropSample("state of UAV " + std::to_string(m.id) + " for tick " + std::to_string(m.tick) +
-                   ", older than its newest (" + std::to_string(a.state_tick) + ")");
-        return;
-      }
-      if (m.phase == swarmnet_msg_AGENT_FLYING) {
-        a.state_tick = m.tick;
-      }
-      a.state_nonce = m.agent_nonce;
-      a.route_version = m.route_version;
-    });
     r_cmd.take([&](const swarmnet_msg_SteeringCommand& c, const dds_sample_info_t& info) {
       if (c.id < 1 || c.id > n) {
         if (info.valid_data) {
@@ -331,11 +307,28 @@ struct WorldApp::Impl {
     });
   }
 
+  /// False when the run must end: a signal, or the wall time limit (which says so).
   bool waitAndPoll(dds_duration_t timeout, ShutdownSignal& shutdown) {
+    flush(); // nothing written stays in a batch while the world waits
     ws.wait(timeout);
     poll();
+    if (wall_deadline && Clock::now() >= *wall_deadline) {
+      wall_limit_hit = true;
+      return false;
+    }
     return !shutdown.requested();
   }
+  /// Write batching (dds::withWriteBatch): sends what every writer holds. The N states of a tick
+  /// go out in a few packets instead of N.
+  void flush() {
+    w_mission.flush();
+    w_world.flush();
+    w_hit.flush();
+    w_status.flush();
+    w_grant.flush();
+  }
+  std::optional<Clock::time_point> wall_deadline;
+  bool wall_limit_hit = false;
 
   void publishMission() {
     MissionMessage m(scenario, run_id);
@@ -364,11 +357,33 @@ struct WorldApp::Impl {
   }
 
   void publishStates() {
+    updateReach();
     for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
       if (sim.flying(id)) {
         publishState(id);
       }
     }
+  }
+
+  /// For each flying UAV, the flying UAVs within reach of it at this tick (interest management:
+  /// the world models who is in range; swarmnet/interest.hpp). Uniform grid: O(N) for a spread swarm.
+  void updateReach() {
+    const std::uint32_t n = sim.uavCount();
+    std::vector<Vec2> p(n);
+    std::vector<bool> present(n);
+    for (std::uint32_t id = 1; id <= n; ++id) {
+      p[id - 1] = sim.body(id).position;
+      present[id - 1] = sim.flying(id);
+    }
+    reach.assign(n, {});
+    for (const auto& pr : sweptPairsWithin(p, p, present, reach_radius)) {
+      reach[pr.i].push_back(static_cast<std::uint32_t>(pr.j + 1));
+      reach[pr.j].push_back(static_cast<std::uint32_t>(pr.i + 1));
+    }
+    for (auto& r : reach) {
+      std::sort(r.begin(), r.end());
+    }
+    reach_tick = sim.tick();
   }
 
   /// The world's state of one UAV (also of a lost one: its status then says so, and the
@@ -385,6 +400,13 @@ struct WorldApp::Impl {
     s.vx = b.velocity.x();
     s.vy = b.velocity.y();
     s.status = toMsg(sim.status(id));
+    std::vector<std::uint32_t>* r = nullptr;
+    if (reach_tick == sim.tick() && sim.flying(id) && id <= reach.size()) {
+      r = &reach[id - 1];
+    }
+    if (r != nullptr) {
+      s.reach_ids = {static_cast<uint32_t>(r->size()), static_cast<uint32_t>(r->size()), r->data(), false};
+    }
     w_world.write(s);
   }
 
@@ -480,9 +502,7 @@ struct WorldApp::Impl {
         // A stalled tick is offered again to the UAVs whose command is missing: an agent that took
         // a starved host's lapsed lease for the world's death holds still until the world's next
         // sample, and one whose command was lost answers again. Without this, both wait forever.
-        for (std::uint32_t id : missing) {
-          publishState(id);
-        }
+        publishStates(); // to every UAV: one that answered resends its state, which a neighbour may have lost
         next_offer = Clock::now() + std::chrono::seconds(1);
       }
       if (!waitAndPoll(DDS_MSECS(100), shutdown)) {
@@ -502,6 +522,9 @@ struct WorldApp::Impl {
       }
     });
     const auto wall_start = Clock::now();
+    if (opt.wall_limit_s > 0.0) {
+      wall_deadline = wall_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.wall_limit_s));
+    }
     for (const auto& w : scenario.warnings) {
       log->warn("{}: {}", scenario.source, w);
     }
@@ -556,7 +579,11 @@ struct WorldApp::Impl {
         end_reason = "time limit";
       }
     }
-    if (interrupted) {
+    if (wall_limit_hit) {
+      end_reason = fmt::format("wall time limit ({:g} s)", opt.wall_limit_s);
+      log->warn("the wall time limit ({:g} s) is up at t = {:.2f} s: ending the run", opt.wall_limit_s, sim.time());
+      interrupted = false;
+    } else if (interrupted) {
       end_reason = "interrupted";
     }
     publishStates();
@@ -587,6 +614,7 @@ struct WorldApp::Impl {
       report.route.version = route->version;
     }
     publishStatus(swarmnet_msg_RUN_FINISHED, report.success);
+    flush();
     log->info("mission {} ({}): {}/{} arrived, {} lost, {} threat entries, {} collisions, {:.2f} s simulated in {:.2f} s wall "
               "({:.2f} s in all)",
               report.success ? "SUCCEEDED" : "FAILED", end_reason, report.arrived_count, report.uav_count, sim.lostCount(),

@@ -194,7 +194,10 @@ TEST_CASE("bad options: swarm-agent gives a clear error and exit code 2", "[bad]
   checkBadOptions("swarm-agent",
                   {
                       {"--id 1 --bogus" + d, {"unrecognised option '--bogus'"}, true},
-                      {d.substr(1), {"the option '--id' is required but missing"}, true},
+                      {d.substr(1), {"give exactly one of '--id' and '--ids'"}, true},
+                      {"--id 1 --ids 2-3" + d, {"give exactly one of '--id' and '--ids'"}, true},
+                      {"--ids 3-1" + d, {"option '--ids': range '3-1' in '3-1' runs backwards"}},
+                      {"--ids 1,1" + d, {"option '--ids': UAV 1 is named twice in '1,1'"}},
                       {"--id 1 --domain 999", {"option '--domain' must be 0..232, got 999"}, true},
                       {"--id 0" + d, {"option '--id' must be a UAV id >= 1 or 'auto', got '0'"}},
                       {"--id abc" + d, {"option '--id' must be a UAV id >= 1 or 'auto', got 'abc'"}},

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 using namespace swarmnet;
 using namespace swarmnet::test;
@@ -219,6 +220,109 @@ TEST_CASE("the in-process flight (swarm-sim) is the processes' lock-step flight,
       CHECK(ja[key] == jb[key]);
     }
     CHECK(ja["route"]["waypoints"] == jb["route"]["waypoints"]);
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("lock-step trajectories are byte-identical whatever the process layout", "[integration][determinism][layout]") {
+  // One UAV per process (the default), K per process sharing a participant (--agents-per-process,
+  // swarm-agent --ids; uneven groups too), every UAV in one process, and per-cell partitions
+  // (--cells): the same flight as the in-process reference (swarm-sim), byte for byte.
+  DomainLease domain;
+  const auto dir = freshDir("layouts");
+  const auto generated = dir + "/gen.yaml";
+  const auto gen = run(SWARMNET_BUILD_DIR "/bin/swarm-scenario --seed 11 --uavs 30 --threats 10 --out " + generated);
+  INFO(gen.output);
+  REQUIRE(gen.exit_code == 0);
+  struct Layout {
+    std::string scenario;
+    std::string options;
+    std::string first_log; ///< the log of the process that flies UAV 1
+    bool clean = true;     ///< no sample dropped (with --cells, stalls after cell changes make the
+                           ///< world drop late repeats of commands it already has)
+  };
+  const std::string paper = std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper;
+  for (const Layout& l : {Layout{paper, "--agents-per-process 3", "agent-1-3.log"},
+                          Layout{paper, "--agents-per-process 10", "agent-1-10.log"},
+                          Layout{paper, "--cells", "agent-1.log", false},
+                          Layout{generated, "--agents-per-process 7", "agent-1-7.log"},
+                          Layout{generated, "--agents-per-process 30", "agent-1-30.log"}}) {
+    INFO(l.scenario << " " << l.options);
+    const auto dds = dir + "/dds";
+    const auto sim = dir + "/sim";
+    const auto rd = runSwarm(l.scenario, dds, domain.id(), l.options);
+    INFO(rd.output);
+    REQUIRE(rd.exit_code == 0);
+    CHECK(std::filesystem::exists(dds + "/logs/" + l.first_log));
+    const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + l.scenario + " --out " + sim);
+    INFO(rs.output);
+    REQUIRE(rs.exit_code == 0);
+    const auto a = readFile(dds + "/trajectories.csv");
+    CHECK(csvRows(a) > 100);
+    CHECK(a == readFile(sim + "/trajectories.csv"));
+    if (l.clean) {
+      CHECK(readJson(dds + "/report.json")["dropped_samples"] == 0);
+    }
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("a wall time limit ends the run with the world's report, the reason stated", "[integration][cli]") {
+  DomainLease domain;
+  const auto out = freshDir("time-limit");
+  // Realtime: the 17 s mission cannot finish in 3 s of wall time.
+  const auto res = runSwarm(kPaper, out, domain.id(), "--mode realtime --time-limit 3");
+  INFO(res.output);
+  CHECK(res.exit_code == 1);
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["end_reason"] == "wall time limit (3 s)");
+  CHECK(r["success"] == false);
+  CHECK(r["mission_time_s"].get<double>() > 0.5);
+  CHECK(r["mission_time_s"].get<double>() < 4.0);
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("100 UAVs in lock-step: in 10 processes the mission succeeds, byte for byte the in-process flight",
+          "[integration][scale]") {
+  DomainLease domain;
+  const auto dir = freshDir("scale-100");
+  const auto generated = dir + "/gen.yaml";
+  const auto gen = run(SWARMNET_BUILD_DIR "/bin/swarm-scenario --seed 3 --uavs 100 --threats 10 --out " + generated);
+  INFO(gen.output);
+  REQUIRE(gen.exit_code == 0);
+  const auto rd = runSwarm(generated, dir + "/dds", domain.id(), "--agents-per-process 10 --time-limit 600");
+  INFO(rd.output);
+  REQUIRE(rd.exit_code == 0);
+  const auto r = readJson(dir + "/dds/report.json");
+  CHECK(r["uav_count"] == 100);
+  CHECK(r["arrived_count"] == 100);
+  CHECK(r["collisions"] == 0);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["end_reason"] == "all arrived");
+  const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + generated + " --out " + dir + "/sim");
+  INFO(rs.output);
+  REQUIRE(rs.exit_code == 0);
+  CHECK(readFile(dir + "/dds/trajectories.csv") == readFile(dir + "/sim/trajectories.csv"));
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("100 UAV processes on this machine: no wedge, the run ends with the world's report", "[integration][scale]") {
+  // One process per UAV on 2 cores is slow (docs/performance.md); what is held here is that an
+  // overloaded host neither wedges the swarm nor loses the report: the time limit ends the run.
+  DomainLease domain;
+  const auto dir = freshDir("scale-100-processes");
+  const auto generated = dir + "/gen.yaml";
+  REQUIRE(run(SWARMNET_BUILD_DIR "/bin/swarm-scenario --seed 3 --uavs 100 --threats 10 --out " + generated).exit_code == 0);
+  const auto rd = runSwarm(generated, dir + "/dds", domain.id(), "--time-limit 90 --start-timeout 60");
+  INFO(rd.output);
+  CHECK((rd.exit_code == 0 || rd.exit_code == 1));
+  const auto r = readJson(dir + "/dds/report.json");
+  CHECK(r["uav_count"] == 100);
+  CHECK(r["collisions"] == 0);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["mission_time_s"].get<double>() > 1.0); // it flew, and went on flying
+  if (rd.exit_code == 1) {
+    CHECK(r["end_reason"] == "wall time limit (90 s)");
   }
   CHECK(processesOnDomain(domain.id()).empty());
 }

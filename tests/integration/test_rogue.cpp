@@ -7,6 +7,7 @@
 // untouched, the drops be counted (report.json) and warned about at a limited rate (the logs).
 #include "harness.hpp"
 
+#include "swarmnet/interest.hpp"
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
 
@@ -78,10 +79,15 @@ struct Rogue {
         t_cmd(pp, qos::command()),
         t_world(pp, qos::state()),
         r_status(pp, t_status, qos::status()),
-        r_state(pp, t_state, qos::state()),
-        w_state(pp, t_state, qos::state()),
+        // Where the real agents' states go (one partition), and the world's states (batched, filtered by id): a
+        // rogue on the domain can find both (discovery tells every partition; issue 11 is the cure).
+        s_state(pp, dds::Qos().partition({interest::kOnePartition})),
+        p_state(pp, dds::Qos().partition({interest::kOnePartition})),
+        p_world(pp, dds::Qos().partition({interest::kWorldPartition})),
+        r_state(s_state, t_state, qos::neighbourState()),
+        w_state(p_state, t_state, qos::neighbourState()),
         w_cmd(pp, t_cmd, qos::command()),
-        w_world(pp, t_world, qos::state()) {
+        w_world(p_world, t_world, qos::state()) {
     ws.attach(c_status.get(), 1);
     ws.attach(c_state.get(), 2);
   }
@@ -91,6 +97,9 @@ struct Rogue {
   dds::Topic<swarmnet_msg_UavState> t_state;
   dds::Topic<swarmnet_msg_SteeringCommand> t_cmd;
   dds::Topic<swarmnet_msg_WorldUavState> t_world;
+  dds::Subscriber s_state;
+  dds::Publisher p_state;
+  dds::Publisher p_world;
   dds::Reader<swarmnet_msg_SwarmStatus> r_status;
   dds::Reader<swarmnet_msg_UavState> r_state;
   dds::Writer<swarmnet_msg_UavState> w_state;
@@ -170,7 +179,7 @@ struct Rogue {
 /// How many rogue samples of each kind were written.
 struct Sent {
   std::map<std::string, std::uint64_t> n;
-  std::uint64_t world_droppable = 0; ///< samples the world must drop (agent states and commands)
+  std::uint64_t world_droppable = 0; ///< samples the world must drop (commands: it reads no agent state)
   std::uint64_t total() const {
     std::uint64_t t = 0;
     for (const auto& [k, v] : n) {
@@ -283,23 +292,23 @@ RogueRun flyWithRogue(int domain, const std::string& name) {
     {
       auto s = rogue.stateOf(idFor(0));
       s.x = kNaN;
-      writeState("state NaN x", s, true);
+      writeState("state NaN x", s, false);
     }
     {
       auto s = rogue.stateOf(idFor(1));
       s.vy = kInf;
-      writeState("state +inf vy", s, true);
+      writeState("state +inf vy", s, false);
     }
     {
       auto s = rogue.stateOf(idFor(2));
       s.id = 99;
-      writeState("state id 99", s, true);
+      writeState("state id 99", s, false);
     }
     {
       auto s = rogue.stateOf(idFor(3));
       s.vx = 1000.0;
       s.vy = 0.0;
-      writeState("state 1000 m/s", s, true);
+      writeState("state 1000 m/s", s, false);
     }
     // A tick from the past, with the UAV's real, current values otherwise. Neither the world nor the
     // agents drop it today (see the hidden "known bug" test case), so no count here relies on it.
@@ -398,7 +407,7 @@ TEST_CASE("rogue samples on the wire are dropped, counted and warned about at a 
   // real agent's next one of the same UAV). A clean run drops nothing.
   const auto dropped = report["dropped_samples"].get<std::uint64_t>();
   CHECK(dropped > 0);
-  CHECK(dropped <= sent.world_droppable + sent.n.at("state past tick"));
+  CHECK(dropped <= sent.world_droppable);
   CHECK(dropped >= sent.world_droppable / 2);
 
   // The trajectories: every number finite, every position in a sane box, no jump between ticks.
@@ -474,7 +483,7 @@ TEST_CASE("rogue samples on the wire are dropped, counted and warned about at a 
 
 // Two bugs this test file found, fixed, and kept fixed.
 
-TEST_CASE("an agent state with a tick from the past is dropped by the agents and the world",
+TEST_CASE("an agent state with a tick from the past is dropped by the agents",
           "[integration][fault][rogue]") {
   // Once, a neighbour state 100 ticks old replaced the newest one and fed the next command.
   DomainLease domain;
@@ -493,11 +502,15 @@ TEST_CASE("an agent state with a tick from the past is dropped by the agents and
     std::this_thread::sleep_until(next); // the rogue's own publishing rate
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200)); // let the last samples land
-  for (std::uint32_t id = 1; id <= kUavs; ++id) {
+  // Every agent with a neighbour near enough to hear drops them, with a warning. UAV 1 starts alone
+  // inside T1, far from the others: its content filter (interest::filterRadius) keeps their states,
+  // the rogue's copies included, out before they reach it, so it has nothing to drop.
+  for (std::uint32_t id = 2; id <= kUavs; ++id) {
     INFO("agent " << id);
     CHECK(countLines(readFile(out + "/logs/agent-" + std::to_string(id) + ".log"), "dropped a bad sample") >= 1);
   }
-  CHECK(countLines(readFile(out + "/logs/world.log"), "dropped a bad sample") >= 1);
+  // The world reads no agent state (it has the truth): nothing to drop there.
+  CHECK(countLines(readFile(out + "/logs/world.log"), "dropped a bad sample") == 0);
   CHECK(swarm->wait(90.0) == 0);
 }
 

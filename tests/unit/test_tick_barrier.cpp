@@ -200,25 +200,36 @@ TEST_CASE("tick barrier: realtime does not wait", "[tick_barrier]") {
   CHECK(ids(b.check().neighbours) == std::vector<std::uint32_t>{4});
 }
 
-TEST_CASE("tick barrier: the relevance hook restricts whom it waits for", "[tick_barrier]") {
-  // Not interest management: only that a predicate, when set, is obeyed (and gets what it needs).
-  TickBarrier b = barrier();
-  b.onOwnState(at(6, 100, 0));
-  b.onStatus(kRun, 6, {1, 2, 3, 4});
+TEST_CASE("tick barrier: with the world's reach list it waits only for the active UAVs in reach", "[tick_barrier]") {
+  TickBarrier b = barrier(); // UAV 2
+  b.onStatus(kRun, 6, {1, 2, 3, 4, 5, 6});
+  // In reach at tick 6: 1, 3 and 6 (any order, duplicates once, itself ignored); 4 and 5 are not.
+  b.onOwnState(at(6, 100, 0), std::vector<std::uint32_t>{6, 3, 1, 3, 2});
   b.onPeerState(1, at(6, 90, 0));
-  b.onPeerState(3, at(5, 900, 0)); // far away, and its state of tick 6 is not in
-  std::set<std::uint32_t> asked;
-  b.setRelevant([&](const TickBarrier::State& self, std::uint32_t id, const TickBarrier::State* newest) {
-    asked.insert(id);
-    CHECK(self.tick == 6);
-    return newest != nullptr && (newest->position - self.position).norm() < 50.0;
-  });
+  b.onPeerState(4, at(5, 95, 0)); // near, but out of the world's list: neither waited for nor used
   auto a = b.check();
-  CHECK(asked == std::set<std::uint32_t>{1, 3, 4}); // never itself
-  REQUIRE(a.kind == Kind::Ready);
-  CHECK(ids(a.neighbours) == std::vector<std::uint32_t>{1});
-  b.setRelevant(nullptr); // back to every active UAV
-  a = b.check();
   REQUIRE(a.kind == Kind::Waiting);
   CHECK(a.waiting_for == "the state of UAV 3");
+  b.onPeerState(3, at(6, 110, 0));
+  a = b.check();
+  REQUIRE(a.kind == Kind::Waiting);
+  CHECK(a.waiting_for == "the state of UAV 6");
+  // UAV 6 is lost: the status of the same tick no longer lists it, so it is not waited for.
+  b.onStatus(kRun, 6, {1, 2, 3, 4, 5});
+  a = b.check();
+  REQUIRE(a.kind == Kind::Ready);
+  CHECK(ids(a.neighbours) == std::vector<std::uint32_t>{1, 3});
+  // The next own state without a list: every active UAV again.
+  b.onStatus(kRun, 7, {1, 2, 3, 4});
+  b.onOwnState(at(7, 100, 0));
+  b.onPeerState(1, at(7, 90, 0));
+  b.onPeerState(3, at(7, 110, 0));
+  a = b.check();
+  REQUIRE(a.kind == Kind::Waiting);
+  CHECK(a.waiting_for == "the state of UAV 4");
+  // An empty list: alone in the sky, ready at once.
+  b.onOwnState(at(7, 100, 0), std::vector<std::uint32_t>{});
+  a = b.check();
+  REQUIRE(a.kind == Kind::Ready);
+  CHECK(a.neighbours.empty());
 }

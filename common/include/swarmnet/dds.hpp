@@ -67,9 +67,12 @@ class Qos {
   Qos& keepAll();
   Qos& livelinessAutomatic(dds_duration_t lease);
   Qos& livelinessManualByParticipant(dds_duration_t lease);
+  Qos& livelinessManualByTopic(dds_duration_t lease);
   Qos& ownershipExclusive(std::int32_t strength);
   Qos& resourceLimits(std::int32_t max_samples, std::int32_t max_instances, std::int32_t max_samples_per_instance);
   Qos& autodispose(bool on);
+  /// Partitions of a publisher or subscriber (names may hold the wildcards * and ?).
+  Qos& partition(const std::vector<std::string>& names);
 
   const dds_qos_t* get() const { return qos_; }
 
@@ -90,6 +93,12 @@ std::string loopbackConfig();
 /// The configuration DomainOptions resolves to (for logging).
 std::string resolvedConfig(const DomainOptions& options);
 
+/// The same options with Cyclone's write batching on (Internal/WriteBatch): a writer's samples
+/// wait in its queue until dds_write_flush, so the samples one writer writes in a burst go out
+/// together, packed into as few packets as fit. Every writer of such a participant must be
+/// flushed after writing.
+DomainOptions withWriteBatch(DomainOptions options);
+
 /// A domain participant, with the domain created from the chosen configuration.
 class Participant {
  public:
@@ -99,6 +108,27 @@ class Participant {
  private:
   Entity domain_;      // deleted after the participant
   Entity participant_;
+};
+
+/// A publisher or subscriber: what carries the partitions of its writers or readers.
+class Publisher {
+ public:
+  Publisher(const Participant& pp, const Qos& qos)
+      : entity_(check(dds_create_publisher(pp.get(), qos.get(), nullptr), "dds_create_publisher")) {}
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+class Subscriber {
+ public:
+  Subscriber(const Participant& pp, const Qos& qos)
+      : entity_(check(dds_create_subscriber(pp.get(), qos.get(), nullptr), "dds_create_subscriber")) {}
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
 };
 
 /// Maps a generated C type to its descriptor; specialised in topics.hpp.
@@ -111,6 +141,16 @@ class Topic {
   Topic(const Participant& pp, const Qos& qos)
       : entity_(check(dds_create_topic(pp.get(), TopicTraits<T>::descriptor(), TopicTraits<T>::name(), qos.get(), nullptr),
                       TopicTraits<T>::name())) {}
+  /// A content filter for the readers created from this topic entity afterwards: Cyclone runs
+  /// `accept(sample, arg)` on its receive thread before a sample is stored (a sample it rejects
+  /// never wakes the reader). Set it on a topic entity of the reader's own, before the reader.
+  void setFilter(bool (*accept)(const void* sample, void* arg), void* arg) {
+    dds_topic_filter f{};
+    f.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
+    f.f.sample_arg = accept;
+    f.arg = arg;
+    check(dds_set_topic_filter_extended(entity_.get(), &f), "dds_set_topic_filter_extended");
+  }
   dds_entity_t get() const { return entity_.get(); }
 
  private:
@@ -120,10 +160,15 @@ class Topic {
 template <typename T>
 class Writer {
  public:
-  Writer(const Participant& pp, const Topic<T>& topic, const Qos& qos)
-      : entity_(check(dds_create_writer(pp.get(), topic.get(), qos.get(), nullptr), "dds_create_writer")) {}
+  Writer(const Participant& pp, const Topic<T>& topic, const Qos& qos) : Writer(pp.get(), topic, qos) {}
+  /// A writer of a publisher (its partitions).
+  Writer(const Publisher& pub, const Topic<T>& topic, const Qos& qos) : Writer(pub.get(), topic, qos) {}
   void write(const T& sample) { check(dds_write(entity_.get(), &sample), "dds_write"); }
+  /// Sends what write batching holds (dds::withWriteBatch); a no-op without it.
+  void flush() { (void)dds_write_flush(entity_.get()); }
   void dispose(const T& key_sample) { check(dds_dispose(entity_.get(), &key_sample), "dds_dispose"); }
+  /// Asserts this writer's liveliness (MANUAL_BY_TOPIC: a heartbeat to its matched readers only).
+  void assertLiveliness() { check(dds_assert_liveliness(entity_.get()), "dds_assert_liveliness"); }
   void unregister(const T& key_sample) { check(dds_unregister_instance(entity_.get(), &key_sample), "dds_unregister_instance"); }
   /// Readers currently matched.
   std::uint32_t matchedReaders() const {
@@ -134,14 +179,17 @@ class Writer {
   dds_entity_t get() const { return entity_.get(); }
 
  private:
+  Writer(dds_entity_t parent, const Topic<T>& topic, const Qos& qos)
+      : entity_(check(dds_create_writer(parent, topic.get(), qos.get(), nullptr), "dds_create_writer")) {}
   Entity entity_;
 };
 
 template <typename T>
 class Reader {
  public:
-  Reader(const Participant& pp, const Topic<T>& topic, const Qos& qos)
-      : entity_(check(dds_create_reader(pp.get(), topic.get(), qos.get(), nullptr), "dds_create_reader")) {}
+  Reader(const Participant& pp, const Topic<T>& topic, const Qos& qos) : Reader(pp.get(), topic, qos) {}
+  /// A reader of a subscriber (its partitions).
+  Reader(const Subscriber& sub, const Topic<T>& topic, const Qos& qos) : Reader(sub.get(), topic, qos) {}
 
   /// Takes every available sample, calling f(const T&, const dds_sample_info_t&) for each,
   /// including invalid samples (info.valid_data false) that carry instance-state changes.
@@ -167,6 +215,8 @@ class Reader {
   dds_entity_t get() const { return entity_.get(); }
 
  private:
+  Reader(dds_entity_t parent, const Topic<T>& topic, const Qos& qos)
+      : entity_(check(dds_create_reader(parent, topic.get(), qos.get(), nullptr), "dds_create_reader")) {}
   struct LoanGuard {
     dds_entity_t reader;
     void** samples;

@@ -4,16 +4,19 @@
 //
 // Lock-step: the command for tick k is computed only once
 //   - the status of tick k is in (it says which UAVs fly this tick), and
-//   - the state of tick k of every active UAV other than this one is in;
+//   - the state of tick k of every active UAV within reach (the world's list with this UAV's own
+//     state of tick k; every active UAV when the own state has no list) is in;
 // then the neighbours are exactly those states. Realtime: nothing is waited for; the neighbours
-// are the newest known states of the active UAVs (those never heard of are left out).
+// are the newest known states of those UAVs (the ones never heard of are left out).
+//
+// Interest management: the world lists the UAVs within r + 2 v_max dt (swarmnet/interest.hpp), so
+// a UAV outside that list cannot be within the sense radius r and cannot enter the behaviours:
+// the command is the same as with every active UAV waited for.
 #include "swarmnet/agent/behaviors.hpp"
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
 
 #include <cstdint>
-#include <functional>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,17 +31,6 @@ class TickBarrier {
     Vec2 position = Vec2::Zero(); ///< [m]
     Vec2 velocity = Vec2::Zero(); ///< [m/s]
   };
-
-  /// Whom to wait for (and take as a neighbour): called with this UAV's own state of the tick to
-  /// answer, the id of an active UAV other than this one, and that UAV's newest known state
-  /// (nullptr: none yet; it may be older than the tick). A UAV it says false for is neither waited
-  /// for nor returned as a neighbour. Unset (the default): every active UAV matters.
-  ///
-  /// The hook for interest management (an agent waits only for the UAVs that can matter to it,
-  /// e.g. those within reach in a tick or two); no policy is implemented here. A predicate must be
-  /// a pure function of its arguments (and of fixed settings), or the swarm's lock-step
-  /// trajectories stop being reproducible.
-  using Relevance = std::function<bool(const State& self, std::uint32_t id, const State* newest)>;
 
   /// What check() says.
   struct Answer {
@@ -70,8 +62,9 @@ class TickBarrier {
   /// is the status's to say).
   void onPeerGone(std::uint32_t id);
 
-  /// This UAV's own state of tick `s.tick`, to be answered (replaces any one pending).
-  void onOwnState(const State& s);
+  /// This UAV's own state of tick `s.tick`, to be answered (replaces any one pending). `reach`:
+  /// the UAVs within reach at that tick (any order; nullopt: every active UAV matters).
+  void onOwnState(const State& s, std::optional<std::vector<std::uint32_t>> reach = std::nullopt);
   /// No own state to answer any more (answered, or the world is gone).
   void clearOwnState() { own_.reset(); }
   /// The tick of the own state waiting for its command, if any.
@@ -79,9 +72,6 @@ class TickBarrier {
 
   /// Ready for the pending tick? See Answer.
   Answer check() const;
-
-  /// See Relevance. Takes effect at the next check().
-  void setRelevant(Relevance relevant) { relevant_ = std::move(relevant); }
 
   /// The newest state kept of a neighbour (nullptr: none).
   const State* peer(std::uint32_t id) const;
@@ -98,9 +88,9 @@ class TickBarrier {
   std::uint32_t self_ = 0;
   ClockMode clock_ = ClockMode::Lockstep;
   std::optional<Status> status_;
-  std::map<std::uint32_t, State> peers_;
+  std::vector<std::optional<State>> peers_; ///< [id]: flat, as ids are 1..N (looked up per neighbour per tick)
   std::optional<State> own_;
-  Relevance relevant_;
+  std::optional<std::vector<std::uint32_t>> reach_; ///< of own_: ascending, unique
 };
 
 } // namespace swarmnet::agent

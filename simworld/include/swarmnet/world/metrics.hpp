@@ -35,8 +35,10 @@ inline constexpr double kStillSpeed = 1e-9;
 /// Metrics of one instant. pos[i], vel[i]: [m], [m/s] of UAV i (same length; throws
 /// std::invalid_argument otherwise). sense_radius, collision_radius: [m]. A UAV with a non-finite
 /// position has no neighbours and no close pairs; a non-finite velocity counts as still.
+/// Neighbour pairs come from a uniform grid (O(N) for a spread swarm); `with_connectivity` false
+/// skips the O(N^3) eigenvalue (connectivity is then 0).
 SwarmMetrics computeMetrics(const std::vector<Vec2>& pos, const std::vector<Vec2>& vel,
-                            double sense_radius, double collision_radius);
+                            double sense_radius, double collision_radius, bool with_connectivity = true);
 
 /// Connected components of the sense graph (edge when distance < sense_radius). 0 for no UAV.
 std::size_t senseComponents(const std::vector<Vec2>& pos, double sense_radius);

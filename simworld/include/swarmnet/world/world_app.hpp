@@ -22,6 +22,7 @@ struct WorldOptions {
   double lease_s = 1.0;             ///< [s] liveliness lease of the world's readers and writers
   double grace_s = 5.0;             ///< [s] simulated time a lost UAV's airframe is kept for a restarted agent
   double progress_interval_s = 1.0; ///< [s] of simulation time between progress lines
+  double wall_limit_s = 0.0;        ///< [s] wall time from the world's start after which the run ends (0: none)
 };
 
 /// Exit codes of swarm-world.

@@ -1,0 +1,83 @@
+#pragma once
+// Interest management: which UAVs can matter to a UAV in one tick, and the spatial cells whose DDS
+// partitions carry the UAVs' states so that a UAV's state reaches only the agents near it. No DDS.
+//
+// Reach. Behaviours use only neighbours closer than the sense radius r. The world tells each UAV,
+// with its state of tick k, the UAVs within the reach R = r + 2 v_max dt of it at tick k (a
+// superset of those within r, with the margin the issue asks for: two UAVs closing at full speed
+// for a tick). In lock-step an agent waits for exactly those states, so the neighbours it computes
+// with are the same as if it had heard everyone (the behaviours drop the ones beyond r).
+//
+// Cells. The plane is cut into square cells of side s = 1.5 R. A UAV writes its state into the
+// partition of its cell and reads the 3 x 3 cells around it. Its cell changes only once it is more
+// than h = 0.2 R outside it (hysteresis: no thrashing on a boundary). Two UAVs within R of each
+// other are then always in adjacent (or the same) cells: were their cells two apart, their
+// distance along that axis would be at least s - 2h = 1.1 R > R.
+#include "swarmnet/geometry.hpp"
+#include "swarmnet/scenario.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarmnet::interest {
+
+/// [m] R = r + 2 v_max dt: how far another UAV can be at tick k and still be within r at k + 1.
+double reach(const BehaviorParams& b, double dt);
+
+/// [m] the radius of an agent's content filter on its neighbours' states: R + 2 v_max dt around its
+/// newest own position. In lock-step a neighbour's state of tick k can arrive while the agent
+/// knows its own position of tick k - 1 only (it moved at most v_max dt since); a UAV within R at
+/// tick k is then within R + v_max dt of it, so the filter never drops a state the tick waits for.
+double filterRadius(const BehaviorParams& b, double dt);
+
+/// True when a UAV at `other` is within `radius` of one at `self` (the content filter's test).
+inline bool mayMatter(const Vec2& self, const Vec2& other, double radius) {
+  return (other - self).squaredNorm() <= radius * radius;
+}
+
+/// [m] side of a cell for reach R (1.5 R).
+double cellSize(double reach);
+
+struct Cell {
+  std::int64_t x = 0;
+  std::int64_t y = 0;
+  bool operator==(const Cell& o) const { return x == o.x && y == o.y; }
+  bool operator!=(const Cell& o) const { return !(*this == o); }
+};
+
+/// The DDS partition of a cell's UAV states: "swarmnet.cell.<x>.<y>".
+std::string cellPartition(const Cell& c);
+/// The DDS partition of the world's states of the UAVs: one writer, batched, each agent process
+/// reading its own UAVs' states through a content filter on the id.
+inline const char* kWorldPartition = "swarmnet.world";
+/// The one partition of every UAV state when cells are off.
+inline const char* kOnePartition = "swarmnet.states";
+/// Every partition (the readers of UAV states that hear every cell, e.g. the world before the start).
+inline const char* kAnyPartition = "*";
+
+/// One UAV's cell, with hysteresis.
+class CellTracker {
+ public:
+  /// Cells for reach R [m] (> 0, finite; std::invalid_argument otherwise).
+  explicit CellTracker(double reach);
+  /// The UAV is at p (finite): keeps the cell while p is within it widened by h on every side, else
+  /// takes p's cell. True when the cell changed (and at the first position).
+  bool update(const Vec2& p);
+  /// The current cell (nullopt before the first update).
+  const std::optional<Cell>& cell() const { return cell_; }
+  /// The cell's partition and those of the 8 around it (empty before the first update).
+  std::vector<std::string> neighbourhood() const;
+  double size() const { return size_; }
+  double hysteresis() const { return h_; }
+  /// The cell of p without hysteresis.
+  Cell cellOf(const Vec2& p) const;
+
+ private:
+  double size_;
+  double h_;
+  std::optional<Cell> cell_;
+};
+
+} // namespace swarmnet::interest

@@ -1,0 +1,63 @@
+#include "swarmnet/interest.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace swarmnet::interest {
+
+namespace {
+/// Cell indices are clamped here: far enough for any scenario, and never an overflow.
+constexpr double kMaxIndex = 1e12;
+
+std::int64_t index(double v, double size) {
+  return static_cast<std::int64_t>(std::clamp(std::floor(v / size), -kMaxIndex, kMaxIndex));
+}
+} // namespace
+
+double reach(const BehaviorParams& b, double dt) { return b.sense_radius + 2.0 * b.max_speed * dt; }
+
+double filterRadius(const BehaviorParams& b, double dt) { return reach(b, dt) + 2.0 * b.max_speed * dt; }
+
+double cellSize(double reach) { return 1.5 * reach; }
+
+std::string cellPartition(const Cell& c) { return "swarmnet.cell." + std::to_string(c.x) + "." + std::to_string(c.y); }
+
+
+CellTracker::CellTracker(double reach) : size_(cellSize(reach)), h_(0.2 * reach) {
+  if (!(reach > 0.0) || !std::isfinite(reach)) {
+    throw std::invalid_argument("interest reach must be finite and > 0, got " + std::to_string(reach));
+  }
+}
+
+Cell CellTracker::cellOf(const Vec2& p) const { return Cell{index(p.x(), size_), index(p.y(), size_)}; }
+
+bool CellTracker::update(const Vec2& p) {
+  if (cell_) {
+    const double x0 = static_cast<double>(cell_->x) * size_ - h_;
+    const double y0 = static_cast<double>(cell_->y) * size_ - h_;
+    const double w = size_ + 2.0 * h_;
+    if (p.x() >= x0 && p.x() <= x0 + w && p.y() >= y0 && p.y() <= y0 + w) {
+      return false;
+    }
+  }
+  const Cell c = cellOf(p);
+  const bool changed = !cell_ || *cell_ != c;
+  cell_ = c;
+  return changed;
+}
+
+std::vector<std::string> CellTracker::neighbourhood() const {
+  std::vector<std::string> out;
+  if (!cell_) {
+    return out;
+  }
+  for (std::int64_t dx = -1; dx <= 1; ++dx) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      out.push_back(cellPartition(Cell{cell_->x + dx, cell_->y + dy}));
+    }
+  }
+  return out;
+}
+
+} // namespace swarmnet::interest
