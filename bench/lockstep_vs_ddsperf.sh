@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # Lock-step speed of the paper scenario beside Cyclone's own ddsperf round trip on loopback, in
 # one run on this machine, and their ratio (how many DDS round trips one lock-step tick costs).
-#   bench/lockstep_vs_ddsperf.sh [--runs N] [--build-dir DIR]
+#   bench/lockstep_vs_ddsperf.sh [--runs N] [--build-dir DIR] [--agents-per-process K]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck source=../scripts/lib.sh
 source "$root/scripts/lib.sh"
-runs=3 build="$root/build"
+runs=3 build="$root/build" per_process=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs=$2; shift 2 ;;
     --build-dir) build=$2; shift 2 ;;
-    *) echo "usage: bench/lockstep_vs_ddsperf.sh [--runs N] [--build-dir DIR]" >&2; exit 2 ;;
+    --agents-per-process) per_process=$2; shift 2 ;;
+    *) echo "usage: bench/lockstep_vs_ddsperf.sh [--runs N] [--build-dir DIR] [--agents-per-process K]" >&2; exit 2 ;;
   esac
 done
 command -v ddsperf >/dev/null || { echo "bench: ddsperf is missing (package cyclonedds-tools)" >&2; exit 2; }
@@ -24,11 +25,11 @@ trap 'rm -rf "$work"' EXIT
 # json_number FILE KEY: a top-level number of the pretty-printed report.
 json_number() { sed -n "s/^  \"$2\": \([-0-9.eE+]*\),\{0,1\}$/\1/p" "$1" | head -1; }
 
-echo "bench: paper scenario, lock-step, $runs runs (domain $domain)"
+echo "bench: paper scenario, lock-step, $runs runs, $per_process UAV(s) per agent process (domain $domain)"
 total_wall=0 total_sim=0
 for ((i = 1; i <= runs; i++)); do
   "$root/scripts/run_swarm.sh" "$root/scenarios/paper2012.yaml" --out "$work/run$i" --build-dir "$build" --no-build \
-    --domain "$domain" --log-level warn >"$work/run$i.log" 2>&1 || true
+    --domain "$domain" --log-level warn --agents-per-process "$per_process" >"$work/run$i.log" 2>&1 || true
   [ -f "$work/run$i/report.json" ] || { cat "$work/run$i.log"; exit 1; }
   wall=$(json_number "$work/run$i/report.json" wall_time_s)
   sim=$(json_number "$work/run$i/report.json" mission_time_s)
@@ -39,21 +40,15 @@ done
 dt=$(sed -n 's/^ *dt: *\([0-9.]*\).*/\1/p' "$root/scenarios/paper2012.yaml" | head -1)
 
 echo "bench: ddsperf ping/pong on loopback, 5 s"
-ddsperf -i "$domain" -D 7 pong waitset >"$work/pong.log" 2>&1 &
-pong=$!
-ddsperf -i "$domain" -D 5 -Qminmatch:1 -Qinitwait:5 ping waitset >"$work/ping.log" 2>&1 || true
-wait "$pong" 2>/dev/null || true
-# Mean round trip over the per-second lines after the first (warm-up).
-rtt_us=$(awk '/ mean [0-9.]+us/ { for (i = 1; i <= NF; i++) if ($i == "mean") { v = $(i+1); sub("us", "", v); n++; if (n > 1) { s += v; m++ } } }
-              END { if (m > 0) printf "%.3f", s / m; else if (n > 0) printf "%.3f", v }' "$work/ping.log")
+rtt_us=$(swarmnet_ddsperf_rtt "$domain" "$work")
 [ -n "$rtt_us" ] || { echo "bench: no ddsperf round trip measured"; cat "$work/ping.log"; exit 1; }
 
-awk -v wall="$total_wall" -v sim="$total_sim" -v dt="$dt" -v rtt="$rtt_us" -v cores="$(nproc)" 'BEGIN {
+awk -v wall="$total_wall" -v sim="$total_sim" -v dt="$dt" -v rtt="$rtt_us" -v cores="$(nproc)" -v k="$per_process" 'BEGIN {
   ticks = sim / dt; tick_us = wall / ticks * 1e6
   printf "\n%-44s %12s\n", "measure", "value"
   printf "%-44s %12.1f\n", "lock-step speed [simulated s / wall s]", sim / wall
   printf "%-44s %12.1f\n", "lock-step time per tick [us]", tick_us
   printf "%-44s %12.1f\n", "ddsperf round trip, mean [us]", rtt
   printf "%-44s %12.1f\n", "ratio: tick / round trip", tick_us / rtt
-  printf "(10 agents + world + planner on %d cores; one tick = world->agents, agents->agents, agents->world)\n", cores
+  printf "(10 UAVs in %d agent process(es) + world + planner on %d cores; one tick = world->agents, agents->agents, agents->world)\n", int((10 + k - 1) / k), cores
 }'

@@ -148,13 +148,7 @@ failed=()
 
 # --- Cyclone's own round trip on the same loopback, same domain (as bench/lockstep_vs_ddsperf.sh).
 echo "bench: ddsperf ping/pong on loopback, 5 s (domain $domain)"
-ddsperf -i "$domain" -D 7 pong waitset >"$work/pong.log" 2>&1 &
-pong=$!
-ddsperf -i "$domain" -D 5 -Qminmatch:1 -Qinitwait:5 ping waitset >"$work/ping.log" 2>&1 || true
-wait "$pong" 2>/dev/null || true
-# Mean round trip over the per-second lines after the first (warm-up).
-rtt_us=$(awk '/ mean [0-9.]+us/ { for (i = 1; i <= NF; i++) if ($i == "mean") { v = $(i+1); sub("us", "", v); n++; if (n > 1) { s += v; m++ } } }
-              END { if (m > 0) printf "%.3f", s / m; else if (n > 0) printf "%.3f", v }' "$work/ping.log")
+rtt_us=$(swarmnet_ddsperf_rtt "$domain" "$work")
 cp "$work/ping.log" "$out/ddsperf-ping.log"
 if [ -z "$rtt_us" ]; then echo "bench: no ddsperf round trip measured; tick/RTT will be n/a" >&2; cat "$work/ping.log" >&2; rtt_us=n/a
 else echo "bench: ddsperf round trip $rtt_us us"; fi

@@ -197,6 +197,11 @@ start_all_agents() {
   for ((first = 1; first <= uavs; first += per_process)); do ids+=("$first"); done
   [ "$order" = reverse ] && ids=($(printf '%s\n' "${ids[@]}" | sort -rn))
   for first in "${ids[@]}"; do
+    # A world that already ended (its time limit, during a slow start of hundreds) needs no more agents.
+    if [ -n "${world:-}" ] && ! kill -0 "$world" 2>/dev/null; then
+      echo "run_swarm.sh: the world has ended: no more agents started" >&2
+      break
+    fi
     local last=$((first + per_process - 1))
     [ "$last" -le "$uavs" ] || last=$uavs
     start_agents "$first" "$last"
