@@ -264,10 +264,15 @@ RogueRun flyWithRogue(int domain, const std::string& name) {
     rogue.w_world.write(w);
     ++sent.n["world state NaN"];
   };
+  // Written again until agent 1 says so (3 s at most): its reader keeps the newest state of UAV 1,
+  // and the world's real one of the next tick may replace the rogue's before the agent takes it.
+  const auto warn_deadline = Clock::now() + std::chrono::seconds(3);
+  do {
+    writeWorld(rogue.status->tick);
+    run.world_state_warned =
+        waitForText(run.out + "/logs/agent-1.log", "dropped a bad sample: world state: non-finite field from UAV 1", 0.2);
+  } while (!run.world_state_warned && Clock::now() < warn_deadline);
   const auto rogue_start = Clock::now();
-  writeWorld(rogue.status->tick);
-  run.world_state_warned =
-      waitForText(run.out + "/logs/agent-1.log", "dropped a bad sample: world state: non-finite field from UAV 1", 3.0);
 
   // The rogue phase: ~20 Hz for a few seconds. Each kind of bad sample goes to its own UAV instance in
   // a cycle (ids rotate), so a keep-last-1 reader does not lose one rogue sample to the next.
