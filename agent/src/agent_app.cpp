@@ -90,7 +90,7 @@ struct Shared {
       : log(std::move(l)),
         lease(dds::leaseFromSeconds(opt.lease_s)),
         batched(opt.ids.size() > 1 && !opt.cells),
-        pp(batched ? batchedDomain(opt.dds) : opt.dds),
+        pp(batched ? dds::withWriteBatch(opt.dds) : opt.dds),
         topics(pp, lease),
         w_cmd(pp, topics.command, qos::commandWriter(lease)),
         w_req(pp, topics.slot_request, qos::claimWriter(lease)),
@@ -101,11 +101,6 @@ struct Shared {
   /// Several UAVs in one partition: they share one state writer and one neighbours' reader, and
   /// the process's writes go out in batches (Cyclone's Internal/WriteBatch), flushed once a round:
   /// K states of a tick in one packet instead of K.
-  static dds::DomainOptions batchedDomain(dds::DomainOptions d) {
-    d.config = dds::resolvedConfig(d) +
-               ",<CycloneDDS><Domain id=\"any\"><Internal><WriteBatch>true</WriteBatch></Internal></Domain></CycloneDDS>";
-    return d;
-  }
   std::shared_ptr<spdlog::logger> log;
   dds_duration_t lease;
   bool batched;
@@ -179,10 +174,10 @@ struct Shared {
       return;
     }
     if (io) {
-      dds_write_flush(io->w.get());
+      io->w.flush();
     }
-    dds_write_flush(w_cmd.get());
-    dds_write_flush(w_req.get());
+    w_cmd.flush();
+    w_req.flush();
   }
 };
 

@@ -78,12 +78,12 @@ struct Rogue {
         t_state(pp, qos::state()),
         t_cmd(pp, qos::command()),
         t_world(pp, qos::state()),
-        r_status(pp, t_status, qos::status()),
         // Where the real agents' states go (one partition), and the world's states (batched, filtered by id): a
         // rogue on the domain can find both (discovery tells every partition; issue 11 is the cure).
         s_state(pp, dds::Qos().partition({interest::kOnePartition})),
         p_state(pp, dds::Qos().partition({interest::kOnePartition})),
         p_world(pp, dds::Qos().partition({interest::kWorldPartition})),
+        r_status(pp, t_status, qos::status()),
         r_state(s_state, t_state, qos::neighbourState()),
         w_state(p_state, t_state, qos::neighbourState()),
         w_cmd(pp, t_cmd, qos::command()),

@@ -54,8 +54,6 @@ std::string cellPartition(const Cell& c);
 inline const char* kWorldPartition = "swarmnet.world";
 /// The one partition of every UAV state when cells are off.
 inline const char* kOnePartition = "swarmnet.states";
-/// Every partition (the readers of UAV states that hear every cell, e.g. the world before the start).
-inline const char* kAnyPartition = "*";
 
 /// One UAV's cell, with hysteresis.
 class CellTracker {

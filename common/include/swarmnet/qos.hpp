@@ -11,13 +11,13 @@ constexpr dds_duration_t kDefaultLease = DDS_SECS(1);
 dds::Qos mission();
 /// Route: reliable, transient-local, keep-last 1.
 dds::Qos route();
-/// UAV states (agent's and world's): reliable, transient-local, keep-last 1 per UAV, automatic
-/// liveliness `lease`. Transient-local so that an agent that joins mid-run gets every neighbour's
-/// newest state at once (in lock-step it may have been written before the new reader matched).
+/// The world's UAV states: reliable, transient-local, keep-last 1 per UAV, automatic liveliness
+/// `lease`. Transient-local so that an agent that joins mid-run gets its UAV's newest state at once
+/// (in lock-step it may have been written before the new reader matched).
 dds::Qos state(dds_duration_t lease = kDefaultLease);
-/// Agents' UAV states for their neighbours (in the partition of the UAV's cell): reliable,
-/// transient-local, keep-last 1 per UAV, no liveliness lease and no dispose when a writer goes.
-/// A UAV's writer changes with its cell (interest.hpp); who is gone is the swarm status's to say
+/// Agents' UAV states for their neighbours: best-effort, volatile, keep-last 1 per UAV, no
+/// liveliness lease and no dispose when a writer goes (idl/UavState.idl says why). With --cells a
+/// UAV's writer changes with its cell (interest.hpp); who is gone is the swarm status's to say
 /// (the world learns it from the slot request's lease), so no lease is needed here. (Cyclone
 /// 0.10.2 also loses a remote participant's lease when one of its leased writers is deleted:
 /// seen here as every agent that changed cells taken for dead.)
