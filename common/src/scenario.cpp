@@ -18,6 +18,14 @@ namespace swarmnet {
 
 const char* toString(ClockMode m) { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
 const char* toString(CostMode m) { return m == CostMode::Paper ? "paper" : "safe"; }
+const char* toString(ThreatEvent::Kind k) {
+  switch (k) {
+    case ThreatEvent::Kind::Add: return "add_threat";
+    case ThreatEvent::Kind::Remove: return "remove_threat";
+    case ThreatEvent::Kind::Move: return "move_threat";
+  }
+  return "?";
+}
 
 // The behaviour parameter table (swarmnet/params.hpp). It lives here, with its only reader, so
 // that the scenario loader stays this one file (tests/fuzz builds it from scenario.cpp alone).
@@ -166,6 +174,16 @@ class Reader {
     return {number(node[0], key + "[0]"), number(node[1], key + "[1]")};
   }
 
+  /// A threat id: a whole number >= 1 (the range is checked by validateScenario()).
+  std::uint32_t threatId(const YAML::Node& node, const std::string& key) const {
+    const double v = number(node, key);
+    if (v < 1 || v > 4.0e9 || v != std::floor(v)) {
+      fail(key, "expected a threat id (1, 2, ...: the scenario's threats in order, then the added ones), got '" +
+                    node.Scalar() + "'", &node);
+    }
+    return static_cast<std::uint32_t>(v);
+  }
+
   YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& name) const {
     const YAML::Node n = map[name];
     if (!n) {
@@ -216,6 +234,50 @@ void readBehaviorParams(const Reader& r, const YAML::Node& map, const std::strin
 
 } // namespace
 
+// events: [{t: 5, add_threat: [x, y, r]}, {t: 9, remove_threat: ID}, {t: 0, move_threat: {id: ID, velocity: [vx, vy]}}]
+// Ids of added threats are given here, in list order; validateScenario() checks the rest.
+void readEvents(const Reader& r, const YAML::Node& ev, Scenario& s) {
+  if (!ev.IsSequence()) {
+    r.fail("events", "expected a list of {t: T, add_threat | remove_threat | move_threat: ...}", &ev);
+  }
+  std::uint32_t next_id = static_cast<std::uint32_t>(s.threats.size()) + 1;
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    const std::string key = "events[" + std::to_string(i) + "]";
+    const YAML::Node e = ev[i];
+    r.checkKeys(e, key, {"t", "add_threat", "remove_threat", "move_threat"});
+    ThreatEvent out;
+    out.t = r.number(e, key, "t", true, 0.0);
+    const int actions = (e["add_threat"] ? 1 : 0) + (e["remove_threat"] ? 1 : 0) + (e["move_threat"] ? 1 : 0);
+    if (actions != 1) {
+      r.fail(key, "expected exactly one of add_threat, remove_threat, move_threat", &e);
+    }
+    if (const YAML::Node a = e["add_threat"]) {
+      const std::string k = key + ".add_threat";
+      if (!a.IsSequence() || a.size() != 3) {
+        r.fail(k, "expected [x, y, radius]", &a);
+      }
+      out.kind = ThreatEvent::Kind::Add;
+      out.threat.center = {r.number(a[0], k + "[0]"), r.number(a[1], k + "[1]")};
+      out.threat.radius = r.number(a[2], k + "[2]");
+      out.id = next_id++;
+    } else if (const YAML::Node rm = e["remove_threat"]) {
+      out.kind = ThreatEvent::Kind::Remove;
+      out.id = r.threatId(rm, key + ".remove_threat");
+    } else {
+      const YAML::Node m = e["move_threat"];
+      const std::string k = key + ".move_threat";
+      if (!m.IsMap()) {
+        r.fail(k, "expected {id: ID, velocity: [vx, vy]}", &m);
+      }
+      r.checkKeys(m, k, {"id", "velocity"});
+      out.kind = ThreatEvent::Kind::Move;
+      out.id = r.threatId(r.required(m, k, "id"), k + ".id");
+      out.velocity = r.point(r.required(m, k, "velocity"), k + ".velocity");
+    }
+    s.events.push_back(out);
+  }
+}
+
 Scenario parseScenario(const std::string& text, const std::string& source) {
   Reader r(source);
   YAML::Node root;
@@ -232,7 +294,7 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   if (!root.IsMap()) {
     r.fail("", "expected a mapping with keys world, threats, target, uavs at the top level", &root);
   }
-  r.checkKeys(root, "", {"name", "clock", "world", "threats", "target", "uavs", "planner", "behavior"});
+  r.checkKeys(root, "", {"name", "clock", "world", "threats", "target", "uavs", "planner", "behavior", "events"});
 
   Scenario s;
   s.source = source;
@@ -308,9 +370,80 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
     readBehaviorParams(r, b, "behavior", "", s.behavior);
   }
 
+  if (const YAML::Node ev = root["events"]) {
+    readEvents(r, ev, s);
+  }
+
   validateScenario(s);
   return s;
 }
+
+namespace {
+
+// The events in time order; each removes or moves a threat that exists by then; added threats get
+// the next ids in list order; a threat that the target or its own start would lie in is refused as
+// the scenario's own threats are.
+template <class Fail>
+void validateEvents(Scenario& s, const Fail& fail) {
+  if (!s.events.empty()) {
+    // Until the world flies them (issue 10 in progress), say so rather than ignore them silently.
+    s.warnings.push_back("events: " + std::to_string(s.events.size()) +
+                         " threat event(s) validated but not flown yet: the threats stay as listed");
+  }
+  std::vector<bool> alive(s.threats.size(), true); // index = threat id - 1
+  double last_t = 0.0;
+  for (std::size_t i = 0; i < s.events.size(); ++i) {
+    const ThreatEvent& e = s.events[i];
+    const std::string key = "events[" + std::to_string(i) + "]";
+    if (!std::isfinite(e.t) || e.t < 0.0) {
+      fail(key + ".t", "must be a finite number >= 0, got " + std::to_string(e.t));
+    }
+    if (e.t < last_t) {
+      fail(key + ".t", "events must be listed in time order: " + std::to_string(e.t) + " s comes after " +
+                           std::to_string(last_t) + " s");
+    }
+    last_t = e.t;
+    if (e.t > s.world.duration) {
+      s.warnings.push_back(key + " at t = " + std::to_string(e.t) + " s lies after world.duration; it never happens");
+    }
+    const std::string what = key + "." + toString(e.kind);
+    switch (e.kind) {
+      case ThreatEvent::Kind::Add:
+        if (e.id != alive.size() + 1) {
+          fail(what, "added threat has id " + std::to_string(e.id) + ", expected " + std::to_string(alive.size() + 1) +
+                         " (the scenario's threats, then the added ones in list order)");
+        }
+        if (!isFinite(e.threat.center)) {
+          fail(what, "centre must be finite");
+        }
+        if (!std::isfinite(e.threat.radius) || !(e.threat.radius > 0.0)) {
+          fail(what + "[2]", "must be a finite number > 0, got " + std::to_string(e.threat.radius));
+        }
+        if ((s.target - e.threat.center).norm() <= e.threat.radius) {
+          fail(what, "the target lies inside the added threat " + std::to_string(e.id));
+        }
+        alive.push_back(true);
+        break;
+      case ThreatEvent::Kind::Remove:
+      case ThreatEvent::Kind::Move:
+        if (e.id < 1 || e.id > alive.size()) {
+          fail(what, "no threat " + std::to_string(e.id) + " at t = " + std::to_string(e.t) + " s (threats 1.." +
+                         std::to_string(alive.size()) + " exist by then)");
+        }
+        if (!alive[e.id - 1]) {
+          fail(what, "threat " + std::to_string(e.id) + " was removed before t = " + std::to_string(e.t) + " s");
+        }
+        if (e.kind == ThreatEvent::Kind::Remove) {
+          alive[e.id - 1] = false;
+        } else if (!isFinite(e.velocity)) {
+          fail(what + ".velocity", "must be finite");
+        }
+        break;
+    }
+  }
+}
+
+} // namespace
 
 void validateScenario(Scenario& s) {
   const std::string& src = s.source.empty() ? std::string("scenario") : s.source;
@@ -384,6 +517,7 @@ void validateScenario(Scenario& s) {
   if (b.sense_radius <= b.desired_distance) {
     fail("behavior.r", "the sense radius must be larger than behavior.d");
   }
+  validateEvents(s, fail);
 }
 
 Scenario loadScenarioFile(const std::string& path) {

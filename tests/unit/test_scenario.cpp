@@ -237,3 +237,61 @@ TEST_CASE("unknown behaviour keys list the table's keys of that mapping alphabet
   CHECK(errorOf(kGood + "behavior: {d: 30, r: 20}\n") ==
         "bad.yaml: key 'behavior.r': the sense radius must be larger than behavior.d");
 }
+
+TEST_CASE("threat events: add, remove and move parse with ids in list order", "[scenario][events]") {
+  using Kind = swarmnet::ThreatEvent::Kind;
+  const auto s = parseScenario(kGood + R"(events:
+  - {t: 0, move_threat: {id: 1, velocity: [0, 2.5]}}
+  - {t: 5, add_threat: [40, 5, 6]}
+  - {t: 5, add_threat: [60, -5, 4]}
+  - {t: 9.5, remove_threat: 2}
+  - {t: 12, move_threat: {id: 3, velocity: [-1, 0]}}
+)", "good.yaml");
+  REQUIRE(s.events.size() == 5);
+  CHECK(s.events[0].kind == Kind::Move);
+  CHECK(s.events[0].id == 1);
+  CHECK(s.events[0].velocity == swarmnet::Vec2(0, 2.5));
+  CHECK(s.events[1].kind == Kind::Add);
+  CHECK(s.events[1].id == 2); // after the scenario's one threat
+  CHECK(s.events[1].threat.center == swarmnet::Vec2(40, 5));
+  CHECK(s.events[1].threat.radius == 6);
+  CHECK(s.events[2].id == 3);
+  CHECK(s.events[3].kind == Kind::Remove);
+  CHECK(s.events[3].id == 2);
+  CHECK(s.events[3].t == 9.5);
+  CHECK(s.events[4].id == 3);
+  CHECK(parseScenario(kGood, "good.yaml").events.empty());
+}
+
+TEST_CASE("bad threat events are rejected naming the event and the problem", "[scenario][events]") {
+  auto ev = [](const std::string& list) { return errorOf(kGood + "events:\n" + list); };
+  CHECK_THAT(ev("  - {add_threat: [1, 2, 3]}\n"), Contains("events[0].t") && Contains("missing"));
+  CHECK_THAT(ev("  - {t: -1, add_threat: [40, 2, 3]}\n"), Contains("events[0].t") && Contains(">= 0"));
+  CHECK_THAT(ev("  - {t: 1}\n"), Contains("events[0]") && Contains("exactly one of"));
+  CHECK_THAT(ev("  - {t: 1, add_threat: [40, 2, 3], remove_threat: 1}\n"), Contains("events[0]") && Contains("exactly one of"));
+  CHECK_THAT(ev("  - {t: 1, spawn: [1, 2, 3]}\n"), Contains("events[0].spawn") && Contains("unknown key"));
+  CHECK_THAT(ev("  - {t: 1, add_threat: [40, 2]}\n"), Contains("events[0].add_threat") && Contains("[x, y, radius]"));
+  CHECK_THAT(ev("  - {t: 1, add_threat: [40, 2, 0]}\n"), Contains("events[0].add_threat[2]") && Contains("> 0"));
+  CHECK_THAT(ev("  - {t: 1, add_threat: [98, 0, 5]}\n"), Contains("events[0].add_threat") && Contains("target lies inside"));
+  CHECK_THAT(ev("  - {t: 1, remove_threat: 2}\n"), Contains("events[0].remove_threat") && Contains("no threat 2"));
+  CHECK_THAT(ev("  - {t: 1, remove_threat: 0}\n"), Contains("events[0].remove_threat") && Contains("threat id"));
+  CHECK_THAT(ev("  - {t: 1, remove_threat: 1.5}\n"), Contains("events[0].remove_threat") && Contains("threat id"));
+  CHECK_THAT(ev("  - {t: 1, remove_threat: 1}\n  - {t: 2, remove_threat: 1}\n"),
+             Contains("events[1].remove_threat") && Contains("was removed"));
+  CHECK_THAT(ev("  - {t: 1, remove_threat: 1}\n  - {t: 2, move_threat: {id: 1, velocity: [1, 0]}}\n"),
+             Contains("events[1].move_threat") && Contains("was removed"));
+  CHECK_THAT(ev("  - {t: 2, add_threat: [40, 2, 3]}\n  - {t: 1, remove_threat: 2}\n"),
+             Contains("events[1].t") && Contains("time order"));
+  CHECK_THAT(ev("  - {t: 1, move_threat: {id: 1}}\n"), Contains("events[0].move_threat.velocity") && Contains("missing"));
+  CHECK_THAT(ev("  - {t: 1, move_threat: {id: 1, velocity: [.nan, 0]}}\n"), Contains("events[0].move_threat.velocity"));
+  CHECK_THAT(ev("  - {t: 1, move_threat: {id: 1, velocity: [1, 0], speed: 3}}\n"), Contains("speed") && Contains("unknown key"));
+  CHECK_THAT(ev("  - {t: 1, move_threat: [1, 0]}\n"), Contains("events[0].move_threat") && Contains("{id: ID"));
+  CHECK_THAT(errorOf(kGood + "events: {t: 1}\n"), Contains("events") && Contains("expected a list"));
+  // One after the duration is allowed, with a warning.
+  const auto s = parseScenario(kGood + "events:\n  - {t: 100, remove_threat: 1}\n", "good.yaml");
+  bool told = false;
+  for (const auto& w : s.warnings) {
+    told = told || (w.find("events[0]") != std::string::npos && w.find("never happens") != std::string::npos);
+  }
+  CHECK(told);
+}

@@ -69,6 +69,20 @@ struct BehaviorParams {
   double w_settle = 1.0;
 };
 
+/// A change of the threat picture during the flight (scenario `events:`, docs/running.md).
+/// Threat ids: 1..M for the scenario's `threats` in order, then M+1, M+2, ... for the added
+/// threats in the order of the events list.
+struct ThreatEvent {
+  enum class Kind { Add, Remove, Move };
+  double t = 0.0;               ///< [s] simulated time: in effect for every tick at t or later
+  Kind kind = Kind::Add;
+  std::uint32_t id = 0;         ///< the threat: the one added (its new id), removed or set moving
+  Threat threat;                ///< Add: the new disc
+  Vec2 velocity = Vec2::Zero(); ///< [m/s] Move: the threat's velocity from t on (0: it stops)
+};
+
+const char* toString(ThreatEvent::Kind k);
+
 struct Scenario {
   std::string name;            ///< from the file's `name`, else the file's stem
   std::string source;          ///< path the scenario was read from
@@ -79,6 +93,7 @@ struct Scenario {
   std::vector<Vec2> uavs;      ///< start positions, UAV id = index + 1
   PlannerParams planner;
   BehaviorParams behavior;
+  std::vector<ThreatEvent> events;   ///< in time order (non-decreasing t), as the file lists them
   std::vector<std::string> warnings; ///< things worth telling the user that are not errors
 };
 

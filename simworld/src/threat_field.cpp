@@ -1,0 +1,108 @@
+#include "swarmnet/world/threat_field.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace swarmnet::world {
+
+ThreatField::ThreatField(const std::vector<Threat>& initial, const std::vector<ThreatEvent>& events) : events_(events) {
+  tracks_.reserve(initial.size() + events.size());
+  for (std::size_t i = 0; i < initial.size(); ++i) {
+    Track t;
+    t.id = static_cast<std::uint32_t>(i + 1);
+    t.base = initial[i].center;
+    t.radius = initial[i].radius;
+    tracks_.push_back(t);
+  }
+  double last = 0.0;
+  std::size_t known = initial.size();
+  for (const auto& e : events_) {
+    if (!(e.t >= last)) {
+      throw std::invalid_argument("threat events out of time order at t = " + std::to_string(e.t) + " s");
+    }
+    last = e.t;
+    if (e.kind == ThreatEvent::Kind::Add) {
+      if (e.id != known + 1) {
+        throw std::invalid_argument("added threat id " + std::to_string(e.id) + ", expected " + std::to_string(known + 1));
+      }
+      ++known;
+    } else if (e.id < 1 || e.id > known) {
+      throw std::invalid_argument(std::string(toString(e.kind)) + " of unknown threat " + std::to_string(e.id));
+    }
+  }
+  refresh();
+}
+
+void ThreatField::apply(const ThreatEvent& e) {
+  switch (e.kind) {
+    case ThreatEvent::Kind::Add: {
+      Track t;
+      t.id = e.id;
+      t.base = e.threat.center;
+      t.base_t = e.t;
+      t.radius = e.threat.radius;
+      tracks_.push_back(t);
+      break;
+    }
+    case ThreatEvent::Kind::Remove:
+      tracks_[e.id - 1].alive = false;
+      break;
+    case ThreatEvent::Kind::Move: {
+      Track& t = tracks_[e.id - 1];
+      t.base += t.velocity * (e.t - t.base_t); // where it is when its velocity changes
+      t.base_t = e.t;
+      t.velocity = e.velocity;
+      break;
+    }
+  }
+  ++version_;
+}
+
+bool ThreatField::update(double t) {
+  if (!(t >= time_)) {
+    throw std::invalid_argument("threat picture asked for t = " + std::to_string(t) + " s, before its time " +
+                                std::to_string(time_) + " s");
+  }
+  time_ = t;
+  const std::uint32_t before = version_;
+  while (next_event_ < events_.size() && events_[next_event_].t <= t + kEventTimeTolerance) {
+    apply(events_[next_event_++]);
+  }
+  refresh();
+  return version_ != before;
+}
+
+void ThreatField::refresh() {
+  live_.clear();
+  for (const auto& t : tracks_) {
+    if (!t.alive) {
+      continue;
+    }
+    LiveThreat l;
+    l.id = t.id;
+    l.disc.center = t.base + t.velocity * (time_ - t.base_t);
+    l.disc.radius = t.radius;
+    l.velocity = t.velocity;
+    live_.push_back(l);
+  }
+}
+
+std::vector<Threat> ThreatField::discs() const {
+  std::vector<Threat> out;
+  out.reserve(live_.size());
+  for (const auto& l : live_) {
+    out.push_back(l.disc);
+  }
+  return out;
+}
+
+bool ThreatField::moving() const {
+  for (const auto& l : live_) {
+    if (l.velocity != Vec2::Zero()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+} // namespace swarmnet::world
