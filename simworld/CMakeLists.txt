@@ -4,7 +4,7 @@ add_library(swarmnet_world_core STATIC
   src/hazards.cpp
   src/sim_world.cpp
   src/slot_authority.cpp
-  src/threat_field.cpp
+  src/threat_picture.cpp
   src/metrics.cpp
   src/report.cpp
   src/output_util.cpp)

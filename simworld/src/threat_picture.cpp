@@ -1,11 +1,11 @@
-#include "swarmnet/world/threat_field.hpp"
+#include "swarmnet/world/threat_picture.hpp"
 
 #include <stdexcept>
 #include <string>
 
 namespace swarmnet::world {
 
-ThreatField::ThreatField(const std::vector<Threat>& initial, const std::vector<ThreatEvent>& events) : events_(events) {
+ThreatPicture::ThreatPicture(const std::vector<Threat>& initial, const std::vector<ThreatEvent>& events) : events_(events) {
   tracks_.reserve(initial.size() + events.size());
   for (std::size_t i = 0; i < initial.size(); ++i) {
     Track t;
@@ -33,7 +33,7 @@ ThreatField::ThreatField(const std::vector<Threat>& initial, const std::vector<T
   refresh();
 }
 
-void ThreatField::apply(const ThreatEvent& e) {
+void ThreatPicture::apply(const ThreatEvent& e) {
   switch (e.kind) {
     case ThreatEvent::Kind::Add: {
       Track t;
@@ -58,7 +58,7 @@ void ThreatField::apply(const ThreatEvent& e) {
   ++version_;
 }
 
-bool ThreatField::update(double t) {
+bool ThreatPicture::update(double t) {
   if (!(t >= time_)) {
     throw std::invalid_argument("threat picture asked for t = " + std::to_string(t) + " s, before its time " +
                                 std::to_string(time_) + " s");
@@ -72,7 +72,7 @@ bool ThreatField::update(double t) {
   return version_ != before;
 }
 
-void ThreatField::refresh() {
+void ThreatPicture::refresh() {
   live_.clear();
   for (const auto& t : tracks_) {
     if (!t.alive) {
@@ -87,7 +87,7 @@ void ThreatField::refresh() {
   }
 }
 
-std::vector<Threat> ThreatField::discs() const {
+std::vector<Threat> ThreatPicture::discs() const {
   std::vector<Threat> out;
   out.reserve(live_.size());
   for (const auto& l : live_) {
@@ -96,7 +96,7 @@ std::vector<Threat> ThreatField::discs() const {
   return out;
 }
 
-bool ThreatField::moving() const {
+bool ThreatPicture::moving() const {
   for (const auto& l : live_) {
     if (l.velocity != Vec2::Zero()) {
       return true;

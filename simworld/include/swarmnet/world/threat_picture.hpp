@@ -23,12 +23,12 @@ struct LiveThreat {
   Vec2 velocity = Vec2::Zero(); ///< [m/s]
 };
 
-class ThreatField {
+class ThreatPicture {
  public:
   /// Throws std::invalid_argument for events that validateScenario() would refuse (it is the
   /// caller's to have validated them; this is the last guard).
-  ThreatField(const std::vector<Threat>& initial, const std::vector<ThreatEvent>& events);
-  explicit ThreatField(const Scenario& s) : ThreatField(s.threats, s.events) {}
+  ThreatPicture(const std::vector<Threat>& initial, const std::vector<ThreatEvent>& events);
+  explicit ThreatPicture(const Scenario& s) : ThreatPicture(s.threats, s.events) {}
 
   /// Moves the picture to time t (non-decreasing; throws std::invalid_argument otherwise): applies
   /// every event due by then and moves the moving threats. Returns true when an event was applied

@@ -1,5 +1,5 @@
 // The live threat picture: events applied at their times, threats moving in closed form.
-#include "swarmnet/world/threat_field.hpp"
+#include "swarmnet/world/threat_picture.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -8,7 +8,7 @@
 using swarmnet::Threat;
 using swarmnet::ThreatEvent;
 using swarmnet::Vec2;
-using swarmnet::world::ThreatField;
+using swarmnet::world::ThreatPicture;
 
 namespace {
 ThreatEvent add(double t, std::uint32_t id, Vec2 c, double r) {
@@ -36,8 +36,8 @@ ThreatEvent move(double t, std::uint32_t id, Vec2 v) {
 }
 } // namespace
 
-TEST_CASE("threat field: events take effect at their time, versions count them", "[threat_field]") {
-  ThreatField f({{Vec2(0, 0), 10}, {Vec2(50, 0), 5}}, {add(5.0, 3, Vec2(20, 20), 4), remove(9.0, 1)});
+TEST_CASE("threat picture: events take effect at their time, versions count them", "[threat_picture]") {
+  ThreatPicture f({{Vec2(0, 0), 10}, {Vec2(50, 0), 5}}, {add(5.0, 3, Vec2(20, 20), 4), remove(9.0, 1)});
   REQUIRE(f.threats().size() == 2);
   CHECK(f.version() == 1);
   CHECK(f.pendingEvents() == 2);
@@ -60,15 +60,15 @@ TEST_CASE("threat field: events take effect at their time, versions count them",
   CHECK_THROWS_AS(f.update(8.0), std::invalid_argument); // time runs forwards only
 }
 
-TEST_CASE("threat field: two events at the same time are one update", "[threat_field]") {
-  ThreatField f({{Vec2(0, 0), 10}}, {add(2.0, 2, Vec2(30, 0), 3), add(2.0, 3, Vec2(60, 0), 3)});
+TEST_CASE("threat picture: two events at the same time are one update", "[threat_picture]") {
+  ThreatPicture f({{Vec2(0, 0), 10}}, {add(2.0, 2, Vec2(30, 0), 3), add(2.0, 3, Vec2(60, 0), 3)});
   CHECK(f.update(2.0));
   CHECK(f.threats().size() == 3);
   CHECK(f.version() == 3);
 }
 
-TEST_CASE("threat field: a moving threat's centre is c0 + v (t - t0), piecewise", "[threat_field]") {
-  ThreatField f({{Vec2(0, 0), 10}}, {move(1.0, 1, Vec2(2, -1)), move(4.0, 1, Vec2(0, 3)), move(6.0, 1, Vec2::Zero())});
+TEST_CASE("threat picture: a moving threat's centre is c0 + v (t - t0), piecewise", "[threat_picture]") {
+  ThreatPicture f({{Vec2(0, 0), 10}}, {move(1.0, 1, Vec2(2, -1)), move(4.0, 1, Vec2(0, 3)), move(6.0, 1, Vec2::Zero())});
   f.update(0.5);
   CHECK(f.threats()[0].disc.center == Vec2(0, 0));
   CHECK_FALSE(f.moving());
@@ -86,7 +86,7 @@ TEST_CASE("threat field: a moving threat's centre is c0 + v (t - t0), piecewise"
   CHECK(f.threats()[0].disc.radius == 10);
 }
 
-TEST_CASE("threat field: the picture does not depend on the steps it is asked at", "[threat_field][property]") {
+TEST_CASE("threat picture: the picture does not depend on the steps it is asked at", "[threat_picture][property]") {
   std::mt19937_64 rng(20261216);
   std::uniform_real_distribution<double> u(-5.0, 5.0);
   for (int trial = 0; trial < 50; ++trial) {
@@ -97,7 +97,7 @@ TEST_CASE("threat field: the picture does not depend on the steps it is asked at
       events.push_back(move(t, 1 + static_cast<std::uint32_t>(k % 2), Vec2(u(rng), u(rng))));
     }
     const std::vector<Threat> initial{{Vec2(u(rng), u(rng)), 5}, {Vec2(u(rng), u(rng)), 7}};
-    ThreatField coarse(initial, events), fine(initial, events);
+    ThreatPicture coarse(initial, events), fine(initial, events);
     const double end = t + 3.0;
     for (double s = 0.0; s <= end; s += 0.001) {
       fine.update(s);
@@ -112,8 +112,8 @@ TEST_CASE("threat field: the picture does not depend on the steps it is asked at
   }
 }
 
-TEST_CASE("threat field: events that name no threat are refused", "[threat_field]") {
-  CHECK_THROWS_AS(ThreatField({{Vec2(0, 0), 1}}, {remove(1.0, 2)}), std::invalid_argument);
-  CHECK_THROWS_AS(ThreatField({{Vec2(0, 0), 1}}, {add(1.0, 3, Vec2(5, 5), 1)}), std::invalid_argument);
-  CHECK_THROWS_AS(ThreatField({{Vec2(0, 0), 1}}, {remove(2.0, 1), move(1.0, 1, Vec2(1, 0))}), std::invalid_argument);
+TEST_CASE("threat picture: events that name no threat are refused", "[threat_picture]") {
+  CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {remove(1.0, 2)}), std::invalid_argument);
+  CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {add(1.0, 3, Vec2(5, 5), 1)}), std::invalid_argument);
+  CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {remove(2.0, 1), move(1.0, 1, Vec2(1, 0))}), std::invalid_argument);
 }
