@@ -1,5 +1,11 @@
-# Core: Voronoi graph, edge costs, Dijkstra (no DDS), unit-tested in tests/unit/test_planner.cpp.
+# Core: cost, graph, search, route I/O, k sweep (no DDS), unit-tested in tests/unit/test_planner.cpp.
 add_library(swarmnet_planner_core STATIC
+  src/config.cpp
+  src/cost.cpp
+  src/graph.cpp
+  src/search.cpp
+  src/sweep.cpp
+  src/route_io.cpp
   src/route_planner.cpp)
 target_include_directories(swarmnet_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmnet_planner_core PUBLIC swarmnet_core Boost::boost PRIVATE nlohmann_json::nlohmann_json)

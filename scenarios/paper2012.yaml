@@ -33,9 +33,11 @@ uavs:                   # [x, y] in m, UAV id = index + 1
   - [-90, -90]          # U9
   - [-77, -80]          # U10
 planner:
-  k: 0.5                # weight of the threat cost (eq. 6); the paper gives none
-  cost: safe            # safe (default) or paper (eq. 3-6 verbatim)
-  clearance: 10.0       # [m] safe mode: extra distance kept from each threat radius
+  k: 0.5                # weight of the threat cost (eq. 6); the paper gives none: chosen from the k sweep
+                        # (docs/method.md): the paper's cost keeps out of every disc for k >= 0.043
+  cost: safe            # safe (default): the paper's cost under the clearance constraint; paper: eq. 3-6 only
+  clearance: 10.0       # [m] safe mode: no route edge inside a threat disc grown by this
+  # length_scale: the unit of length of the cost [m]; left out: the mean threat radius (12.5 m here)
 behavior:
   d: 12.0               # [m] desired neighbour distance
   r: 15.0               # [m] sense radius: 1.25 d, so the mean covers the first ring of neighbours

@@ -54,6 +54,7 @@ MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(
   msg_.planner.k = s.planner.k;
   msg_.planner.mode = s.planner.mode == CostMode::Paper ? swarmnet_msg_COST_PAPER : swarmnet_msg_COST_SAFE;
   msg_.planner.clearance = s.planner.clearance;
+  msg_.planner.length_scale = s.planner.length_scale;
 #define SWARMNET_BEHAVIOR_PARAM(member, ...) msg_.behavior.member = s.behavior.member;
 #include "swarmnet/behavior_params.def"
 }
@@ -77,6 +78,7 @@ Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
   s.planner.k = msg.planner.k;
   s.planner.mode = msg.planner.mode == swarmnet_msg_COST_PAPER ? CostMode::Paper : CostMode::Safe;
   s.planner.clearance = msg.planner.clearance;
+  s.planner.length_scale = msg.planner.length_scale;
 #define SWARMNET_BEHAVIOR_PARAM(member, ...) s.behavior.member = msg.behavior.member;
 #include "swarmnet/behavior_params.def"
   validateScenario(s);
@@ -97,6 +99,7 @@ RouteMessage::RouteMessage(const RouteData& r) : mode_(r.mode) {
   msg_.length = r.length;
   msg_.threat_cost = r.threat_cost;
   msg_.k = r.k;
+  msg_.length_scale = r.length_scale;
   msg_.mode = const_cast<char*>(mode_.c_str());
   msg_.voronoi_edges = {static_cast<uint32_t>(edges_.size()), static_cast<uint32_t>(edges_.size()), edges_.data(), false};
 }
@@ -109,6 +112,7 @@ std::optional<RouteData> routeFromMsg(const swarmnet_msg_Route& m, std::string* 
   r.length = m.length;
   r.threat_cost = m.threat_cost;
   r.k = m.k;
+  r.length_scale = m.length_scale;
   r.mode = m.mode != nullptr ? m.mode : "";
   for (uint32_t i = 0; i < m.waypoints._length; ++i) {
     const Vec2 p = toVec2(m.waypoints._buffer[i]);

@@ -288,9 +288,16 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   }
 
   if (const YAML::Node p = root["planner"]) {
-    r.checkKeys(p, "planner", {"k", "cost", "clearance"});
+    r.checkKeys(p, "planner", {"k", "cost", "clearance", "length_scale"});
     s.planner.k = r.number(p, "planner", "k", false, s.planner.k);
     s.planner.clearance = r.number(p, "planner", "clearance", false, s.planner.clearance);
+    if (const YAML::Node ls = p["length_scale"]) {
+      s.planner.length_scale = r.number(p, "planner", "length_scale", false, 0.0); // finite, else it fails
+      if (!(s.planner.length_scale > 0.0)) {
+        r.fail("planner.length_scale",
+               "must be a finite number > 0 [m] (leave the key out for the mean threat radius), got " + ls.Scalar(), &ls);
+      }
+    }
     if (p["cost"]) {
       const YAML::Node cn = p["cost"];
       const auto c = r.text(cn, "planner.cost");
@@ -372,6 +379,7 @@ void validateScenario(Scenario& s) {
     fail("planner.k", "must lie in [0, 1], got " + std::to_string(s.planner.k));
   }
   nonNegative(s.planner.clearance, "planner.clearance");
+  nonNegative(s.planner.length_scale, "planner.length_scale"); // 0: the mean threat radius
   const auto& b = s.behavior;
   for (const auto& p : behaviorParamTable()) {
     const std::string key = std::string("behavior.") + p.yaml_key;

@@ -1,73 +1,164 @@
 // swarm-planner: the top level. Plans the swarm route from the mission (or, with --plan-only,
-// from a scenario file with no DDS at all) and publishes it.
+// from a scenario file with no DDS at all) and publishes it; --sweep-k lists the trade-off front.
 #include "swarmnet/cli.hpp"
 #include "swarmnet/logging.hpp"
 #include "swarmnet/planner/planner_app.hpp"
 #include "swarmnet/planner/route_planner.hpp"
+#include "swarmnet/planner/sweep.hpp"
 #include "swarmnet/shutdown.hpp"
 
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <fstream>
 #include <iostream>
+
+namespace {
+
+using swarmnet::planner::PlannerOptions;
+
+/// The scenario with the command line's overrides.
+swarmnet::Scenario loadWithOverrides(const std::string& path, const PlannerOptions& opt) {
+  auto s = swarmnet::loadScenarioFile(path);
+  if (opt.cost) {
+    s.planner.mode = *opt.cost;
+  }
+  if (opt.k) {
+    s.planner.k = *opt.k;
+  }
+  if (opt.length_scale) {
+    s.planner.length_scale = *opt.length_scale;
+  }
+  return s;
+}
+
+swarmnet::planner::PlannerConfig configOf(const swarmnet::Scenario& s, const PlannerOptions& opt) {
+  auto c = swarmnet::planner::PlannerConfig::from(s.planner);
+  c.exact = opt.exact;
+  c.cutoff_tolerance = opt.cutoff_tolerance;
+  return c;
+}
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+int planOnly(const std::string& path, const PlannerOptions& opt, bool timing) {
+  const auto t0 = Clock::now();
+  const std::clock_t c0 = std::clock();
+  const auto s = loadWithOverrides(path, opt);
+  const auto t1 = Clock::now();
+  const std::clock_t c1 = std::clock();
+  const auto route = swarmnet::planner::plan(s.threats, swarmnet::swarmStart(s), s.target, configOf(s, opt));
+  if (timing) {
+    const double cpu_ms = 1000.0 / CLOCKS_PER_SEC;
+    std::cerr << "swarm-planner: " << s.threats.size() << " threats: load " << std::chrono::duration<double, std::milli>(t1 - t0).count()
+              << " ms (cpu " << static_cast<double>(c1 - c0) * cpu_ms << " ms), plan " << msSince(t1) << " ms (cpu "
+              << static_cast<double>(std::clock() - c1) * cpu_ms << " ms)\n";
+  }
+  if (!route.found) {
+    std::cerr << "swarm-planner: error: " << path << ": no route from the start to the target\n";
+    return 1;
+  }
+  std::cout << swarmnet::planner::toJson(route) << std::endl;
+  return 0;
+}
+
+int sweep(const std::string& path, const PlannerOptions& opt, int steps, const std::string& svg_path) {
+  const auto s = loadWithOverrides(path, opt);
+  const auto sw = swarmnet::planner::sweepK(s.threats, swarmnet::swarmStart(s), s.target, configOf(s, opt), steps);
+  if (sw.entries.empty()) {
+    std::cerr << "swarm-planner: error: " << path << ": no route from the start to the target\n";
+    return 1;
+  }
+  std::ofstream out(svg_path);
+  out << swarmnet::planner::sweepSvg(sw, s.threats, s.name + ": optimal routes for k from 0 to 1");
+  out.close();
+  if (!out) {
+    std::cerr << "swarm-planner: error: cannot write '" << svg_path << "'\n";
+    return 1;
+  }
+  std::cout << swarmnet::planner::sweepJson(sw) << std::endl;
+  return 0;
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
   swarmnet::ShutdownSignal shutdown; // first: blocks SIGINT/SIGTERM before any thread starts
   return swarmnet::cli::guarded("swarm-planner", [&] {
     namespace po = boost::program_options;
     swarmnet::cli::CommonOptions common;
-    swarmnet::planner::PlannerOptions opt;
+    PlannerOptions opt;
     std::string scenario_path;
     std::string cost;
+    std::string svg_path = "k-sweep.svg";
     double k = -1.0;
+    double length_scale = -1.0;
+    int steps = 100;
     bool plan_only = false;
+    bool sweep_k = false;
+    bool timing = false;
     po::options_description desc("swarm-planner options");
     desc.add_options()
         ("plan-only", po::bool_switch(&plan_only), "plan from --scenario without DDS and print the route as JSON")
-        ("scenario", po::value<std::string>(&scenario_path), "scenario YAML file (with --plan-only)")
-        ("cost", po::value<std::string>(&cost), "cost mode: paper (eq. 3-6 verbatim) or safe (default: the mission's)")
+        ("scenario", po::value<std::string>(&scenario_path), "scenario YAML file (with --plan-only or --sweep-k)")
+        ("cost", po::value<std::string>(&cost), "cost mode: paper (eq. 3-6 on the paper's graph) or safe (the same cost under the clearance constraint; default: the mission's)")
         ("k", po::value<double>(&k), "weight of the threat cost, 0..1 (default: the mission's)")
+        ("length-scale", po::value<double>(&length_scale), "[m] unit of length of the cost, > 0 (default: the mission's planner.length_scale, else the mean threat radius)")
+        ("cutoff-tolerance", po::value<double>(&opt.cutoff_tolerance), "fast mode: relative bound on the part of each edge's threat sum left out before the exact refinement, in (0, 1] (default 0.1; the route does not depend on it)")
+        ("exact", po::bool_switch(&opt.exact), "sum the threat cost over every threat for every edge (the reference; slow for large fields)")
+        ("sweep-k", po::bool_switch(&sweep_k), "with --scenario, no DDS: print every distinct optimal route for k from 0 to 1 as JSON and draw the front (--svg)")
+        ("steps", po::value<int>(&steps), "--sweep-k: solve at k = i/steps, i = 0..steps, then between neighbouring routes (default 100)")
+        ("svg", po::value<std::string>(&svg_path), "--sweep-k: the SVG file to write (default k-sweep.svg)")
+        ("timing", po::bool_switch(&timing), "--plan-only: print the time to load the scenario and to plan on stderr")
         ("persist", po::bool_switch(&opt.persist), "stay up after the run finishes and plan the next mission");
     swarmnet::cli::addCommonOptions(desc, common);
-    const char* synopsis = "[--plan-only --scenario FILE] [--cost paper|safe] [--k K] [--domain N]";
+    const char* synopsis =
+        "[--plan-only --scenario FILE | --sweep-k --scenario FILE [--steps N] [--svg FILE]] [--cost paper|safe] [--k K] "
+        "[--length-scale S] [--exact] [--domain N]";
     if (const int rc = swarmnet::cli::parse("swarm-planner", synopsis, desc, argc, argv, common); rc >= 0) {
       return rc;
     }
+    auto usage = [&](const std::string& message) { return swarmnet::cli::usageError("swarm-planner", synopsis, message); };
     if (!cost.empty()) {
       if (cost == "paper") {
         opt.cost = swarmnet::CostMode::Paper;
       } else if (cost == "safe") {
         opt.cost = swarmnet::CostMode::Safe;
       } else {
-        return swarmnet::cli::usageError("swarm-planner", synopsis, std::string("option '--cost' must be paper or safe, got '") + cost + "'");
+        return usage("option '--cost' must be paper or safe, got '" + cost + "'");
       }
     }
     if (k != -1.0) {
       if (!(k >= 0.0 && k <= 1.0)) {
-        return swarmnet::cli::usageError("swarm-planner", synopsis, "option '--k' must lie in [0, 1]");
+        return usage("option '--k' must lie in [0, 1]");
       }
       opt.k = k;
     }
-    if (plan_only) {
+    if (length_scale != -1.0) {
+      if (!(std::isfinite(length_scale) && length_scale > 0.0)) {
+        return usage("option '--length-scale' must be a finite number > 0 [m]");
+      }
+      opt.length_scale = length_scale;
+    }
+    if (!(opt.cutoff_tolerance > 0.0 && opt.cutoff_tolerance <= 1.0)) {
+      return usage("option '--cutoff-tolerance' must lie in (0, 1]");
+    }
+    if (steps < 1) {
+      return usage("option '--steps' must be >= 1, got " + std::to_string(steps));
+    }
+    if (plan_only && sweep_k) {
+      return usage("give one of --plan-only and --sweep-k");
+    }
+    if (plan_only || sweep_k) {
       if (scenario_path.empty()) {
-        return swarmnet::cli::usageError("swarm-planner", synopsis, "--plan-only needs --scenario FILE");
+        return usage(std::string(plan_only ? "--plan-only" : "--sweep-k") + " needs --scenario FILE");
       }
-      auto s = swarmnet::loadScenarioFile(scenario_path);
-      if (opt.cost) {
-        s.planner.mode = *opt.cost;
-      }
-      if (opt.k) {
-        s.planner.k = *opt.k;
-      }
-      const auto route = swarmnet::planner::plan(s.threats, swarmnet::swarmStart(s), s.target,
-                                                 swarmnet::planner::PlannerConfig::from(s.planner));
-      if (!route.found) {
-        std::cerr << "swarm-planner: error: " << scenario_path << ": no route from the start to the target\n";
-        return 1;
-      }
-      std::cout << swarmnet::planner::toJson(route) << std::endl;
-      return 0;
+      return plan_only ? planOnly(scenario_path, opt, timing) : sweep(scenario_path, opt, steps, svg_path);
     }
     if (!scenario_path.empty()) {
-      return swarmnet::cli::usageError("swarm-planner", synopsis,
-                                       "--scenario goes with --plan-only; over DDS the planner reads the mission topic");
+      return usage("--scenario goes with --plan-only or --sweep-k; over DDS the planner reads the mission topic");
     }
     opt.dds = common.dds;
     auto log = swarmnet::makeLogger("planner", common.log_level);

@@ -53,7 +53,14 @@ struct PlannerApp::Impl {
     if (opt.k) {
       s.planner.k = *opt.k;
     }
+    if (opt.length_scale) {
+      s.planner.length_scale = *opt.length_scale;
+    }
     planner.setMission(s);
+    PlannerConfig config = PlannerConfig::from(s.planner);
+    config.exact = opt.exact;
+    config.cutoff_tolerance = opt.cutoff_tolerance;
+    planner.setConfig(config);
     planner.update();
     const Route& r = planner.route();
     if (!r.found) {
@@ -68,6 +75,7 @@ struct PlannerApp::Impl {
     d.length = r.length;
     d.threat_cost = r.threat_cost;
     d.k = r.k;
+    d.length_scale = r.length_scale;
     d.mode = toString(r.mode);
     d.voronoi_edges = planner.graph().voronoiSegments();
     RouteMessage msg(d);

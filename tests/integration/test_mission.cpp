@@ -142,6 +142,11 @@ TEST_CASE("swarm-planner --plan-only prints the route as JSON", "[integration][p
     CHECK(w.front().isApprox(Vec2(-80.9, -80.0), 1e-12)); // centroid of the UAVs' starts
     CHECK(w.back() == Vec2(90.0, 10.0));
     CHECK(routeClearance(w, threats) >= 0.0);
+    // Safe mode is a constraint on top of the paper's cost, and says so.
+    CHECK(j["constraint"]["kind"] == "clearance");
+    CHECK(j["constraint"]["satisfied"] == true);
+    CHECK(routeClearance(w, threats) >= j["constraint"]["clearance"].get<double>());
+    CHECK(j["length_scale"].get<double>() == 12.5); // the mean threat radius
   }
   SECTION("paper mode: cost and length equal a recomputation from the waypoints") {
     const auto res = run(SWARMNET_BUILD_DIR "/bin/swarm-planner --plan-only --cost paper --scenario " + kPaper);
@@ -150,6 +155,9 @@ TEST_CASE("swarm-planner --plan-only prints the route as JSON", "[integration][p
     CHECK(j["mode"] == "paper");
     const double k = j["k"].get<double>();
     CHECK(k == 0.5);
+    const double s = j["length_scale"].get<double>();
+    CHECK(s == 12.5); // lengths in units of the mean threat radius
+    CHECK(j["constraint"].is_null());
     const auto w = waypointsOf(j["waypoints"]);
     double length = 0.0;
     double threat = 0.0;
@@ -159,17 +167,31 @@ TEST_CASE("swarm-planner --plan-only prints the route as JSON", "[integration][p
       for (const auto& t : threats) {
         for (double f : {1.0 / 6.0, 0.5, 5.0 / 6.0}) {
           const double d = (w[i] + f * (w[i + 1] - w[i]) - t.center).norm();
-          sum += 1.0 / std::pow(d, 4);
+          sum += std::pow(s / d, 4);
         }
       }
       length += L;
-      threat += L / 10.0 * sum;
+      threat += L / s / 10.0 * sum;
     }
     CHECK(j["length"].get<double>() == Approx(length).epsilon(1e-9));
     CHECK(j["threat_cost"].get<double>() == Approx(threat).epsilon(1e-9));
-    CHECK(j["cost"].get<double>() == Approx(k * threat + (1 - k) * length).epsilon(1e-9));
-    // The verbatim paper cost is blind to the discs: its route cuts through T1, which is why the default differs.
-    CHECK(routeClearance(w, threats) < 0.0);
+    CHECK(j["cost"].get<double>() == Approx(k * threat + (1 - k) * length / s).epsilon(1e-9));
+    // In units of s the paper's cost itself keeps the route out of every disc at the default k...
+    CHECK(routeClearance(w, threats) > 0.0);
+    // ...and only k = 0 (length alone) cuts through T1.
+    const auto r0 = run(SWARMNET_BUILD_DIR "/bin/swarm-planner --plan-only --cost paper --k 0 --scenario " + kPaper);
+    REQUIRE(r0.exit_code == 0);
+    CHECK(routeClearance(waypointsOf(nlohmann::json::parse(r0.output)["waypoints"]), threats) < 0.0);
+  }
+  SECTION("--exact gives the same route") {
+    const auto a = run(SWARMNET_BUILD_DIR "/bin/swarm-planner --plan-only --cost paper --scenario " + kPaper);
+    const auto b = run(SWARMNET_BUILD_DIR "/bin/swarm-planner --plan-only --cost paper --exact --scenario " + kPaper);
+    REQUIRE(a.exit_code == 0);
+    REQUIRE(b.exit_code == 0);
+    const auto ja = nlohmann::json::parse(a.output), jb = nlohmann::json::parse(b.output);
+    CHECK(ja["waypoints"] == jb["waypoints"]);
+    CHECK(ja["cost"] == jb["cost"]);
+    CHECK(jb["exact"] == true);
   }
 }
 

@@ -96,6 +96,8 @@ TEST_CASE("defaults fill what the file leaves out", "[scenario]") {
   const auto s = parseScenario(kGood, "good.yaml");
   CHECK(s.name == "good");
   CHECK(s.planner.mode == swarmnet::CostMode::Safe);
+  CHECK(s.planner.length_scale == 0.0); // the planner's default: the mean threat radius
+  CHECK(parseScenario(kGood + "planner: {length_scale: 7.5}\n", "good.yaml").planner.length_scale == 7.5);
   CHECK(s.behavior.desired_distance == swarmnet::BehaviorParams{}.desired_distance);
 }
 
@@ -116,6 +118,11 @@ TEST_CASE("bad scenarios are rejected with the file, the key and the problem", "
   CHECK_THAT(errorOf(replace(kGood, "target: [100, 0]", "target: [100]")), Contains("target") && Contains("[x, y]"));
   CHECK_THAT(errorOf(kGood + "planner: {k: 2}\n"), Contains("planner.k"));
   CHECK_THAT(errorOf(kGood + "planner: {cost: cheap}\n"), Contains("planner.cost") && Contains("cheap"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: -2}\n"), Contains("planner.length_scale") && Contains("> 0") && Contains("-2"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: 0}\n"), Contains("planner.length_scale") && Contains("> 0"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: .nan}\n"), Contains("planner.length_scale") && Contains("finite"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: .inf}\n"), Contains("planner.length_scale") && Contains("finite"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: big}\n"), Contains("planner.length_scale") && Contains("number"));
   CHECK_THAT(errorOf(kGood + "behavior: {d: 30, r: 20}\n"), Contains("behavior.r"));
   CHECK_THAT(errorOf(kGood + "clock: sometimes\n"), Contains("clock"));
   CHECK_THAT(errorOf(replace(kGood, "threats:\n  - [0, 0, 10]", "threats: 3")), Contains("threats") && Contains("list"));
@@ -173,6 +180,13 @@ TEST_CASE("every behaviour parameter goes YAML -> scenario -> mission message ->
     CHECK(s.behavior.*table[i].member == rowValue(i));
     CHECK(back.behavior.*table[i].member == rowValue(i));
   }
+  // The planner's parameters travel too.
+  const auto p = parseScenario(kGood + "planner: {k: 0.25, cost: paper, clearance: 4, length_scale: 7.5}\n", "good.yaml");
+  const auto pb = swarmnet::scenarioFromMission(swarmnet::MissionMessage(p, 7).msg());
+  CHECK(pb.planner.k == 0.25);
+  CHECK(pb.planner.mode == swarmnet::CostMode::Paper);
+  CHECK(pb.planner.clearance == 4.0);
+  CHECK(pb.planner.length_scale == 7.5);
   // The IDL side by name, for two rows whose keys differ from their field names.
   CHECK(message.msg().behavior.desired_distance == s.behavior.desired_distance);
   CHECK(message.msg().behavior.w_path == s.behavior.w_path);

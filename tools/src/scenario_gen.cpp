@@ -311,6 +311,9 @@ std::string toYaml(const Scenario& s, const std::string& header) {
      << "  k: " << num(s.planner.k) << "\n"
      << "  cost: " << toString(s.planner.mode) << "\n"
      << "  clearance: " << num(s.planner.clearance) << "\n";
+  if (s.planner.length_scale > 0.0) {
+    os << "  length_scale: " << num(s.planner.length_scale) << "\n";
+  }
   os << "behavior:\n";
   writeBehavior(os, s.behavior, "", "  ");
   return os.str();

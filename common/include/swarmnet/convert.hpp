@@ -37,6 +37,7 @@ struct RouteData {
   std::uint32_t version = 0;
   std::vector<Vec2> waypoints;
   double cost = 0.0, length = 0.0, threat_cost = 0.0, k = 0.0;
+  double length_scale = 0.0; ///< [m] the unit of length of cost and threat_cost
   std::string mode;
   std::vector<std::pair<Vec2, Vec2>> voronoi_edges;
 };

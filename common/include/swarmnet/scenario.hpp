@@ -30,8 +30,9 @@ struct WorldParams {
 
 struct PlannerParams {
   double k = 0.5;                 ///< [-] weight of the threat cost (eq. 6)
-  CostMode mode = CostMode::Safe; ///< default: never through a threat disc when avoidable
-  double clearance = 10.0;        ///< [m] Safe mode: extra distance added to each threat radius
+  CostMode mode = CostMode::Safe; ///< default: the paper's cost under the clearance constraint
+  double clearance = 10.0;        ///< [m] Safe mode: the constraint keeps this far from each threat disc
+  double length_scale = 0.0;      ///< [m] unit of length of the cost; 0 (key absent): the mean threat radius
 };
 
 /// Bottom-level parameters. The paper gives none of them; docs/method.md says why these values.

@@ -17,6 +17,7 @@ planner:
   k: 1
   cost: paper
   clearance: 0
+  length_scale: 12.5
 behavior:
   d: 8
   r: 10

@@ -14,6 +14,9 @@ struct PlannerOptions {
   dds::DomainOptions dds;
   std::optional<CostMode> cost; ///< overrides the mission's cost mode
   std::optional<double> k;      ///< overrides the mission's k
+  std::optional<double> length_scale; ///< [m] overrides the mission's planner.length_scale
+  bool exact = false;           ///< PlannerConfig::exact
+  double cutoff_tolerance = 0.1; ///< PlannerConfig::cutoff_tolerance
   bool persist = false;         ///< stay up after the run finishes and plan the next mission
 };
 

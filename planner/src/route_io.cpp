@@ -1,0 +1,230 @@
+#include "swarmnet/planner/route_io.hpp"
+
+#include "swarmnet/planner/sweep.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+namespace swarmnet::planner {
+
+namespace {
+
+nlohmann::json points(const std::vector<Vec2>& w) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : w) {
+    a.push_back({p.x(), p.y()});
+  }
+  return a;
+}
+
+/// A short decimal for labels.
+std::string fmt(double v, int digits = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string escape(const std::string& s) {
+  std::string o;
+  for (const char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+const char* const kColours[] = {"#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+                                "#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#393b79"};
+const char* colour(std::size_t i) { return kColours[i % (sizeof kColours / sizeof kColours[0])]; }
+
+/// Maps a data box onto a pixel box (y up).
+struct Frame {
+  double x0, y0, w, h;      ///< pixels: left, top, width, height
+  double lx, ly, hx, hy;    ///< data box
+  double X(double x) const { return x0 + (x - lx) / (hx - lx) * w; }
+  double Y(double y) const { return y0 + h - (y - ly) / (hy - ly) * h; }
+};
+
+/// Data box grown by 5 % (and made non-empty).
+void pad(double* lo, double* hi) {
+  double span = *hi - *lo;
+  if (!(span > 0.0)) {
+    span = std::max(1.0, std::fabs(*lo));
+  }
+  *lo -= 0.05 * span;
+  *hi += 0.05 * span;
+}
+
+} // namespace
+
+std::string toJson(const Route& route) {
+  nlohmann::json j;
+  j["waypoints"] = points(route.waypoints);
+  j["found"] = route.found;
+  j["mode"] = toString(route.mode);
+  j["k"] = route.k;
+  j["length_scale"] = route.length_scale;
+  j["cost"] = route.cost;
+  j["length"] = route.length;
+  j["fuel_cost"] = route.fuel_cost;
+  j["threat_cost"] = route.threat_cost;
+  j["intrusion"] = route.intrusion;
+  j["min_clearance"] = route.min_clearance;
+  j["closest_threat"] = route.closest_threat;
+  j["exact"] = route.exact;
+  if (route.constrained) {
+    j["constraint"] = {{"kind", "clearance"},
+                       {"clearance", route.clearance},
+                       {"violation", route.violation},
+                       {"satisfied", route.found && route.violation == 0.0},
+                       {"graph", route.extras ? "paper+extras" : "paper"}};
+  } else {
+    j["constraint"] = nullptr;
+  }
+  j["search"] = {{"edges", route.search.edges},
+                 {"exact_edges", route.search.exact_edges},
+                 {"candidate_edges", route.search.candidate_edges},
+                 {"summed_per_edge", route.search.summed_per_edge}};
+  return j.dump(); // one line; nlohmann prints the shortest text that round-trips each double
+}
+
+std::string sweepJson(const Sweep& sweep) {
+  nlohmann::json j;
+  j["mode"] = toString(sweep.mode);
+  j["length_scale"] = sweep.length_scale;
+  j["steps"] = sweep.steps;
+  nlohmann::json routes = nlohmann::json::array();
+  for (const auto& e : sweep.entries) {
+    const Route& r = e.route;
+    routes.push_back({{"k_min", e.k_min},
+                      {"k_max", e.k_max},
+                      {"k_samples", e.k_samples},
+                      {"length", r.length},
+                      {"fuel_cost", r.fuel_cost},
+                      {"threat_cost", r.threat_cost},
+                      {"min_clearance", r.min_clearance},
+                      {"closest_threat", r.closest_threat},
+                      {"intrusion", r.intrusion},
+                      {"violation", r.violation},
+                      {"waypoints", points(r.waypoints)}});
+  }
+  j["routes"] = std::move(routes);
+  return j.dump();
+}
+
+std::string sweepSvg(const Sweep& sweep, const std::vector<Threat>& threats, const std::string& title) {
+  const double W = 1200, H = 560, top = 60, side = 480;
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' '
+    << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << "<text x=\"20\" y=\"28\" font-size=\"16\">" << escape(title) << "</text>\n";
+  o << "<text x=\"20\" y=\"46\" fill=\"#555\">length scale s = " << fmt(sweep.length_scale) << " m, "
+    << sweep.entries.size() << " distinct optimal routes for k in [0, 1] (" << sweep.steps << " steps, "
+    << toString(sweep.mode) << " mode)</text>\n";
+
+  // Left: the front.
+  double lx = std::numeric_limits<double>::max(), hx = -lx, ly = lx, hy = -lx;
+  for (const auto& e : sweep.entries) {
+    lx = std::min(lx, e.route.length);
+    hx = std::max(hx, e.route.length);
+    ly = std::min(ly, e.route.threat_cost);
+    hy = std::max(hy, e.route.threat_cost);
+  }
+  if (sweep.entries.empty()) {
+    lx = ly = 0;
+    hx = hy = 1;
+  }
+  pad(&lx, &hx);
+  pad(&ly, &hy);
+  const Frame f{80, top + 20, side, side - 60, lx, ly, hx, hy};
+  o << "<rect x=\"" << f.x0 << "\" y=\"" << f.y0 << "\" width=\"" << f.w << "\" height=\"" << f.h
+    << "\" fill=\"none\" stroke=\"#999\"/>\n";
+  for (int i = 0; i <= 4; ++i) {
+    const double xv = lx + (hx - lx) * i / 4.0, yv = ly + (hy - ly) * i / 4.0;
+    o << "<text x=\"" << f.X(xv) << "\" y=\"" << f.y0 + f.h + 16 << "\" text-anchor=\"middle\">" << fmt(xv) << "</text>\n";
+    o << "<text x=\"" << f.x0 - 6 << "\" y=\"" << f.Y(yv) + 4 << "\" text-anchor=\"end\">" << fmt(yv, 3) << "</text>\n";
+  }
+  o << "<text x=\"" << f.x0 + f.w / 2 << "\" y=\"" << f.y0 + f.h + 36 << "\" text-anchor=\"middle\">route length [m]</text>\n";
+  o << "<text x=\"20\" y=\"" << f.y0 + f.h / 2 << "\" transform=\"rotate(-90 20 " << f.y0 + f.h / 2
+    << ")\" text-anchor=\"middle\">threat cost J_threat [-]</text>\n";
+  o << "<polyline fill=\"none\" stroke=\"#bbb\" points=\"";
+  for (const auto& e : sweep.entries) {
+    o << f.X(e.route.length) << ',' << f.Y(e.route.threat_cost) << ' ';
+  }
+  o << "\"/>\n";
+  for (std::size_t i = 0; i < sweep.entries.size(); ++i) {
+    const auto& e = sweep.entries[i];
+    const double x = f.X(e.route.length), y = f.Y(e.route.threat_cost);
+    o << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << colour(i) << "\"/>\n";
+    const bool left = x > f.x0 + f.w * 0.6;
+    o << "<text x=\"" << (left ? x - 8 : x + 8) << "\" y=\"" << y - 6 << "\" text-anchor=\"" << (left ? "end" : "start")
+      << "\" fill=\"" << colour(i) << "\">k " << fmt(e.k_min, 3) << "-" << fmt(e.k_max, 3) << ": "
+      << fmt(e.route.length) << " m, clear " << fmt(e.route.min_clearance, 3) << " m</text>\n";
+  }
+
+  // Right: the map.
+  double mx0 = std::numeric_limits<double>::max(), mx1 = -mx0, my0 = mx0, my1 = -mx0;
+  auto grow = [&](const Vec2& p, double r) {
+    mx0 = std::min(mx0, p.x() - r);
+    mx1 = std::max(mx1, p.x() + r);
+    my0 = std::min(my0, p.y() - r);
+    my1 = std::max(my1, p.y() + r);
+  };
+  for (const auto& t : threats) {
+    grow(t.center, t.radius);
+  }
+  for (const auto& e : sweep.entries) {
+    for (const auto& p : e.route.waypoints) {
+      grow(p, 0);
+    }
+  }
+  if (!(mx1 > mx0)) {
+    mx0 = my0 = -1;
+    mx1 = my1 = 1;
+  }
+  pad(&mx0, &mx1);
+  pad(&my0, &my1);
+  const double span = std::max(mx1 - mx0, my1 - my0); // equal scales on both axes
+  const double cx = 0.5 * (mx0 + mx1), cy = 0.5 * (my0 + my1);
+  const Frame m{W - side - 40, top + 20, side - 60, side - 60, cx - span / 2, cy - span / 2, cx + span / 2, cy + span / 2};
+  const double px_per_m = m.w / span;
+  o << "<rect x=\"" << m.x0 << "\" y=\"" << m.y0 << "\" width=\"" << m.w << "\" height=\"" << m.h
+    << "\" fill=\"none\" stroke=\"#999\"/>\n";
+  o << "<g fill=\"#d62728\" fill-opacity=\"0.25\" stroke=\"#d62728\">\n";
+  for (const auto& t : threats) {
+    o << "<circle cx=\"" << m.X(t.center.x()) << "\" cy=\"" << m.Y(t.center.y()) << "\" r=\"" << t.radius * px_per_m
+      << "\"/>\n";
+  }
+  o << "</g>\n";
+  for (std::size_t i = sweep.entries.size(); i-- > 0;) {
+    o << "<polyline fill=\"none\" stroke-width=\"2\" stroke=\"" << colour(i) << "\" points=\"";
+    for (const auto& p : sweep.entries[i].route.waypoints) {
+      o << m.X(p.x()) << ',' << m.Y(p.y()) << ' ';
+    }
+    o << "\"/>\n";
+  }
+  if (!sweep.entries.empty() && !sweep.entries[0].route.waypoints.empty()) {
+    const Vec2 s = sweep.entries[0].route.waypoints.front(), t = sweep.entries[0].route.waypoints.back();
+    o << "<circle cx=\"" << m.X(s.x()) << "\" cy=\"" << m.Y(s.y()) << "\" r=\"4\" fill=\"black\"/>\n";
+    o << "<text x=\"" << m.X(s.x()) + 6 << "\" y=\"" << m.Y(s.y()) + 14 << "\">start</text>\n";
+    o << "<rect x=\"" << m.X(t.x()) - 4 << "\" y=\"" << m.Y(t.y()) - 4 << "\" width=\"8\" height=\"8\" fill=\"black\"/>\n";
+    o << "<text x=\"" << m.X(t.x()) + 6 << "\" y=\"" << m.Y(t.y()) - 6 << "\">target</text>\n";
+  }
+  o << "<text x=\"" << m.x0 + m.w / 2 << "\" y=\"" << m.y0 + m.h + 36
+    << "\" text-anchor=\"middle\">routes over the map (threat discs red)</text>\n";
+  o << "</svg>\n";
+  return o.str();
+}
+
+} // namespace swarmnet::planner
