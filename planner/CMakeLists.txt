@@ -8,6 +8,10 @@ add_library(swarmnet_planner_core STATIC
   src/route_io.cpp
   src/route_planner.cpp)
 target_include_directories(swarmnet_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # '#pragma omp simd' on the cut-off sums (cost.cpp), no OpenMP runtime.
+  target_compile_options(swarmnet_planner_core PRIVATE -fopenmp-simd)
+endif()
 target_link_libraries(swarmnet_planner_core PUBLIC swarmnet_core Boost::boost PRIVATE nlohmann_json::nlohmann_json)
 
 # Glue: mission in, route out over DDS.

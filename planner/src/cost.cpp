@@ -43,19 +43,38 @@ double resolveLengthScale(const PlannerConfig& config, const std::vector<Threat>
 }
 
 std::array<Vec2, 3> samplePoints(const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  return {a + (1.0 / 6.0) * ab, a + 0.5 * ab, a + (5.0 / 6.0) * ab};
+  // From the lexicographically smaller end: [a, b] and [b, a] give the same points, bit for bit,
+  // so an edge costs the same whichever way a route runs along it.
+  const bool swap = b.x() < a.x() || (b.x() == a.x() && b.y() < a.y());
+  const Vec2& p = swap ? b : a;
+  const Vec2 pq = (swap ? a : b) - p;
+  return {p + (1.0 / 6.0) * pq, p + 0.5 * pq, p + (5.0 / 6.0) * pq};
 }
 
 double threatSumExact(const std::array<Vec2, 3>& samples, const std::vector<Threat>& threats, double length_scale) {
   const double inv_s2 = 1.0 / (length_scale * length_scale);
-  double sum = 0.0;
-  for (const auto& t : threats) {
-    for (const auto& p : samples) {
-      sum += inverseFourth(p.x(), p.y(), t.center.x(), t.center.y(), inv_s2);
-    }
+  const double p0x = samples[0].x(), p0y = samples[0].y(), p1x = samples[1].x(), p1y = samples[1].y();
+  const double p2x = samples[2].x(), p2y = samples[2].y();
+  auto term = [&](const Threat& t) {
+    const double cx = t.center.x(), cy = t.center.y();
+    return inverseFourth(p0x, p0y, cx, cy, inv_s2) + inverseFourth(p1x, p1y, cx, cy, inv_s2) +
+           inverseFourth(p2x, p2y, cx, cy, inv_s2);
+  };
+  // Four partial sums, threat j into sum j mod 4, then (s0 + s1) + (s2 + s3): a fixed order (the
+  // same result wherever the data lie), and four independent lanes for the compiler's SIMD.
+  double acc[4] = {0.0, 0.0, 0.0, 0.0};
+  const std::size_t n = threats.size();
+  std::size_t j = 0;
+  for (; j + 4 <= n; j += 4) {
+    acc[0] += term(threats[j]);
+    acc[1] += term(threats[j + 1]);
+    acc[2] += term(threats[j + 2]);
+    acc[3] += term(threats[j + 3]);
   }
-  return sum;
+  for (std::size_t lane = 0; j < n; ++j, ++lane) {
+    acc[lane] += term(threats[j]);
+  }
+  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
 }
 
 double threatCost(const Vec2& a, const Vec2& b, const std::vector<Threat>& threats, double length_scale) {
@@ -193,16 +212,20 @@ std::int64_t ThreatField::count(std::int64_t x0, std::int64_t y0, std::int64_t x
   return sat_[(y1 + 1) * w + (x1 + 1)] - sat_[y0 * w + (x1 + 1)] - sat_[(y1 + 1) * w + x0] + sat_[y0 * w + x0];
 }
 
-void ThreatField::addCell(int cx, int cy, const std::array<Vec2, 3>& samples, double* sum) const {
-  const int c = cy * nx_ + cx;
+double ThreatField::sumRange(int i0, int i1, const std::array<Vec2, 3>& samples) const {
   const double inv_s2 = 1.0 / (s_ * s_);
+  const double p0x = samples[0].x(), p0y = samples[0].y(), p1x = samples[1].x(), p1y = samples[1].y();
+  const double p2x = samples[2].x(), p2y = samples[2].y();
+  const double* xs = xs_.data();
+  const double* ys = ys_.data();
   double acc = 0.0;
-  for (int i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-    for (const auto& p : samples) {
-      acc += inverseFourth(p.x(), p.y(), xs_[i], ys_[i], inv_s2);
-    }
+  // Any order will do here (the bracket is widened for rounding): let the compiler use SIMD lanes.
+#pragma omp simd reduction(+ : acc)
+  for (int i = i0; i < i1; ++i) {
+    acc += inverseFourth(p0x, p0y, xs[i], ys[i], inv_s2) + inverseFourth(p1x, p1y, xs[i], ys[i], inv_s2) +
+           inverseFourth(p2x, p2y, xs[i], ys[i], inv_s2);
   }
-  *sum += acc;
+  return acc;
 }
 
 // Proof of the bracket. Let B be the cells [bx0, bx1] x [by0, by1] that hold the three sample
@@ -210,13 +233,13 @@ void ThreatField::addCell(int cx, int cy, const std::array<Vec2, 3>& samples, do
 // cell outside R(r) differs from every point of B by more than r h in x or in y (cells are half-open
 // [o + c h, o + (c + 1) h)), so its distance d from every sample point exceeds r h and each of its
 // three terms is below (s / (r h))^4. With R(r) summed exactly (S), split the rest into the shells
-// R(2^(m+1) r) \ R(2^m r), m = 0, 1, ..., until R covers the grid; a shell's n_m threats lie
-// outside R(2^m r), so
-//     0 <= sum - S <= T = sum_m 3 n_m (s / (2^m r h))^4,
-// with n_m from the summed-area table in O(1). r doubles until T <= tolerance * S (or R(r) covers
-// the grid: then S is the whole sum). [lo, hi] = [S, S + T]. The floor of d (1 mm) only lowers
-// terms, and T's distances exceed r h >= h > 1 mm, so the floor never breaks the bound. Cell indices
-// come from a floor in floating point; the distance bound is taken as r h (1 - 1e-9) against a
+// R(r_(m+1)) \ R(r_m), r_0 = r, r_(m+1) = max(r_m + 1, floor((5 r_m + 3) / 4)) (a quarter wider),
+// until R covers the grid; a shell's n_m threats lie outside R(r_m), so
+//     0 <= sum - S <= T = sum_m 3 n_m (s / (r_m h))^4,
+// with n_m from the summed-area table in O(1). r grows by half (at least by one) until
+// T <= tolerance * S, or R(r) covers the grid: then S is the whole sum. [lo, hi] = [S, S + T].
+// The floor of d (1 mm) only lowers terms, so it never breaks the bound. Cell indices come from a
+// floor in floating point; the distance bound is taken as r h (1 - 1e-9) against a
 // sample that sits within rounding of a cell border.
 ThreatField::Bracket ThreatField::threatSum(const std::array<Vec2, 3>& samples, double tolerance) const {
   Bracket b;
@@ -233,18 +256,22 @@ ThreatField::Bracket ThreatField::threatSum(const std::array<Vec2, 3>& samples, 
     by1 = std::max(by1, cy);
   }
   auto covers = [&](std::int64_t r) { return bx0 - r <= 0 && by0 - r <= 0 && bx1 + r >= nx_ - 1 && by1 + r >= ny_ - 1; };
-  // Adds the cells of R(r_new) \ R(r_old) (r_old < 0: none summed yet).
+  // Adds the cells of R(r_new) \ R(r_old) (r_old < 0: none summed yet). The cells of a row are
+  // consecutive in the threat order: each row is one or two contiguous runs.
+  auto run = [&](std::int64_t y, std::int64_t x0, std::int64_t x1, double* sum) {
+    if (x0 <= x1) {
+      *sum += sumRange(cell_start_[y * nx_ + x0], cell_start_[y * nx_ + x1 + 1], samples);
+    }
+  };
   auto addRing = [&](std::int64_t r_old, std::int64_t r_new, double* sum) {
     const std::int64_t y0 = std::max<std::int64_t>(by0 - r_new, 0), y1 = std::min<std::int64_t>(by1 + r_new, ny_ - 1);
     const std::int64_t x0 = std::max<std::int64_t>(bx0 - r_new, 0), x1 = std::min<std::int64_t>(bx1 + r_new, nx_ - 1);
     for (std::int64_t y = y0; y <= y1; ++y) {
-      const bool inner_row = r_old >= 0 && y >= by0 - r_old && y <= by1 + r_old;
-      for (std::int64_t x = x0; x <= x1; ++x) {
-        if (inner_row && x >= bx0 - r_old && x <= bx1 + r_old) {
-          x = bx1 + r_old; // skip the inner block
-          continue;
-        }
-        addCell(static_cast<int>(x), static_cast<int>(y), samples, sum);
+      if (r_old >= 0 && y >= by0 - r_old && y <= by1 + r_old) { // a row through the inner block
+        run(y, x0, std::min(x1, bx0 - r_old - 1), sum);
+        run(y, std::max(x0, bx1 + r_old + 1), x1, sum);
+      } else {
+        run(y, x0, x1, sum);
       }
     }
     b.summed = static_cast<int>(count(bx0 - r_new, by0 - r_new, bx1 + r_new, by1 + r_new));
@@ -259,21 +286,25 @@ ThreatField::Bracket ThreatField::threatSum(const std::array<Vec2, 3>& samples, 
       b.exact = true;
       return b;
     }
+    // Shells growing by a quarter: each threat's bound uses its shell's inner distance.
     double tail = 0.0;
     std::int64_t inner = rect(r);
-    for (std::int64_t rr = r; !covers(rr); rr *= 2) {
-      const std::int64_t outer = rect(2 * rr);
+    for (std::int64_t rr = r; !covers(rr);) {
+      const std::int64_t next = std::max(rr + 1, (5 * rr + 3) / 4);
+      const std::int64_t outer = rect(next);
       const double dist = static_cast<double>(rr) * h_ * (1.0 - 1.0e-9) / s_; // d' lower bound
       const double d2 = dist * dist;
       tail += 3.0 * static_cast<double>(outer - inner) / (d2 * d2);
       inner = outer;
+      rr = next;
     }
     if (tail <= tolerance * b.lo) {
       b.hi = b.lo + tail;
       return b;
     }
-    addRing(r, 2 * r, &b.lo);
-    r *= 2;
+    const std::int64_t grown = std::max(r + 1, (3 * r + 1) / 2);
+    addRing(r, grown, &b.lo);
+    r = grown;
   }
 }
 

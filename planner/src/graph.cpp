@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -40,18 +39,30 @@ std::int64_t toGrid(double v, std::size_t threat, const char* axis) {
   return static_cast<std::int64_t>(g);
 }
 
-/// One site per distinct grid point, in threat order.
+/// One site per distinct grid point, in threat order (of several threats on one point, the first).
 std::vector<Site> makeSites(const std::vector<Threat>& threats) {
-  std::vector<Site> sites;
-  std::map<std::pair<std::int64_t, std::int64_t>, int> seen;
+  std::vector<Site> all(threats.size());
   for (std::size_t j = 0; j < threats.size(); ++j) {
-    Site s;
-    s.p = threats[j].center;
-    s.threat = static_cast<int>(j);
-    s.ix = toGrid(s.p.x(), j, "x");
-    s.iy = toGrid(s.p.y(), j, "y");
-    if (seen.emplace(std::make_pair(s.ix, s.iy), static_cast<int>(sites.size())).second) {
-      sites.push_back(s);
+    all[j].p = threats[j].center;
+    all[j].threat = static_cast<int>(j);
+    all[j].ix = toGrid(all[j].p.x(), j, "x");
+    all[j].iy = toGrid(all[j].p.y(), j, "y");
+  }
+  std::vector<int> order(all.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return all[a].ix != all[b].ix ? all[a].ix < all[b].ix : (all[a].iy != all[b].iy ? all[a].iy < all[b].iy : a < b);
+  });
+  std::vector<char> keep(all.size(), 0);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const Site& s = all[order[i]];
+    keep[order[i]] = i == 0 || s.ix != all[order[i - 1]].ix || s.iy != all[order[i - 1]].iy;
+  }
+  std::vector<Site> sites;
+  sites.reserve(all.size());
+  for (std::size_t j = 0; j < all.size(); ++j) {
+    if (keep[j]) {
+      sites.push_back(all[j]);
     }
   }
   return sites;
@@ -245,7 +256,8 @@ VoronoiPart voronoiPart(const std::vector<Site>& sites, const Vec2& start, const
     lo = lo.cwiseMin(t.center - Vec2::Constant(t.radius));
     hi = hi.cwiseMax(t.center + Vec2::Constant(t.radius));
   }
-  out.raw.reserve(vd.num_vertices() + 64);
+  out.raw.reserve(vd.num_vertices() + 2 * sites.size() + 8);
+  out.edges.reserve(vd.num_edges() / 2);
   for (std::size_t i = 0; i < vd.num_vertices(); ++i) {
     const Vec2 p = vertexPosition(vd.vertices()[i], sites);
     out.raw.push_back(RawPoint{p, NodeKind::Vertex});
@@ -405,7 +417,11 @@ Graph buildGraph(const std::vector<Threat>& threats, const Vec2& start, const Ve
     }
   }
   std::vector<RawPoint> nodes;
+  nodes.reserve(vp.raw.size());
   const std::vector<int> node_of = mergePoints(vp.raw, &nodes);
+  g.nodes.reserve(nodes.size() + 2);
+  g.kinds.reserve(nodes.size() + 2);
+  g.edges.reserve(vp.edges.size() + 8 * static_cast<std::size_t>(options.links) + (options.box_edges ? nodes.size() : 0));
   for (const auto& n : nodes) {
     g.nodes.push_back(n.p);
     g.kinds.push_back(n.kind);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 namespace {
 
@@ -85,7 +86,9 @@ int sweep(const std::string& path, const PlannerOptions& opt, int steps, const s
 } // namespace
 
 int main(int argc, char** argv) {
-  swarmnet::ShutdownSignal shutdown; // first: blocks SIGINT/SIGTERM before any thread starts
+  // Over DDS: a ShutdownSignal, made before any thread starts (DDS's). --plan-only and --sweep-k
+  // start no thread and need none (its watcher would hold the exit up to 100 ms).
+  std::optional<swarmnet::ShutdownSignal> shutdown;
   return swarmnet::cli::guarded("swarm-planner", [&] {
     namespace po = boost::program_options;
     swarmnet::cli::CommonOptions common;
@@ -161,8 +164,9 @@ int main(int argc, char** argv) {
       return usage("--scenario goes with --plan-only or --sweep-k; over DDS the planner reads the mission topic");
     }
     opt.dds = common.dds;
+    shutdown.emplace();
     auto log = swarmnet::makeLogger("planner", common.log_level);
     swarmnet::planner::PlannerApp app(opt, log);
-    return app.run(shutdown);
+    return app.run(*shutdown);
   });
 }

@@ -133,7 +133,7 @@ std::string sweepSvg(const Sweep& sweep, const std::vector<Threat>& threats, con
     << sweep.entries.size() << " distinct optimal routes for k in [0, 1] (" << sweep.steps << " steps, "
     << toString(sweep.mode) << " mode)</text>\n";
 
-  // Left: the front.
+  // Left: the front. Threat cost on a log axis when it spans more than a decade.
   double lx = std::numeric_limits<double>::max(), hx = -lx, ly = lx, hy = -lx;
   for (const auto& e : sweep.entries) {
     lx = std::min(lx, e.route.length);
@@ -145,32 +145,50 @@ std::string sweepSvg(const Sweep& sweep, const std::vector<Threat>& threats, con
     lx = ly = 0;
     hx = hy = 1;
   }
+  const bool log_y = ly > 0.0 && hy > 10.0 * ly;
+  auto yv = [&](double t) { return log_y ? std::log10(t) : t; };
+  double fy0 = yv(ly), fy1 = yv(hy);
   pad(&lx, &hx);
-  pad(&ly, &hy);
-  const Frame f{80, top + 20, side, side - 60, lx, ly, hx, hy};
+  pad(&fy0, &fy1);
+  const Frame f{80, top + 20, side, side - 60, lx, fy0, hx, fy1};
   o << "<rect x=\"" << f.x0 << "\" y=\"" << f.y0 << "\" width=\"" << f.w << "\" height=\"" << f.h
     << "\" fill=\"none\" stroke=\"#999\"/>\n";
   for (int i = 0; i <= 4; ++i) {
-    const double xv = lx + (hx - lx) * i / 4.0, yv = ly + (hy - ly) * i / 4.0;
+    const double xv = lx + (hx - lx) * i / 4.0;
     o << "<text x=\"" << f.X(xv) << "\" y=\"" << f.y0 + f.h + 16 << "\" text-anchor=\"middle\">" << fmt(xv) << "</text>\n";
-    o << "<text x=\"" << f.x0 - 6 << "\" y=\"" << f.Y(yv) + 4 << "\" text-anchor=\"end\">" << fmt(yv, 3) << "</text>\n";
+  }
+  if (log_y) {
+    for (int e = static_cast<int>(std::ceil(fy0)); e <= static_cast<int>(std::floor(fy1)); ++e) {
+      o << "<line x1=\"" << f.x0 << "\" x2=\"" << f.x0 + f.w << "\" y1=\"" << f.Y(e) << "\" y2=\"" << f.Y(e)
+        << "\" stroke=\"#eee\"/>\n";
+      o << "<text x=\"" << f.x0 - 6 << "\" y=\"" << f.Y(e) + 4 << "\" text-anchor=\"end\">1e" << e << "</text>\n";
+    }
+  } else {
+    for (int i = 0; i <= 4; ++i) {
+      const double v = fy0 + (fy1 - fy0) * i / 4.0;
+      o << "<text x=\"" << f.x0 - 6 << "\" y=\"" << f.Y(v) + 4 << "\" text-anchor=\"end\">" << fmt(v, 3) << "</text>\n";
+    }
   }
   o << "<text x=\"" << f.x0 + f.w / 2 << "\" y=\"" << f.y0 + f.h + 36 << "\" text-anchor=\"middle\">route length [m]</text>\n";
   o << "<text x=\"20\" y=\"" << f.y0 + f.h / 2 << "\" transform=\"rotate(-90 20 " << f.y0 + f.h / 2
-    << ")\" text-anchor=\"middle\">threat cost J_threat [-]</text>\n";
+    << ")\" text-anchor=\"middle\">threat cost J_threat [-]" << (log_y ? " (log)" : "") << "</text>\n";
   o << "<polyline fill=\"none\" stroke=\"#bbb\" points=\"";
   for (const auto& e : sweep.entries) {
-    o << f.X(e.route.length) << ',' << f.Y(e.route.threat_cost) << ' ';
+    o << f.X(e.route.length) << ',' << f.Y(yv(e.route.threat_cost)) << ' ';
   }
   o << "\"/>\n";
+  // Each point numbered, its k range in the legend (close points would overlap).
   for (std::size_t i = 0; i < sweep.entries.size(); ++i) {
     const auto& e = sweep.entries[i];
-    const double x = f.X(e.route.length), y = f.Y(e.route.threat_cost);
+    const double x = f.X(e.route.length), y = f.Y(yv(e.route.threat_cost));
     o << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << colour(i) << "\"/>\n";
-    const bool left = x > f.x0 + f.w * 0.6;
-    o << "<text x=\"" << (left ? x - 8 : x + 8) << "\" y=\"" << y - 6 << "\" text-anchor=\"" << (left ? "end" : "start")
-      << "\" fill=\"" << colour(i) << "\">k " << fmt(e.k_min, 3) << "-" << fmt(e.k_max, 3) << ": "
-      << fmt(e.route.length) << " m, clear " << fmt(e.route.min_clearance, 3) << " m</text>\n";
+    o << "<text x=\"" << x - 8 << "\" y=\"" << y - 8 - 12.0 * static_cast<double>(i % 2) << "\" text-anchor=\"end\" fill=\""
+      << colour(i) << "\">" << i + 1 << "</text>\n";
+    // The legend in the top right corner, where a front (falling with length) never is.
+    o << "<text x=\"" << f.x0 + f.w - 8 << "\" y=\"" << f.y0 + 18 + 16.0 * static_cast<double>(i)
+      << "\" text-anchor=\"end\" fill=\"" << colour(i) << "\">" << i + 1 << ": k " << fmt(e.k_min, 3) << " to " << fmt(e.k_max, 3) << ", "
+      << fmt(e.route.length) << " m, J_threat " << fmt(e.route.threat_cost, 3) << ", clearance "
+      << fmt(e.route.min_clearance, 3) << " m</text>\n";
   }
 
   // Right: the map.

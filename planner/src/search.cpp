@@ -108,18 +108,18 @@ std::vector<int> pathTo(const Graph& g, const Tree& t, int source, int to) {
   return nodes;
 }
 
-/// Edge index of each step of a node path (the lightest edge between consecutive nodes in `w`).
-std::vector<int> pathEdges(const Adjacency& a, const std::vector<int>& nodes, const std::vector<Key>& w) {
+/// Edges from source to `to` along the tree (empty when unreached), in route order.
+std::vector<int> pathEdges(const Graph& g, const Tree& t, int source, int to) {
   std::vector<int> edges;
-  for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
-    int best = -1;
-    for (int j = a.first[nodes[i]]; j < a.first[nodes[i] + 1]; ++j) {
-      if (a.adj[j].first == nodes[i + 1] && (best < 0 || w[a.adj[j].second] < w[best])) {
-        best = a.adj[j].second;
-      }
-    }
-    edges.push_back(best);
+  if (!(t.dist[to].cost < kInf)) {
+    return edges;
   }
+  for (int v = to; v != source && edges.size() <= g.nodes.size();) {
+    const int e = t.pred_edge[v];
+    edges.push_back(e);
+    v = g.edges[e].a == v ? g.edges[e].b : g.edges[e].a;
+  }
+  std::reverse(edges.begin(), edges.end());
   return edges;
 }
 
@@ -212,11 +212,12 @@ int EdgeTerms::exactCount() const { return static_cast<int>(std::count(exact_.be
 
 // ---- search ---------------------------------------------------------------------------------------
 
-Route describeRoute(const Graph& graph, const std::vector<int>& nodes, const std::vector<Threat>& threats,
-                    const PlannerConfig& config) {
-  validate(config);
-  detail::validateThreats(threats);
-  validateGraph(graph);
+namespace {
+
+/// describeRoute(); with `terms` and the route's edges, each edge's threat cost, length and
+/// constraint metres are taken from the terms (the same values, bit for bit, as recomputing them).
+Route describe(const Graph& graph, const std::vector<int>& nodes, const std::vector<int>* edges, EdgeTerms* terms,
+               const std::vector<Threat>& threats, const PlannerConfig& config) {
   Route r;
   r.k = config.k;
   r.mode = config.mode;
@@ -234,22 +235,33 @@ Route describeRoute(const Graph& graph, const std::vector<int>& nodes, const std
   for (const int v : nodes) {
     r.waypoints.push_back(graph.nodes.at(static_cast<std::size_t>(v)));
   }
-  auto closer = [&](double cl, std::size_t j) {
-    if (cl < r.min_clearance || (cl == r.min_clearance && static_cast<int>(j) < r.closest_threat)) {
+  auto closer = [&](double cl, int j) {
+    if (j >= 0 && (cl < r.min_clearance || (cl == r.min_clearance && j < r.closest_threat))) {
       r.min_clearance = cl;
-      r.closest_threat = static_cast<int>(j);
+      r.closest_threat = j;
     }
   };
   const ThreatField field(threats, r.length_scale); // disc metres and clearances, exactly, from the near threats
   if (r.waypoints.size() == 1) {
     for (std::size_t j = 0; j < threats.size(); ++j) {
-      closer((r.waypoints[0] - threats[j].center).norm() - threats[j].radius, j);
+      closer((r.waypoints[0] - threats[j].center).norm() - threats[j].radius, static_cast<int>(j));
     }
   }
   for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
     const Vec2& a = r.waypoints[i];
     const Vec2& b = r.waypoints[i + 1];
-    const EdgeCost c = detail::edgeCostUnchecked(a, b, threats, config, r.length_scale, &field);
+    EdgeCost c;
+    if (terms != nullptr) {
+      const auto e = static_cast<std::size_t>((*edges)[i]);
+      c.length = terms->length(e);
+      c.fuel = terms->fuel(e);
+      c.threat = terms->threatExact(e);
+      c.total = config.k * c.threat + (1.0 - config.k) * c.fuel;
+      c.intrusion = field.lengthInsideDiscs(a, b, 0.0);
+      c.violation = terms->violation(e);
+    } else {
+      c = detail::edgeCostUnchecked(a, b, threats, config, r.length_scale, &field);
+    }
     r.cost += c.total;
     r.length += c.length;
     r.fuel_cost += c.fuel;
@@ -257,11 +269,19 @@ Route describeRoute(const Graph& graph, const std::vector<int>& nodes, const std
     r.intrusion += c.intrusion;
     r.violation += c.violation;
     const auto [cl, j] = field.clearance(a, b);
-    if (j >= 0) {
-      closer(cl, static_cast<std::size_t>(j));
-    }
+    closer(cl, j);
   }
   return r;
+}
+
+} // namespace
+
+Route describeRoute(const Graph& graph, const std::vector<int>& nodes, const std::vector<Threat>& threats,
+                    const PlannerConfig& config) {
+  validate(config);
+  detail::validateThreats(threats);
+  validateGraph(graph);
+  return describe(graph, nodes, nullptr, nullptr, threats, config);
 }
 
 Route shortestRoute(const Graph& graph, const std::vector<Threat>& threats, const PlannerConfig& config) {
@@ -293,7 +313,7 @@ Route shortestRoute(const Graph& graph, EdgeTerms& terms, const std::vector<Thre
     // Steps 2-4 of the file comment.
     const Tree from_target = dijkstra(graph, adj, w, graph.target);
     Key upper;
-    for (const int e : pathEdges(adj, pathTo(graph, best, graph.start, graph.target), w)) {
+    for (const int e : pathEdges(graph, best, graph.start, graph.target)) {
       upper = upper + weight(e, terms.threatExact(e));
     }
     // Slack for the rounding of sums of keys taken in different orders.
@@ -313,8 +333,10 @@ Route shortestRoute(const Graph& graph, EdgeTerms& terms, const std::vector<Thre
     }
     best = dijkstra(graph, adj, w, graph.start);
   }
+  const std::vector<int> nodes = pathTo(graph, best, graph.start, graph.target);
+  const std::vector<int> edges = pathEdges(graph, best, graph.start, graph.target);
+  Route r = describe(graph, nodes, &edges, &terms, threats, config);
   stats.exact_edges = terms.exactCount();
-  Route r = describeRoute(graph, pathTo(graph, best, graph.start, graph.target), threats, config);
   r.search = stats;
   return r;
 }

@@ -5,7 +5,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <utility>
@@ -250,4 +254,44 @@ TEST_CASE("unknown behaviour keys list the table's keys of that mapping alphabet
   }
   CHECK(errorOf(kGood + "behavior: {d: 30, r: 20}\n") ==
         "bad.yaml: key 'behavior.r': the sense radius must be larger than behavior.d");
+}
+
+TEST_CASE("the plain threats block is read as yaml-cpp reads it", "[scenario]") {
+  // The same threats written plainly (the fast reader) and as nested block lists (yaml-cpp).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1e4, 1e4);
+  std::string plain = "world: {dt: 0.05, duration: 60, collision_radius: 1, target_radius: 15}\nthreats:   # a comment\n";
+  std::string nested = "world: {dt: 0.05, duration: 60, collision_radius: 1, target_radius: 15}\nthreats:\n";
+  const std::vector<std::string> forms = {"%.17g", "%.3f", "%.6e", "%.0f", "%.2E"};
+  for (int i = 0; i < 200; ++i) {
+    char x[64], y[64], r[64];
+    const std::string& f = forms[i % forms.size()];
+    std::snprintf(x, sizeof x, f.c_str(), u(rng) + 3e4);
+    std::snprintf(y, sizeof y, f.c_str(), u(rng) + 3e4);
+    std::snprintf(r, sizeof r, "%.1f", 1.0 + std::fabs(u(rng)) / 1e3);
+    plain += std::string(i % 7 == 0 ? "\n  # between items\n" : "") + "  - [" + x + ", " + y + (i % 3 == 0 ? " ,  " : ", ") +
+             r + "]" + (i % 5 == 0 ? "   # T" + std::to_string(i + 1) : "") + "\n";
+    nested += std::string("  - - ") + x + "\n    - " + y + "\n    - " + r + "\n";
+  }
+  const std::string rest = "target: [0, 0]\nuavs:\n  - [-50, 0]\n";
+  const auto a = parseScenario(plain + rest, "plain.yaml");
+  const auto b = parseScenario(nested + rest, "nested.yaml");
+  REQUIRE(a.threats.size() == 200);
+  REQUIRE(b.threats.size() == 200);
+  for (std::size_t i = 0; i < a.threats.size(); ++i) {
+    CHECK(a.threats[i].center == b.threats[i].center); // bit for bit
+    CHECK(a.threats[i].radius == b.threats[i].radius);
+  }
+  // Errors after the block still name their line; a bad item names its key.
+  const std::string bad = plain + "target: [0, 0]\nuavs:\n  - [-50, zero]\n";
+  const int line = static_cast<int>(std::count(bad.begin(), bad.end(), '\n'));
+  CHECK_THAT(errorOf(bad), Contains(":" + std::to_string(line) + ": key 'uavs[0][1]'"));
+  CHECK_THAT(errorOf(replace(kGood, "[0, 0, 10]", "[0, 0, -10]")), Contains("threats[0][2]") && Contains("> 0"));
+  // Not plain (a tab, a flow list, odd indentation, an item of another shape): yaml-cpp decides.
+  CHECK(parseScenario(replace(kGood, "threats:\n  - [0, 0, 10]", "threats: [[0, 0, 10]]"), "f.yaml").threats.size() == 1);
+  CHECK(parseScenario(replace(kGood, "  - [0, 0, 10]", "  - [0, 0, 10]\n  - [0, 40, 5]"), "f.yaml").threats.size() == 2);
+  CHECK_THAT(errorOf(replace(kGood, "  - [0, 0, 10]", "  - [0, 0, 10]\n   - [0, 40, 5]")), Contains("bad.yaml"));
+  CHECK_THAT(errorOf(replace(kGood, "  - [0, 0, 10]", "  - [0, 0]")), Contains("threats[0]") && Contains("[x, y, radius]"));
+  CHECK_THAT(errorOf(replace(kGood, "  - [0, 0, 10]", "  - [0, 0, .nan]")), Contains("threats[0][2]") && Contains("finite"));
+  CHECK_THAT(errorOf(replace(kGood, "threats:\n", "threats:\nthreats:\n")), Contains("threats"));
 }

@@ -27,10 +27,12 @@ double meanThreatRadius(const std::vector<Threat>& threats);
 /// [m] config.length_scale, or meanThreatRadius(threats) when it is 0.
 double resolveLengthScale(const PlannerConfig& config, const std::vector<Threat>& threats);
 
-/// The three sample points of eq. 4: at 1/6, 1/2 and 5/6 of [a, b].
+/// The three sample points of eq. 4: at 1/6, 1/2 and 5/6 of [a, b], measured from the
+/// lexicographically smaller end (so [b, a] gives the same points, bit for bit, in the same order).
 std::array<Vec2, 3> samplePoints(const Vec2& a, const Vec2& b);
 
-/// sum_j sum_f 1/d'^4 over every threat (no L'/10 factor), threats in index order, samples inner.
+/// sum_j sum_f 1/d'^4 over every threat (no L'/10 factor), in a fixed order (four partial sums by
+/// threat index mod 4).
 double threatSumExact(const std::array<Vec2, 3>& samples, const std::vector<Threat>& threats, double length_scale);
 
 /// eq. 4, dimensionless: L'/10 * threatSumExact. 0 for a zero-length edge or no threats.
@@ -93,8 +95,8 @@ class ThreatField {
   std::int64_t cellY(double y) const;
   /// Threats in the cells [x0, x1] x [y0, y1] (clamped to the grid).
   std::int64_t count(std::int64_t x0, std::int64_t y0, std::int64_t x1, std::int64_t y1) const;
-  /// Adds sum_f 1/d'^4 of every threat in cell (cx, cy) (inside the grid) to *sum.
-  void addCell(int cx, int cy, const std::array<Vec2, 3>& samples, double* sum) const;
+  /// sum_f 1/d'^4 of the threats order_[i0 .. i1) (in any order).
+  double sumRange(int i0, int i1, const std::array<Vec2, 3>& samples) const;
 
   const std::vector<Threat>* threats_;
   double s_;              ///< [m] length scale
