@@ -298,13 +298,13 @@ bool plainThreatItem(const std::string& line, std::size_t* indent, Threat* t) {
 
 struct PlainThreats {
   bool used = false;
-  std::string text;            ///< the input with the block's items blanked and "threats: []"
+  std::string text;            ///< the input with the block's item lines emptied and "threats: []"
   std::vector<Threat> threats;
 };
 
 /// The first top-level "threats:" block when every line of it is a plain item, a blank line or a
 /// comment, with one indentation, up to a line that starts a new top-level key (or the end).
-/// Its lines are blanked in the returned text (line numbers stay), the key becomes "threats: []".
+/// Its item lines are emptied in the returned text (line numbers stay), the key becomes "threats: []".
 PlainThreats plainThreats(const std::string& text) {
   PlainThreats out;
   std::size_t key = std::string::npos;
@@ -350,11 +350,17 @@ PlainThreats plainThreats(const std::string& text) {
   if (items.empty()) {
     return out;
   }
-  out.text = text;
+  // The text without the items (each leaves its newline, so line numbers stay) and with
+  // "threats: []" for the key; yaml-cpp then scans a few hundred bytes, not the whole field.
+  out.text.reserve(text.size() - (items.empty() ? 0 : items.back().second - items.front().first));
+  out.text.append(text, 0, key);
+  out.text += "threats: []";
+  std::size_t from = key_end;
   for (const auto& [b, e] : items) {
-    std::fill(out.text.begin() + static_cast<std::ptrdiff_t>(b), out.text.begin() + static_cast<std::ptrdiff_t>(e), ' ');
+    out.text.append(text, from, b - from);
+    from = e;
   }
-  out.text.replace(key, key_end - key, "threats: []" + std::string(key_end - key > 11 ? key_end - key - 11 : 0, ' '));
+  out.text.append(text, from, std::string::npos);
   out.used = true;
   return out;
 }
