@@ -96,8 +96,11 @@ int main(int argc, char** argv) {
     std::string scenario_path;
     std::string cost;
     std::string svg_path = "k-sweep.svg";
-    double k = -1.0;
-    double length_scale = -1.0;
+    // Given or not: the notifiers say (a sentinel value could be what the user typed).
+    double k = 0.0;
+    double length_scale = 0.0;
+    bool k_given = false;
+    bool length_scale_given = false;
     int steps = 100;
     bool plan_only = false;
     bool sweep_k = false;
@@ -107,8 +110,8 @@ int main(int argc, char** argv) {
         ("plan-only", po::bool_switch(&plan_only), "plan from --scenario without DDS and print the route as JSON")
         ("scenario", po::value<std::string>(&scenario_path), "scenario YAML file (with --plan-only or --sweep-k)")
         ("cost", po::value<std::string>(&cost), "cost mode: paper (eq. 3-6 on the paper's graph) or safe (the same cost under the clearance constraint; default: the mission's)")
-        ("k", po::value<double>(&k), "weight of the threat cost, 0..1 (default: the mission's)")
-        ("length-scale", po::value<double>(&length_scale), "[m] unit of length of the cost, > 0 (default: the mission's planner.length_scale, else the mean threat radius)")
+        ("k", po::value<double>(&k)->notifier([&](double) { k_given = true; }), "weight of the threat cost, 0..1 (default: the mission's)")
+        ("length-scale", po::value<double>(&length_scale)->notifier([&](double) { length_scale_given = true; }), "[m] unit of length of the cost, > 0 (default: the mission's planner.length_scale, else the mean threat radius)")
         ("cutoff-tolerance", po::value<double>(&opt.cutoff_tolerance), "fast mode: relative bound on the part of each edge's threat sum left out before the exact refinement, in (0, 1] (default 0.1; the route does not depend on it)")
         ("exact", po::bool_switch(&opt.exact), "sum the threat cost over every threat for every edge (the reference; slow for large fields)")
         ("sweep-k", po::bool_switch(&sweep_k), "with --scenario, no DDS: print every distinct optimal route for k from 0 to 1 as JSON and draw the front (--svg)")
@@ -133,13 +136,13 @@ int main(int argc, char** argv) {
         return usage("option '--cost' must be paper or safe, got '" + cost + "'");
       }
     }
-    if (k != -1.0) {
+    if (k_given) {
       if (!(k >= 0.0 && k <= 1.0)) {
         return usage("option '--k' must lie in [0, 1]");
       }
       opt.k = k;
     }
-    if (length_scale != -1.0) {
+    if (length_scale_given) {
       if (!(std::isfinite(length_scale) && length_scale > 0.0)) {
         return usage("option '--length-scale' must be a finite number > 0 [m]");
       }

@@ -178,6 +178,7 @@ TEST_CASE("bad options: swarm-planner gives a clear error and exit code 2", "[ba
                       {"--plan-only" + d, {"--plan-only needs --scenario FILE"}},
                       {p + " --k 2", {"option '--k' must lie in [0, 1]"}},
                       {p + " --k -0.5", {"option '--k' must lie in [0, 1]"}},
+                      {p + " --k -1", {"option '--k' must lie in [0, 1]"}},
                       {p + " --cost cheap", {"option '--cost' must be paper or safe, got 'cheap'"}},
                       {p + " --length-scale -1", {"option '--length-scale' must be a finite number > 0"}},
                       {p + " --length-scale 0", {"option '--length-scale' must be a finite number > 0"}},
