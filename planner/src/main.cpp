@@ -7,6 +7,10 @@
 #include "swarmnet/planner/sweep.hpp"
 #include "swarmnet/shutdown.hpp"
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -86,6 +90,12 @@ int sweep(const std::string& path, const PlannerOptions& opt, int steps, const s
 } // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // The planner allocates and frees vectors of a few MB per step (graph, bounds, Dijkstra): kept
+  // on the heap instead of a fresh mmap each time, their pages are touched (faulted in) once.
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+#endif
   // Over DDS: a ShutdownSignal, made before any thread starts (DDS's). --plan-only and --sweep-k
   // start no thread and need none (its watcher would hold the exit up to 100 ms).
   std::optional<swarmnet::ShutdownSignal> shutdown;
