@@ -5,9 +5,9 @@
 #                    [--build-dir DIR] [--out DIR]
 # Builds nothing. Per size: one field (a jittered 60 m lattice, radii 8-15 m, start and target at
 # opposite corners, written by the small generator below), then R runs of each mode. Reports the
-# median whole-process wall time, the median time swarm-planner itself gives for loading the
-# scenario and for planning (--timing: wall and CPU), and whether the routes are the same
-# (waypoints and cost identical). The exact mode is O(edges x threats): above --exact-max threats
+# median whole-process wall time (a monotonic clock around the child), the median times
+# swarm-planner itself gives for loading the scenario and for planning (--timing: wall and CPU),
+# and whether the routes are the same (waypoints and cost identical). The exact mode is O(edges x threats): above --exact-max threats
 # it is not run (100000 threats would take minutes) and the table says so.
 # Writes OUT/planner.tsv, OUT/planner.txt (the table) and the fields and routes under OUT/.
 set -euo pipefail
@@ -71,23 +71,27 @@ open(path, "w").write("\n".join(out) + "\n")
 PY
 }
 
-# One run: prints "wall_ms load_ms load_cpu_ms plan_ms plan_cpu_ms" and keeps the route in $4.
-run_once() { # field mode-args... ; route file in ROUTE
-  local t0 t1 err
-  err=$(mktemp)
-  t0=$(date +%s%N)
-  "$planner" --plan-only --scenario "$1" --cost paper --timing "${@:2}" >"$ROUTE" 2>"$err" || { cat "$err" >&2; rm -f "$err"; die "swarm-planner failed on $1"; }
-  t1=$(date +%s%N)
-  python3 - "$err" "$(( (t1 - t0) / 1000 ))" <<'PY'
-import re, sys
-text = open(sys.argv[1]).read()
-m = re.search(r"load ([0-9.e+-]+) ms \(cpu ([0-9.e+-]+) ms\), plan ([0-9.e+-]+) ms \(cpu ([0-9.e+-]+) ms\)", text)
-print(int(sys.argv[2]) / 1000.0, *m.groups())
+# R runs of one mode: the median whole-process wall time (a monotonic clock around the child, from
+# fork to reaping) and the medians of what the planner itself reports (--timing); keeps the route.
+runs_of() { # field route-file runs mode-args...
+  python3 - "$planner" "$@" <<'PY'
+import re, statistics, subprocess, sys, time
+planner, field, route, runs, extra = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5:]
+cmd = [planner, "--plan-only", "--scenario", field, "--cost", "paper", "--timing"] + extra
+cols = [[] for _ in range(5)]
+for _ in range(runs):
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wall = (time.perf_counter() - t0) * 1000.0
+    if p.returncode != 0:
+        sys.exit("planner.sh: error: swarm-planner failed on %s: %s" % (field, p.stderr.strip()))
+    m = re.search(r"load ([0-9.e+-]+) ms \(cpu ([0-9.e+-]+) ms\), plan ([0-9.e+-]+) ms \(cpu ([0-9.e+-]+) ms\)", p.stderr)
+    for c, v in zip(cols, [wall] + [float(x) for x in m.groups()]):
+        c.append(v)
+    open(route, "w").write(p.stdout)
+print(*("%.1f" % statistics.median(c) for c in cols))
 PY
-  rm -f "$err"
 }
-
-median() { python3 -c 'import sys, statistics; v=[float(x) for x in sys.argv[1:]]; print("%.1f" % statistics.median(v))' "$@"; }
 
 same_route() { # a.json b.json
   python3 - "$1" "$2" <<'PY'
@@ -111,19 +115,15 @@ for n in "${size_list[@]}"; do
       fi
       args=(--exact)
     fi
-    ROUTE="$out/route-$n-$mode.json"
-    walls=() loads=() lcpus=() plans=() pcpus=()
-    for _ in $(seq "$runs"); do
-      read -r w l lc p pc < <(run_once "$field" "${args[@]}")
-      walls+=("$w") loads+=("$l") lcpus+=("$lc") plans+=("$p") pcpus+=("$pc")
-    done
-    stats=$(python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); s=j["search"]; print(s["edges"], s["exact_edges"], s["candidate_edges"], "%.0f" % s["summed_per_edge"], "%.1f" % j["length"])' "$ROUTE")
+    route="$out/route-$n-$mode.json"
+    read -r wall load lcpu plan pcpu < <(runs_of "$field" "$route" "$runs" "${args[@]}")
+    stats=$(python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); s=j["search"]; print(s["edges"], s["exact_edges"], s["candidate_edges"], "%.0f" % s["summed_per_edge"], "%.1f" % j["length"])' "$route")
     same="-"
     if [ "$mode" = exact ]; then
-      same=$(same_route "$out/route-$n-fast.json" "$ROUTE")
+      same=$(same_route "$out/route-$n-fast.json" "$route")
     fi
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$mode" "$(median "${walls[@]}")" "$(median "${loads[@]}")" \
-      "$(median "${lcpus[@]}")" "$(median "${plans[@]}")" "$(median "${pcpus[@]}")" "$(tr ' ' '\t' <<<"$stats")" "$same" >>"$tsv"
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$mode" "$wall" "$load" "$lcpu" "$plan" "$pcpu" \
+      "$(tr ' ' '\t' <<<"$stats")" "$same" >>"$tsv"
   done
 done
 {
