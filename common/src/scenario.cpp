@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstddef>
@@ -250,8 +251,14 @@ bool plainNumber(const std::string& line, std::size_t* i, double* out) {
       return false;
     }
   }
-  // The same conversion as yaml-cpp's (a stream's >> double, which is strtod's correctly rounded value).
-  *out = std::strtod(line.substr(b, k - b).c_str(), nullptr);
+  // The same conversion as yaml-cpp's (a stream's >> double, which is strtod's correctly rounded
+  // value); out of range (over- or underflow) is left to yaml-cpp and its own message.
+  errno = 0;
+  const double v = std::strtod(line.substr(b, k - b).c_str(), nullptr);
+  if (errno == ERANGE || !std::isfinite(v)) {
+    return false;
+  }
+  *out = v;
   *i = k;
   return true;
 }

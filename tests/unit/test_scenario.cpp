@@ -294,4 +294,14 @@ TEST_CASE("the plain threats block is read as yaml-cpp reads it", "[scenario]") 
   CHECK_THAT(errorOf(replace(kGood, "  - [0, 0, 10]", "  - [0, 0]")), Contains("threats[0]") && Contains("[x, y, radius]"));
   CHECK_THAT(errorOf(replace(kGood, "  - [0, 0, 10]", "  - [0, 0, .nan]")), Contains("threats[0][2]") && Contains("finite"));
   CHECK_THAT(errorOf(replace(kGood, "threats:\n", "threats:\nthreats:\n")), Contains("threats"));
+  // Out of range: left to yaml-cpp, the same outcome either way (1e400: an error; 1e-400: 0).
+  for (const char* big : {"1e400", "-1e400", "1e-400"}) {
+    INFO(big);
+    const std::string t = replace(kGood, "[0, 0, 10]", std::string("[") + big + ", 0, 10]");
+    const std::string nested = replace(kGood, "  - [0, 0, 10]", std::string("  - - ") + big + "\n    - 0\n    - 10");
+    CHECK(errorOf(t) == errorOf(nested));
+    if (errorOf(t).empty()) {
+      CHECK(parseScenario(t, "bad.yaml").threats[0].center == parseScenario(nested, "bad.yaml").threats[0].center);
+    }
+  }
 }
