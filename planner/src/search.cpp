@@ -308,7 +308,8 @@ Route shortestRoute(const Graph& graph, EdgeTerms& terms, const std::vector<Thre
     w[e] = weight(e, terms.threatLo(e)); // exact where the terms are exact
   }
   Tree best = dijkstra(graph, adj, w, graph.start);
-  bool all_exact = terms.exactCount() == static_cast<int>(m);
+  // With k = 0 the weights are the lengths alone, exact already (0 x any bound = 0).
+  const bool all_exact = k == 0.0 || terms.exactCount() == static_cast<int>(m);
   if (!all_exact && best.dist[graph.target].cost < kInf) {
     // Steps 2-4 of the file comment.
     const Tree from_target = dijkstra(graph, adj, w, graph.target);
