@@ -4,7 +4,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstddef>
 #include <fstream>
 #include <iterator>
@@ -232,6 +234,162 @@ void readBehaviorParams(const Reader& r, const YAML::Node& map, const std::strin
   }
 }
 
+// ---- the plain threats block, read without yaml-cpp ----------------------------------------------
+// yaml-cpp builds a node per scalar: a field of 10 000 threats took it about 150 ms, longer than
+// planning the route. The threats block in its plain form (what the generators and the paper's
+// file write) is read here instead; anything else goes to yaml-cpp as before.
+
+/// A plain decimal number at line[i..] (-?digits[.digits][(e|E)[+-]digits]); advances i.
+bool plainNumber(const std::string& line, std::size_t* i, double* out) {
+  const std::size_t b = *i;
+  std::size_t k = b;
+  auto digits = [&] {
+    const std::size_t d = k;
+    while (k < line.size() && line[k] >= '0' && line[k] <= '9') {
+      ++k;
+    }
+    return k > d;
+  };
+  if (k < line.size() && line[k] == '-') {
+    ++k;
+  }
+  if (!digits()) {
+    return false;
+  }
+  if (k < line.size() && line[k] == '.') {
+    ++k;
+    digits();
+  }
+  if (k < line.size() && (line[k] == 'e' || line[k] == 'E')) {
+    ++k;
+    if (k < line.size() && (line[k] == '+' || line[k] == '-')) {
+      ++k;
+    }
+    if (!digits()) {
+      return false;
+    }
+  }
+  // The same conversion as yaml-cpp's (a stream's >> double, which is strtod's correctly rounded
+  // value); out of range (over- or underflow) is left to yaml-cpp and its own message.
+  errno = 0;
+  const double v = std::strtod(line.substr(b, k - b).c_str(), nullptr);
+  if (errno == ERANGE || !std::isfinite(v)) {
+    return false;
+  }
+  *out = v;
+  *i = k;
+  return true;
+}
+
+/// " *" then, optionally, " #..." (a comment needs a space before it) to the end of the line.
+bool restIsBlank(const std::string& line, std::size_t i) {
+  while (i < line.size() && line[i] == ' ') {
+    ++i;
+  }
+  return i == line.size() || (line[i] == '#' && i > 0 && line[i - 1] == ' ');
+}
+
+/// An item line "<indent>- [X, Y, R]" (spaces anywhere between the tokens, a comment after).
+bool plainThreatItem(const std::string& line, std::size_t* indent, Threat* t) {
+  std::size_t i = 0;
+  while (i < line.size() && line[i] == ' ') {
+    ++i;
+  }
+  *indent = i;
+  if (line.compare(i, 3, "- [") != 0) {
+    return false;
+  }
+  i += 3;
+  double v[3];
+  for (int n = 0; n < 3; ++n) {
+    while (i < line.size() && line[i] == ' ') {
+      ++i;
+    }
+    if (!plainNumber(line, &i, &v[n])) {
+      return false;
+    }
+    while (i < line.size() && line[i] == ' ') {
+      ++i;
+    }
+    if (i >= line.size() || line[i] != (n < 2 ? ',' : ']')) {
+      return false;
+    }
+    ++i;
+  }
+  t->center = {v[0], v[1]};
+  t->radius = v[2];
+  return restIsBlank(line, i);
+}
+
+struct PlainThreats {
+  bool used = false;
+  std::string text;            ///< the input with the block's item lines emptied and "threats: []"
+  std::vector<Threat> threats;
+};
+
+/// The first top-level "threats:" block when every line of it is a plain item, a blank line or a
+/// comment, with one indentation, up to a line that starts a new top-level key (or the end).
+/// Its item lines are emptied in the returned text (line numbers stay), the key becomes "threats: []".
+PlainThreats plainThreats(const std::string& text) {
+  PlainThreats out;
+  std::size_t key = std::string::npos;
+  for (std::size_t pos = 0; pos < text.size();) {
+    if (text.compare(pos, 8, "threats:") == 0) {
+      key = pos;
+      break;
+    }
+    const std::size_t nl = text.find('\n', pos);
+    pos = nl == std::string::npos ? text.size() : nl + 1;
+  }
+  if (key == std::string::npos) {
+    return out;
+  }
+  const std::size_t key_end = std::min(text.find('\n', key), text.size());
+  if (!restIsBlank(text.substr(key, key_end - key), 8)) {
+    return out; // "threats: [...]" or anything else on the key's line
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> items; // [begin, end) of each item line
+  std::size_t indent = std::string::npos;
+  std::size_t pos = key_end + 1;
+  while (pos < text.size()) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    const std::string line = text.substr(pos, end - pos);
+    std::size_t ind = 0;
+    Threat t;
+    if (plainThreatItem(line, &ind, &t)) {
+      if (indent != std::string::npos && ind != indent) {
+        return out;
+      }
+      indent = ind;
+      out.threats.push_back(t);
+      items.emplace_back(pos, end);
+    } else if (!restIsBlank(line, 0) && line.find_first_not_of(' ') != std::string::npos &&
+               line[line.find_first_not_of(' ')] != '#') {
+      if (line[0] == ' ' || line[0] == '-' || line[0] == '\t' || line[0] == '\r') {
+        return out; // not a plain block: let yaml-cpp read (or reject) it
+      }
+      break; // the next top-level key
+    }
+    pos = end + 1;
+  }
+  if (items.empty()) {
+    return out;
+  }
+  // The text without the items (each leaves its newline, so line numbers stay) and with
+  // "threats: []" for the key; yaml-cpp then scans a few hundred bytes, not the whole field.
+  out.text.reserve(text.size() - (items.empty() ? 0 : items.back().second - items.front().first));
+  out.text.append(text, 0, key);
+  out.text += "threats: []";
+  std::size_t from = key_end;
+  for (const auto& [b, e] : items) {
+    out.text.append(text, from, b - from);
+    from = e;
+  }
+  out.text.append(text, from, std::string::npos);
+  out.used = true;
+  return out;
+}
+
 } // namespace
 
 // events: [{t: 5, add_threat: [x, y, r]}, {t: 9, remove_threat: ID}, {t: 0, move_threat: {id: ID, velocity: [vx, vy]}}]
@@ -281,8 +439,9 @@ void readEvents(const Reader& r, const YAML::Node& ev, Scenario& s) {
 Scenario parseScenario(const std::string& text, const std::string& source) {
   Reader r(source);
   YAML::Node root;
+  const PlainThreats plain = plainThreats(text);
   try {
-    root = YAML::Load(text);
+    root = YAML::Load(plain.used ? plain.text : text);
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
     os << source << ":" << e.mark.line + 1 << ": not valid YAML: " << e.msg;
@@ -327,6 +486,7 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   if (!threats.IsSequence()) {
     r.fail("threats", "expected a list of [x, y, radius]", &threats);
   }
+  s.threats = plain.threats; // the plain block, read above (then the node is an empty list)
   for (std::size_t i = 0; i < threats.size(); ++i) {
     const std::string key = "threats[" + std::to_string(i) + "]";
     const YAML::Node t = threats[i];
@@ -350,9 +510,16 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   }
 
   if (const YAML::Node p = root["planner"]) {
-    r.checkKeys(p, "planner", {"k", "cost", "clearance"});
+    r.checkKeys(p, "planner", {"k", "cost", "clearance", "length_scale"});
     s.planner.k = r.number(p, "planner", "k", false, s.planner.k);
     s.planner.clearance = r.number(p, "planner", "clearance", false, s.planner.clearance);
+    if (const YAML::Node ls = p["length_scale"]) {
+      s.planner.length_scale = r.number(p, "planner", "length_scale", false, 0.0); // finite, else it fails
+      if (!(s.planner.length_scale > 0.0)) {
+        r.fail("planner.length_scale",
+               "must be a finite number > 0 [m] (leave the key out for the mean threat radius), got " + ls.Scalar(), &ls);
+      }
+    }
     if (p["cost"]) {
       const YAML::Node cn = p["cost"];
       const auto c = r.text(cn, "planner.cost");
@@ -505,6 +672,7 @@ void validateScenario(Scenario& s) {
     fail("planner.k", "must lie in [0, 1], got " + std::to_string(s.planner.k));
   }
   nonNegative(s.planner.clearance, "planner.clearance");
+  nonNegative(s.planner.length_scale, "planner.length_scale"); // 0: the mean threat radius
   const auto& b = s.behavior;
   for (const auto& p : behaviorParamTable()) {
     const std::string key = std::string("behavior.") + p.yaml_key;

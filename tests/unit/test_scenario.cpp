@@ -5,7 +5,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <utility>
@@ -96,6 +100,8 @@ TEST_CASE("defaults fill what the file leaves out", "[scenario]") {
   const auto s = parseScenario(kGood, "good.yaml");
   CHECK(s.name == "good");
   CHECK(s.planner.mode == swarmnet::CostMode::Safe);
+  CHECK(s.planner.length_scale == 0.0); // the planner's default: the mean threat radius
+  CHECK(parseScenario(kGood + "planner: {length_scale: 7.5}\n", "good.yaml").planner.length_scale == 7.5);
   CHECK(s.behavior.desired_distance == swarmnet::BehaviorParams{}.desired_distance);
 }
 
@@ -116,6 +122,11 @@ TEST_CASE("bad scenarios are rejected with the file, the key and the problem", "
   CHECK_THAT(errorOf(replace(kGood, "target: [100, 0]", "target: [100]")), Contains("target") && Contains("[x, y]"));
   CHECK_THAT(errorOf(kGood + "planner: {k: 2}\n"), Contains("planner.k"));
   CHECK_THAT(errorOf(kGood + "planner: {cost: cheap}\n"), Contains("planner.cost") && Contains("cheap"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: -2}\n"), Contains("planner.length_scale") && Contains("> 0") && Contains("-2"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: 0}\n"), Contains("planner.length_scale") && Contains("> 0"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: .nan}\n"), Contains("planner.length_scale") && Contains("finite"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: .inf}\n"), Contains("planner.length_scale") && Contains("finite"));
+  CHECK_THAT(errorOf(kGood + "planner: {length_scale: big}\n"), Contains("planner.length_scale") && Contains("number"));
   CHECK_THAT(errorOf(kGood + "behavior: {d: 30, r: 20}\n"), Contains("behavior.r"));
   CHECK_THAT(errorOf(kGood + "clock: sometimes\n"), Contains("clock"));
   CHECK_THAT(errorOf(replace(kGood, "threats:\n  - [0, 0, 10]", "threats: 3")), Contains("threats") && Contains("list"));
@@ -173,6 +184,13 @@ TEST_CASE("every behaviour parameter goes YAML -> scenario -> mission message ->
     CHECK(s.behavior.*table[i].member == rowValue(i));
     CHECK(back.behavior.*table[i].member == rowValue(i));
   }
+  // The planner's parameters travel too.
+  const auto p = parseScenario(kGood + "planner: {k: 0.25, cost: paper, clearance: 4, length_scale: 7.5}\n", "good.yaml");
+  const auto pb = swarmnet::scenarioFromMission(swarmnet::MissionMessage(p, 7).msg());
+  CHECK(pb.planner.k == 0.25);
+  CHECK(pb.planner.mode == swarmnet::CostMode::Paper);
+  CHECK(pb.planner.clearance == 4.0);
+  CHECK(pb.planner.length_scale == 7.5);
   // The IDL side by name, for two rows whose keys differ from their field names.
   CHECK(message.msg().behavior.desired_distance == s.behavior.desired_distance);
   CHECK(message.msg().behavior.w_path == s.behavior.w_path);
@@ -294,4 +312,54 @@ TEST_CASE("bad threat events are rejected naming the event and the problem", "[s
     told = told || (w.find("events[0]") != std::string::npos && w.find("never happens") != std::string::npos);
   }
   CHECK(told);
+}
+
+TEST_CASE("the plain threats block is read as yaml-cpp reads it", "[scenario]") {
+  // The same threats written plainly (the fast reader) and as nested block lists (yaml-cpp).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1e4, 1e4);
+  std::string plain = "world: {dt: 0.05, duration: 60, collision_radius: 1, target_radius: 15}\nthreats:   # a comment\n";
+  std::string nested = "world: {dt: 0.05, duration: 60, collision_radius: 1, target_radius: 15}\nthreats:\n";
+  const std::vector<std::string> forms = {"%.17g", "%.3f", "%.6e", "%.0f", "%.2E"};
+  for (int i = 0; i < 200; ++i) {
+    char x[64], y[64], r[64];
+    const std::string& f = forms[i % forms.size()];
+    std::snprintf(x, sizeof x, f.c_str(), u(rng) + 3e4);
+    std::snprintf(y, sizeof y, f.c_str(), u(rng) + 3e4);
+    std::snprintf(r, sizeof r, "%.1f", 1.0 + std::fabs(u(rng)) / 1e3);
+    plain += std::string(i % 7 == 0 ? "\n  # between items\n" : "") + "  - [" + x + ", " + y + (i % 3 == 0 ? " ,  " : ", ") +
+             r + "]" + (i % 5 == 0 ? "   # T" + std::to_string(i + 1) : "") + "\n";
+    nested += std::string("  - - ") + x + "\n    - " + y + "\n    - " + r + "\n";
+  }
+  const std::string rest = "target: [0, 0]\nuavs:\n  - [-50, 0]\n";
+  const auto a = parseScenario(plain + rest, "plain.yaml");
+  const auto b = parseScenario(nested + rest, "nested.yaml");
+  REQUIRE(a.threats.size() == 200);
+  REQUIRE(b.threats.size() == 200);
+  for (std::size_t i = 0; i < a.threats.size(); ++i) {
+    CHECK(a.threats[i].center == b.threats[i].center); // bit for bit
+    CHECK(a.threats[i].radius == b.threats[i].radius);
+  }
+  // Errors after the block still name their line; a bad item names its key.
+  const std::string bad = plain + "target: [0, 0]\nuavs:\n  - [-50, zero]\n";
+  const int line = static_cast<int>(std::count(bad.begin(), bad.end(), '\n'));
+  CHECK_THAT(errorOf(bad), Contains(":" + std::to_string(line) + ": key 'uavs[0][1]'"));
+  CHECK_THAT(errorOf(replace(kGood, "[0, 0, 10]", "[0, 0, -10]")), Contains("threats[0][2]") && Contains("> 0"));
+  // Not plain (a tab, a flow list, odd indentation, an item of another shape): yaml-cpp decides.
+  CHECK(parseScenario(replace(kGood, "threats:\n  - [0, 0, 10]", "threats: [[0, 0, 10]]"), "f.yaml").threats.size() == 1);
+  CHECK(parseScenario(replace(kGood, "  - [0, 0, 10]", "  - [0, 0, 10]\n  - [0, 40, 5]"), "f.yaml").threats.size() == 2);
+  CHECK_THAT(errorOf(replace(kGood, "  - [0, 0, 10]", "  - [0, 0, 10]\n   - [0, 40, 5]")), Contains("bad.yaml"));
+  CHECK_THAT(errorOf(replace(kGood, "  - [0, 0, 10]", "  - [0, 0]")), Contains("threats[0]") && Contains("[x, y, radius]"));
+  CHECK_THAT(errorOf(replace(kGood, "  - [0, 0, 10]", "  - [0, 0, .nan]")), Contains("threats[0][2]") && Contains("finite"));
+  CHECK_THAT(errorOf(replace(kGood, "threats:\n", "threats:\nthreats:\n")), Contains("threats"));
+  // Out of range: left to yaml-cpp, the same outcome either way (1e400: an error; 1e-400: 0).
+  for (const char* big : {"1e400", "-1e400", "1e-400"}) {
+    INFO(big);
+    const std::string t = replace(kGood, "[0, 0, 10]", std::string("[") + big + ", 0, 10]");
+    const std::string nested = replace(kGood, "  - [0, 0, 10]", std::string("  - - ") + big + "\n    - 0\n    - 10");
+    CHECK(errorOf(t) == errorOf(nested));
+    if (errorOf(t).empty()) {
+      CHECK(parseScenario(t, "bad.yaml").threats[0].center == parseScenario(nested, "bad.yaml").threats[0].center);
+    }
+  }
 }
