@@ -451,6 +451,7 @@ std::string reportJson(const RunReport& r) {
     route["length"] = number(r.route.length);
     route["threat_cost"] = number(r.route.threat_cost);
     route["k"] = number(r.route.k);
+    route["length_scale"] = number(r.route.length_scale);
     route["mode"] = r.route.mode;
     route["version"] = r.route.version;
     j["route"] = std::move(route);

@@ -610,6 +610,7 @@ struct WorldApp::Impl {
       report.route.length = route->length;
       report.route.threat_cost = route->threat_cost;
       report.route.k = route->k;
+      report.route.length_scale = route->length_scale;
       report.route.mode = route->mode;
       report.route.version = route->version;
     }

@@ -75,6 +75,7 @@ OfflineRun flyOffline(const Scenario& scenario) {
   out.report.route.length = route.length;
   out.report.route.threat_cost = route.threat_cost;
   out.report.route.k = route.k;
+  out.report.route.length_scale = route.length_scale;
   out.report.route.mode = toString(route.mode);
   out.report.route.version = planner.version();
   out.samples = sim.samples();

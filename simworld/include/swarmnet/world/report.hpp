@@ -64,8 +64,9 @@ struct RouteRecord {
   std::vector<Vec2> waypoints;       ///< [m] start, Voronoi nodes..., target
   double cost = 0.0;                 ///< [-] eq. 6 total
   double length = 0.0;               ///< [m]
-  double threat_cost = 0.0;          ///< [1/m^3] eq. 4 sum
+  double threat_cost = 0.0;          ///< [-] eq. 4 sum, lengths in units of length_scale
   double k = 0.0;                    ///< [-] threat weight of eq. 6
+  double length_scale = 0.0;         ///< [m] s, the unit of length of cost and threat_cost
   std::string mode;                  ///< "paper" or "safe"
   std::uint32_t version = 0;
   bool present = false;              ///< false: no route was received (JSON null)
@@ -101,7 +102,7 @@ struct RunReport {
 ///   scenario, scenario_source, mode, uav_count, arrived_count, mission_time_s, wall_time_s,
 ///   threat_entries_total, collisions, min_separation, min_threat_clearance,
 ///   metrics {order, safety, union, algebraic_connectivity: {min, mean, final}},
-///   route {waypoints [[x, y]...], cost, length, threat_cost, k, mode, version} or null,
+///   route {waypoints [[x, y]...], cost, length, threat_cost, k, length_scale, mode, version} or null,
 ///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s}],
 ///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
 ///   faults [{kind, uav_id, t_injected, t_detected, outcome}],
