@@ -25,15 +25,7 @@ using swarmnet::planner::PlannerOptions;
 /// The scenario with the command line's overrides.
 swarmnet::Scenario loadWithOverrides(const std::string& path, const PlannerOptions& opt) {
   auto s = swarmnet::loadScenarioFile(path);
-  if (opt.cost) {
-    s.planner.mode = *opt.cost;
-  }
-  if (opt.k) {
-    s.planner.k = *opt.k;
-  }
-  if (opt.length_scale) {
-    s.planner.length_scale = *opt.length_scale;
-  }
+  swarmnet::planner::applyOverrides(s.planner, opt);
   return s;
 }
 

@@ -47,15 +47,7 @@ struct PlannerApp::Impl {
 
   void plan(const swarmnet_msg_Mission& m) {
     Scenario s = scenarioFromMission(m);
-    if (opt.cost) {
-      s.planner.mode = *opt.cost;
-    }
-    if (opt.k) {
-      s.planner.k = *opt.k;
-    }
-    if (opt.length_scale) {
-      s.planner.length_scale = *opt.length_scale;
-    }
+    applyOverrides(s.planner, opt);
     planner.setMission(s);
     PlannerConfig config = PlannerConfig::from(s.planner);
     config.exact = opt.exact;
@@ -123,6 +115,18 @@ struct PlannerApp::Impl {
     return 0;
   }
 };
+
+void applyOverrides(PlannerParams& p, const PlannerOptions& options) {
+  if (options.cost) {
+    p.mode = *options.cost;
+  }
+  if (options.k) {
+    p.k = *options.k;
+  }
+  if (options.length_scale) {
+    p.length_scale = *options.length_scale;
+  }
+}
 
 PlannerApp::PlannerApp(PlannerOptions options, std::shared_ptr<spdlog::logger> log)
     : impl_(std::make_unique<Impl>(std::move(options), std::move(log))) {}

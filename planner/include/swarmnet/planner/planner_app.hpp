@@ -20,6 +20,10 @@ struct PlannerOptions {
   bool persist = false;         ///< stay up after the run finishes and plan the next mission
 };
 
+/// The command line's overrides (cost, k, length_scale) applied to a scenario's planner values:
+/// the one place both the DDS planner and --plan-only / --sweep-k take them.
+void applyOverrides(PlannerParams& p, const PlannerOptions& options);
+
 class PlannerApp {
  public:
   PlannerApp(PlannerOptions options, std::shared_ptr<spdlog::logger> log);
