@@ -553,9 +553,10 @@ namespace {
 template <class Fail>
 void validateEvents(Scenario& s, const Fail& fail) {
   if (!s.events.empty()) {
-    // Until the world flies them (issue 10 in progress), say so rather than ignore them silently.
+    // Until the agents and the planner see them (issue 10 in progress), say so.
     s.warnings.push_back("events: " + std::to_string(s.events.size()) +
-                         " threat event(s) validated but not flown yet: the threats stay as listed");
+                         " threat event(s): the world judges hazards against the live threats, but the agents and "
+                         "the planner do not see the changes yet (they fly the threats as listed)");
   }
   std::vector<bool> alive(s.threats.size(), true); // index = threat id - 1
   double last_t = 0.0;

@@ -1,5 +1,6 @@
 #include "swarmnet/world/dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,14 +31,14 @@ Vec2 pointAt(const Vec2& a, const Vec2& b, double t) {
 
 } // namespace
 
-HazardMonitor::HazardMonitor(std::vector<Threat> threats, double collision_radius, const std::vector<Vec2>& starts)
-    : threats_(std::move(threats)), collision_radius_(collision_radius), n_(starts.size()),
-      inside_(starts.size() * threats_.size(), 0) {
+HazardMonitor::HazardMonitor(std::vector<Threat> threats, double collision_radius, const std::vector<Vec2>& starts,
+                             std::uint32_t max_threat_id)
+    : collision_radius_(collision_radius), n_(starts.size()),
+      ids_(std::max<std::size_t>(threats.size(), max_threat_id)), inside_(starts.size() * ids_, 0) {
   // Starting inside a disc (or too close to another UAV) is the initial condition, not an event.
-  for (std::size_t i = 0; i < n_; ++i) {
-    for (std::size_t k = 0; k < threats_.size(); ++k) {
-      inside_[i * threats_.size() + k] = (starts[i] - threats_[k].center).norm() < threats_[k].radius;
-    }
+  for (std::size_t k = 0; k < threats.size(); ++k) {
+    fixed_.push_back(ThreatSpan{static_cast<std::uint32_t>(k + 1), threats[k].center, threats[k].center, threats[k].radius});
+    threatAppeared(static_cast<std::uint32_t>(k + 1), threats[k], starts);
   }
   // The starts as a zero-length step: the pairs closer than the radius.
   for (const auto& p : sweptPairsWithin(starts, starts, std::vector<bool>(n_, true), collision_radius_)) {
@@ -45,30 +46,46 @@ HazardMonitor::HazardMonitor(std::vector<Threat> threats, double collision_radiu
   }
 }
 
+void HazardMonitor::threatAppeared(std::uint32_t id, const Threat& disc, const std::vector<Vec2>& positions) {
+  if (id < 1 || id > ids_ || positions.size() != n_) {
+    throw std::invalid_argument("HazardMonitor::threatAppeared: threat " + std::to_string(id) + " of at most " +
+                                std::to_string(ids_) + ", " + std::to_string(positions.size()) + " positions for " +
+                                std::to_string(n_) + " UAVs");
+  }
+  for (std::size_t i = 0; i < n_; ++i) {
+    inside_[i * ids_ + (id - 1)] = (positions[i] - disc.center).norm() < disc.radius;
+  }
+}
+
 std::vector<Hazard> HazardMonitor::update(const std::vector<Vec2>& prev_positions, const std::vector<Vec2>& positions,
-                                          const std::vector<bool>& present, double* min_separation) {
+                                          const std::vector<bool>& present, double* min_separation,
+                                          const std::vector<ThreatSpan>* threats) {
   if (prev_positions.size() != n_ || positions.size() != n_ || present.size() != n_) {
     throw std::invalid_argument("HazardMonitor::update: expected " + std::to_string(n_) + " UAVs, got " +
                                 std::to_string(prev_positions.size()) + " previous positions, " +
                                 std::to_string(positions.size()) + " positions and " +
                                 std::to_string(present.size()) + " presence flags");
   }
+  const std::vector<ThreatSpan>& spans = threats != nullptr ? *threats : fixed_;
+  for (const ThreatSpan& th : spans) {
+    if (th.id < 1 || th.id > ids_) {
+      throw std::invalid_argument("HazardMonitor::update: threat id " + std::to_string(th.id) + " beyond " +
+                                  std::to_string(ids_));
+    }
+  }
   std::vector<Hazard> out;
-  const std::size_t nt = threats_.size();
   for (std::size_t i = 0; i < n_; ++i) {
     if (!present[i]) {
       continue;
     }
-    for (std::size_t k = 0; k < nt; ++k) {
-      const Threat& th = threats_[k];
-      const Approach a = closestApproach(prev_positions[i], positions[i], th.center);
-      char& inside = inside_[i * nt + k];
+    for (const ThreatSpan& th : spans) {
+      const Approach a = closestApproach(prev_positions[i], positions[i], th.from, th.to);
+      char& inside = inside_[i * ids_ + (th.id - 1)];
       if (!inside && a.distance < th.radius) {
-        out.push_back(Hazard{Hazard::Kind::ThreatEntry, static_cast<std::uint32_t>(i + 1),
-                             static_cast<std::uint32_t>(k + 1), pointAt(prev_positions[i], positions[i], a.t),
-                             th.radius - a.distance});
+        out.push_back(Hazard{Hazard::Kind::ThreatEntry, static_cast<std::uint32_t>(i + 1), th.id,
+                             pointAt(prev_positions[i], positions[i], a.t), th.radius - a.distance});
       }
-      inside = (positions[i] - th.center).norm() < th.radius;
+      inside = (positions[i] - th.to).norm() < th.radius;
     }
   }
 

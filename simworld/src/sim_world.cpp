@@ -8,6 +8,13 @@ namespace swarmnet::world {
 namespace {
 /// Swarms up to this size get their algebraic connectivity computed every tick.
 constexpr std::size_t kConnectivityEveryTickUpTo = 100;
+
+/// Every threat id a run can have: the scenario's threats and the added ones.
+std::uint32_t threatIdCount(const Scenario& s) {
+  const auto added = std::count_if(s.events.begin(), s.events.end(),
+                                   [](const ThreatEvent& e) { return e.kind == ThreatEvent::Kind::Add; });
+  return static_cast<std::uint32_t>(s.threats.size() + static_cast<std::size_t>(added));
+}
 } // namespace
 
 const char* toString(UavStatus s) {
@@ -31,7 +38,8 @@ SimWorld::SimWorld(const Scenario& scenario)
       lost_time_(scenario.uavs.size(), -1.0),
       path_length_(scenario.uavs.size(), 0.0),
       entries_per_uav_(scenario.uavs.size(), 0),
-      hazards_(scenario.threats, scenario.world.collision_radius, scenario.uavs),
+      hazards_(scenario.threats, scenario.world.collision_radius, scenario.uavs, threatIdCount(scenario)),
+      picture_(scenario),
       min_separation_(std::numeric_limits<double>::infinity()),
       min_clearance_(std::numeric_limits<double>::infinity()) {
   const std::size_t nt = scenario.threats.size();
@@ -41,6 +49,33 @@ SimWorld::SimWorld(const Scenario& scenario)
     for (std::size_t k = 0; k < nt; ++k) {
       const auto& th = scenario.threats[k];
       leaving_start_threat_[i * nt + k] = (scenario.uavs[i] - th.center).norm() < th.radius;
+    }
+  }
+  advancePicture(); // the events at t = 0
+}
+
+std::vector<ThreatSpan> SimWorld::threatSpans(double dt) const {
+  std::vector<ThreatSpan> spans;
+  spans.reserve(picture_.threats().size());
+  for (const LiveThreat& l : picture_.threats()) {
+    spans.push_back(ThreatSpan{l.id, l.disc.center, l.disc.center + l.velocity * dt, l.disc.radius});
+  }
+  return spans;
+}
+
+void SimWorld::advancePicture() {
+  const auto before = picture_.threats();
+  if (!picture_.update(time())) {
+    return;
+  }
+  std::vector<Vec2> pos(uavCount());
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    pos[id - 1] = bodies_[id - 1].position;
+  }
+  for (const LiveThreat& l : picture_.threats()) {
+    const bool existed = std::any_of(before.begin(), before.end(), [&](const LiveThreat& b) { return b.id == l.id; });
+    if (!existed) {
+      hazards_.threatAppeared(l.id, l.disc, pos);
     }
   }
 }
@@ -115,7 +150,7 @@ void SimWorld::setCommand(std::uint32_t id, const Vec2& accel) {
   commands_.at(id - 1) = isFinite(accel) ? accel : Vec2(Vec2::Zero());
 }
 
-void SimWorld::record(const std::vector<Vec2>& prev) {
+void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpan>& threats) {
   std::vector<Vec2> pos;
   std::vector<Vec2> vel;
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
@@ -159,18 +194,19 @@ void SimWorld::record(const std::vector<Vec2>& prev) {
     }
     const Vec2& from = prev[id - 1];
     const Vec2& to = bodies_[id - 1].position;
-    for (std::size_t k = 0; k < nt; ++k) {
-      const auto& th = scenario_.threats[k];
-      char& leaving = leaving_start_threat_[(id - 1) * nt + k];
-      if (leaving) {
-        const double end_clearance = (to - th.center).norm() - th.radius;
-        if (end_clearance >= scenario_.behavior.safety_margin) {
-          leaving = 0;
-          min_clearance_ = std::min(min_clearance_, end_clearance);
+    for (const ThreatSpan& th : threats) {
+      if (th.id <= nt) {
+        char& leaving = leaving_start_threat_[(id - 1) * nt + (th.id - 1)];
+        if (leaving) {
+          const double end_clearance = (to - th.to).norm() - th.radius;
+          if (end_clearance >= scenario_.behavior.safety_margin) {
+            leaving = 0;
+            min_clearance_ = std::min(min_clearance_, end_clearance);
+          }
+          continue;
         }
-        continue;
       }
-      min_clearance_ = std::min(min_clearance_, closestApproach(from, to, th.center).distance - th.radius);
+      min_clearance_ = std::min(min_clearance_, closestApproach(from, to, th.from, th.to).distance - th.radius);
     }
   }
 }
@@ -180,10 +216,11 @@ std::vector<Hazard> SimWorld::step() {
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     prev[id - 1] = bodies_[id - 1].position;
   }
-  if (tick_ == 0 && samples_.empty()) {
-    record(prev); // tick 0: a zero-length step
-  }
   const double dt = scenario_.world.dt;
+  if (tick_ == 0 && samples_.empty()) {
+    record(prev, threatSpans(0.0)); // tick 0: a zero-length step
+  }
+  const std::vector<ThreatSpan> threats = threatSpans(dt); // the threats over this step
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     auto& b = bodies_[id - 1];
     Vec2 demand = commands_[id - 1];
@@ -210,7 +247,7 @@ std::vector<Hazard> SimWorld::step() {
   }
   // Hazards over the step's segments prev -> pos; lowers min_separation_ to the step's closest
   // approach of any two present UAVs (exact, see HazardMonitor::update).
-  auto events = hazards_.update(prev, pos, present, &min_separation_);
+  auto events = hazards_.update(prev, pos, present, &min_separation_, &threats);
   for (const auto& e : events) {
     HitRecord h;
     h.kind = e.kind == Hazard::Kind::ThreatEntry ? "threat_entry" : "collision";
@@ -227,7 +264,8 @@ std::vector<Hazard> SimWorld::step() {
       ++collisions_;
     }
   }
-  record(prev);
+  record(prev, threats);
+  advancePicture();
   return events;
 }
 

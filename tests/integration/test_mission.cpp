@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 using namespace swarmnet;
 using namespace swarmnet::test;
@@ -242,6 +243,52 @@ TEST_CASE("the in-process flight (swarm-sim) is the processes' lock-step flight,
       CHECK(ja[key] == jb[key]);
     }
     CHECK(ja["route"]["waypoints"] == jb["route"]["waypoints"]);
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("threat events: the world judges the live threats, over DDS as in swarm-sim, byte for byte",
+          "[integration][determinism][events]") {
+  // The paper's scenario with a threat that pops up on the swarm's way at t = 4 s (where UAV 5 is
+  // at t = 8 s), one that drifts, and the pop-up removed at t = 12 s. The agents do not see the
+  // changes yet (issue 10 in progress): they fly into the pop-up, and the world counts it.
+  DomainLease domain;
+  const auto dir = freshDir("threat-events");
+  const auto scenario = dir + "/popup.yaml";
+  {
+    std::ofstream f(scenario);
+    f << readFile(std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper)
+      << "events:\n"
+         "  - {t: 0, move_threat: {id: 2, velocity: [1, 0]}}\n"
+         "  - {t: 4, add_threat: [-22, -17, 6]}\n"
+         "  - {t: 12, remove_threat: 11}\n";
+  }
+  const auto dds = dir + "/dds";
+  const auto sim = dir + "/sim";
+  const auto rd = runSwarm(scenario, dds, domain.id());
+  INFO(rd.output);
+  CHECK(rd.exit_code == 1); // the mission failed: threat entries
+  const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + scenario + " --out " + sim);
+  INFO(rs.output);
+  CHECK(rs.exit_code == 1);
+  const auto a = readFile(dds + "/trajectories.csv");
+  CHECK(csvRows(a) > 100);
+  CHECK(a == readFile(sim + "/trajectories.csv"));
+  const auto ja = readJson(dds + "/report.json");
+  const auto jb = readJson(sim + "/report.json");
+  for (const char* key : {"threat_entries_total", "collisions", "min_threat_clearance", "uavs", "hits", "success"}) {
+    INFO(key);
+    CHECK(ja[key] == jb[key]);
+  }
+  // Every entry is into the pop-up (threat 11, the 10 threats then the added one), between its
+  // appearance and its removal; the same flight without events has none (the paper test above).
+  REQUIRE(ja["threat_entries_total"].get<int>() > 0);
+  for (const auto& h : ja["hits"]) {
+    if (h["kind"] == "threat_entry") {
+      CHECK(h["other_id"] == 11);
+      CHECK(h["t"].get<double>() > 4.0);
+      CHECK(h["t"].get<double>() <= 12.0 + 0.05);
+    }
   }
   CHECK(processesOnDomain(domain.id()).empty());
 }

@@ -6,6 +6,7 @@
 #include "swarmnet/world/dynamics.hpp"
 #include "swarmnet/world/metrics.hpp"
 #include "swarmnet/world/report.hpp"
+#include "swarmnet/world/threat_picture.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -61,6 +62,12 @@ class SimWorld {
   bool finished() const;
   bool timeUp() const { return time() >= scenario_.world.duration - 1e-9; }
 
+  /// The threats as they are at time(): the scenario's, changed by its events (ThreatPicture).
+  /// Hazards and the clearance of a step are judged against the threats that exist at its start,
+  /// moving as they do then; a threat that appears (or is removed) at a tick counts from (until)
+  /// the step that starts there; a UAV inside a threat as it appears is not entering it.
+  const ThreatPicture& threatPicture() const { return picture_; }
+
   std::uint32_t threatEntries() const { return threat_entries_; }
   std::uint32_t collisions() const { return collisions_; }
   const std::vector<TrajectorySample>& samples() const { return samples_; }
@@ -72,7 +79,11 @@ class SimWorld {
  private:
   /// Samples and metrics at this tick; threat clearance over the step just made. prev: [m] every
   /// UAV's position at the previous tick (at tick 0 the current ones: a zero-length step).
-  void record(const std::vector<Vec2>& prev);
+  void record(const std::vector<Vec2>& prev, const std::vector<ThreatSpan>& threats);
+  /// The live threats over a step of dt from time(): each on its span from where it is now.
+  std::vector<ThreatSpan> threatSpans(double dt) const;
+  /// The picture moved to time(); threats that appeared are announced to the hazard monitor.
+  void advancePicture();
 
   Scenario scenario_;
   Limits limits_;
@@ -84,10 +95,11 @@ class SimWorld {
   double grace_s_ = 5.0;
   std::vector<double> path_length_;
   std::vector<std::uint32_t> entries_per_uav_;
-  /// [uav * threats + threat]: the UAV started inside this threat and is not yet out by the
+  /// [uav * threats + threat] (the scenario's threats): the UAV started inside this threat and is not yet out by the
   /// safety margin (its clearance to that threat is not counted until then).
   std::vector<char> leaving_start_threat_;
   HazardMonitor hazards_;
+  ThreatPicture picture_;
   std::vector<HitRecord> hits_;
   std::uint32_t threat_entries_ = 0;
   std::uint32_t collisions_ = 0;
