@@ -6,8 +6,7 @@ add_library(swarmnet_world_core STATIC
   src/slot_authority.cpp
   src/threat_picture.cpp
   src/metrics.cpp
-  src/report.cpp
-  src/output_util.cpp)
+  src/report.cpp)
 target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core PRIVATE nlohmann_json::nlohmann_json)
 

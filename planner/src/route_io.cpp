@@ -1,5 +1,6 @@
 #include "swarmnet/planner/route_io.hpp"
 
+#include "swarmnet/output_util.hpp"
 #include "swarmnet/planner/sweep.hpp"
 
 #include <nlohmann/json.hpp>
@@ -27,20 +28,6 @@ std::string fmt(double v, int digits = 4) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
-}
-
-std::string escape(const std::string& s) {
-  std::string o;
-  for (const char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
 }
 
 const char* const kColours[] = {"#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
@@ -128,7 +115,7 @@ std::string sweepSvg(const Sweep& sweep, const std::vector<Threat>& threats, con
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' '
     << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"20\" y=\"28\" font-size=\"16\">" << escape(title) << "</text>\n";
+  o << "<text x=\"20\" y=\"28\" font-size=\"16\">" << xmlEscape(title) << "</text>\n";
   o << "<text x=\"20\" y=\"46\" fill=\"#555\">length scale s = " << fmt(sweep.length_scale) << " m, "
     << sweep.entries.size() << " distinct optimal routes for k in [0, 1] (" << sweep.steps << " steps, "
     << toString(sweep.mode) << " mode)</text>\n";

@@ -1,6 +1,6 @@
 #include "swarmnet/world/report.hpp"
 
-#include "swarmnet/world/output_util.hpp"
+#include "swarmnet/output_util.hpp"
 
 #include <nlohmann/json.hpp>
 

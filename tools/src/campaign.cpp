@@ -1,7 +1,7 @@
 #include "swarmnet/tools/campaign.hpp"
 
 #include "swarmnet/scenario.hpp"
-#include "swarmnet/world/output_util.hpp"
+#include "swarmnet/output_util.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -21,9 +21,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
-using world::niceStep;
-using world::writeFile;
-using world::xmlEscape;
 
 // ---------------------------------------------------------------------------------------------
 // Reading
@@ -462,7 +459,7 @@ std::string campaignSvg(const Campaign& c) {
 
 void writeCampaign(const std::string& dir, const Campaign& c) {
   const fs::path root(dir.empty() ? "." : dir);
-  world::ensureDirectory(root);
+  ensureDirectory(root);
   writeFile(root / "campaign.json", campaignJson(c));
   writeFile(root / "campaign.md", campaignMarkdown(c));
   writeFile(root / "campaign.svg", campaignSvg(c));

@@ -1,4 +1,4 @@
-#include "swarmnet/world/output_util.hpp"
+#include "swarmnet/output_util.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <system_error>
 
-namespace swarmnet::world {
+namespace swarmnet {
 
 std::string xmlEscape(const std::string& s) {
   std::string out;
@@ -53,4 +53,4 @@ void writeFile(const std::filesystem::path& path, const std::string& content) {
   }
 }
 
-} // namespace swarmnet::world
+} // namespace swarmnet

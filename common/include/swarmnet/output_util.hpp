@@ -1,10 +1,11 @@
 #pragma once
-// Small pieces every writer of run outputs shares (report.cpp, the campaign's aggregation): XML
-// text escaping for SVG, "nice" axis steps, and writing a whole file or throwing.
+// Small pieces every writer of outputs shares (the world's report, the campaign's aggregation, the
+// planner's k-sweep picture): XML text escaping for SVG, "nice" axis steps, and writing a whole
+// file or throwing.
 #include <filesystem>
 #include <string>
 
-namespace swarmnet::world {
+namespace swarmnet {
 
 /// `s` with & < > " ' replaced by their XML entities.
 std::string xmlEscape(const std::string& s);
@@ -20,4 +21,4 @@ void ensureDirectory(const std::filesystem::path& dir);
 /// that could not be opened or written.
 void writeFile(const std::filesystem::path& path, const std::string& content);
 
-} // namespace swarmnet::world
+} // namespace swarmnet
