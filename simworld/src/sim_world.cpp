@@ -64,7 +64,9 @@ std::vector<ThreatSpan> SimWorld::threatSpans(double dt) const {
 }
 
 void SimWorld::advancePicture() {
-  const auto before = picture_.threats();
+  // Ids are never reused and added threats take the next ones: those above every id live before
+  // this update are the ones that appeared (the live list is in id order).
+  const std::uint32_t last_id = picture_.threats().empty() ? 0 : picture_.threats().back().id;
   if (!picture_.update(time())) {
     return;
   }
@@ -73,8 +75,7 @@ void SimWorld::advancePicture() {
     pos[id - 1] = bodies_[id - 1].position;
   }
   for (const LiveThreat& l : picture_.threats()) {
-    const bool existed = std::any_of(before.begin(), before.end(), [&](const LiveThreat& b) { return b.id == l.id; });
-    if (!existed) {
+    if (l.id > last_id) {
       hazards_.threatAppeared(l.id, l.disc, pos);
     }
   }
