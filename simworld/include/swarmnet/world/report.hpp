@@ -72,6 +72,34 @@ struct RouteRecord {
   bool present = false;              ///< false: no route was received (JSON null)
 };
 
+/// One version of the swarm route as the world received it (issue 10: the planner replans when the
+/// threat picture changes).
+struct RouteVersionRecord {
+  std::uint32_t version = 0;         ///< the route's version (hash of the planner's inputs)
+  std::uint32_t picture_version = 0; ///< the threat picture it was planned on (0: the mission's threats)
+  std::string reason;                ///< why it was planned: "mission", or the picture's reason
+  double t = 0.0;                    ///< [s] simulation time at which the world first had it
+  std::uint64_t tick = 0;            ///< world tick at which the world first had it
+  double length = 0.0;               ///< [m]
+  double cost = 0.0;                 ///< [-] eq. 6 total
+  std::vector<Vec2> waypoints;       ///< [m]
+};
+
+/// One change of the threat picture that asked for a replan, and how the swarm answered it.
+struct ReplanRecord {
+  std::uint32_t picture_version = 0; ///< the picture published for it (2, 3, ...)
+  std::string reason;                ///< e.g. "T11 added", "T11 removed", "T2 moved 6.3 m"
+  double t = 0.0;                    ///< [s] simulation time of the change (the tick it took effect)
+  std::uint64_t tick = 0;
+  std::uint32_t route_version = 0;   ///< the route planned on it (0: none came)
+  /// [s] / tick at which every active agent's command was computed on that route (< 0: never;
+  /// JSON null).
+  double t_flown = -1.0;
+  std::int64_t tick_flown = -1;
+  std::int64_t latency_ticks = -1;   ///< tick_flown - tick (< 0: JSON null)
+  double latency_wall_ms = -1.0;     ///< [ms] wall time from the picture's publication to that (< 0: JSON null)
+};
+
 /// Everything report.json holds.
 struct RunReport {
   std::string scenario;
@@ -88,7 +116,9 @@ struct RunReport {
   /// [m] over the run, negative inside a threat; +infinity (JSON null) when never measured.
   double min_threat_clearance = std::numeric_limits<double>::infinity();
   MetricSeries order, safety, union_, connectivity;
-  RouteRecord route;
+  RouteRecord route;                 ///< the route flown last
+  std::vector<RouteVersionRecord> routes; ///< every route version, in the order the world had them
+  std::vector<ReplanRecord> replans;      ///< every picture change after the first, in time order
   std::vector<UavRecord> uavs;
   std::vector<HitRecord> hits;
   std::vector<FaultRecord> faults;
@@ -116,6 +146,19 @@ std::string reportJson(const RunReport& report);
 /// (locale independent, exact round trip), "\n" line ends: identical runs give identical bytes.
 void writeTrajectoriesCsv(std::ostream& out, const std::vector<TrajectorySample>& samples);
 
+/// A threat that is not simply there for the whole run (issue 10's events): added, removed or
+/// moving. The pictures draw it where it was: an added one with its time, a moving one as its track.
+struct ThreatHistory {
+  std::uint32_t id = 0;       ///< T-number (1..M the scenario's, then the added ones)
+  double radius = 0.0;        ///< [m]
+  double t_appeared = 0.0;    ///< [s] 0 for a scenario threat
+  double t_removed = -1.0;    ///< [s] < 0: still there at the run's end
+  bool added = false;         ///< an add_threat event made it
+  /// (t, centre) from its appearance to its removal or the run's end: one point for a threat that
+  /// never moves, the corners of its track otherwise.
+  std::vector<std::pair<double, Vec2>> track;
+};
+
 /// What the pictures draw besides the trajectories.
 struct SceneGeometry {
   std::vector<Threat> threats;                        ///< T1..Tn in order
@@ -123,6 +166,10 @@ struct SceneGeometry {
   std::vector<Vec2> starts;                           ///< [m] UAV start positions, id = index + 1
   std::vector<std::pair<Vec2, Vec2>> voronoi_edges;   ///< [m] finite edges (clipped to the view)
   std::vector<Vec2> route;                            ///< [m] planned route, may be empty
+  /// [m] the route versions flown before `route` (replans), oldest first; may be empty.
+  std::vector<std::vector<Vec2>> earlier_routes;
+  /// The threats that events added, removed or moved (the ones of `threats` among them too).
+  std::vector<ThreatHistory> threat_history;
 };
 
 /// Figure-3 style picture: threat discs with radii and labels, Voronoi edges, the route with

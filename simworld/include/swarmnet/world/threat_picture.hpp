@@ -7,6 +7,7 @@
 // threat, so they do not depend on the step at which the picture is asked for.
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
+#include "swarmnet/world/report.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -66,5 +67,10 @@ class ThreatPicture {
   std::uint32_t version_ = 1;
   std::vector<LiveThreat> live_;
 };
+
+/// The threats of `initial` + `events` that are not simply there from 0 to t_end (added, removed
+/// or moving before t_end), for the pictures: id order. (Implemented with ThreatPicture.)
+std::vector<ThreatHistory> threatHistory(const std::vector<Threat>& initial, const std::vector<ThreatEvent>& events,
+                                         double t_end);
 
 } // namespace swarmnet::world
