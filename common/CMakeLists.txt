@@ -4,7 +4,8 @@ add_library(swarmnet_core STATIC
   src/scenario.cpp
   src/interest.cpp
   src/logging.cpp
-  src/output_util.cpp)
+  src/output_util.cpp
+  src/swarm_picture.cpp)
 target_include_directories(swarmnet_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmnet_core PUBLIC Eigen3::Eigen spdlog::spdlog PRIVATE yaml-cpp)
 

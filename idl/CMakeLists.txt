@@ -4,6 +4,7 @@ set(SWARMNET_IDL_FILES
   Geometry.idl
   Mission.idl
   Route.idl
+  ThreatPicture.idl
   UavState.idl
   SteeringCommand.idl
   WorldUavState.idl

@@ -17,6 +17,8 @@ usage: scripts/run_swarm.sh SCENARIO [options]
   --cost MODE            planner cost mode: safe or paper (default: the scenario's)
   --start-order ORDER    normal (world, planner, agents 1..N) or reverse (agents N..1, planner, world)
   --no-planner           start no planner (agents fly on migration alone until one appears)
+  --no-replan            never replan when the threat picture changes (the scenario's events):
+                         the swarm keeps the start's route, the agents still see the live threats
   --kill WHO@T           kill -9 WHO at simulated time T; WHO is a UAV id, 'planner' or 'world' (repeatable)
   --restart WHO@T        start WHO again at simulated time T; WHO is a UAV id or 'planner' (repeatable)
   --pause ID@T           SIGSTOP agent ID at T: it falls silent as behind a network partition (repeatable)
@@ -39,7 +41,7 @@ source "$root/scripts/lib.sh"
 
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
 scenario="" out="" mode="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
-order=normal planner=1 loss="" grace="" faults=() per_process=1 cells=0 time_limit=
+order=normal planner=1 replan=1 loss="" grace="" faults=() per_process=1 cells=0 time_limit=
 # need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
 need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -53,6 +55,7 @@ while [ $# -gt 0 ]; do
     --cost) need "$1" "safe or paper" $# "${2-}"; cost=$2; shift 2 ;;
     --start-order) need "$1" "normal or reverse" $# "${2-}"; order=$2; shift 2 ;;
     --no-planner) planner=0; shift ;;
+    --no-replan) replan=0; shift ;;
     --kill|--restart|--pause|--resume) need "$1" "WHO@T" $# "${2-}"; faults+=("${1#--} $2"); shift 2 ;;
     --loss) need "$1" "packets per 1000" $# "${2-}"; loss=$2; shift 2 ;;
     --grace) need "$1" "seconds" $# "${2-}"; grace=$2; shift 2 ;;
@@ -157,6 +160,7 @@ world_args=(--scenario "$scenario" --out "$out" --start-timeout "$start_timeout"
 [ -n "$mode" ] && world_args+=(--mode "$mode")
 [ -n "$grace" ] && world_args+=(--grace "$grace")
 [ -n "$time_limit" ] && world_args+=(--wall-limit "$time_limit")
+[ "$replan" = 0 ] && world_args+=(--no-replan)
 agent_args=()
 [ "$cells" -eq 1 ] && agent_args+=(--cells)
 # With many more agent processes than cores, the agents run at a lower CPU priority than the world

@@ -7,6 +7,8 @@
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <cctype>
 #include <chrono>
 #include <stdexcept>
@@ -23,6 +25,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr dds_attach_t kStop = 1;
 constexpr dds_attach_t kData = 2;
+/// The most threats a picture on the wire may hold (a bound on what a rogue sample can make an agent do).
+constexpr std::size_t kMaxPictureThreats = 1000000;
 
 std::uint64_t newNonce() {
   std::random_device rd;
@@ -41,6 +45,8 @@ struct WorldState {
   Vec2 velocity = Vec2::Zero();
   swarmnet_msg_UavStatus status = swarmnet_msg_UAV_WAITING;
   std::vector<std::uint32_t> reach;
+  std::uint32_t picture_version = 0; ///< the threat picture to fly this tick on (0: the newest held)
+  std::uint32_t route_version = 0;   ///< the route to fly this tick on (0: the newest held)
 };
 
 WorldState fromMsg(const swarmnet_msg_WorldUavState& m) {
@@ -53,6 +59,8 @@ WorldState fromMsg(const swarmnet_msg_WorldUavState& m) {
   w.velocity = {m.vx, m.vy};
   w.status = m.status;
   w.reach.assign(m.reach_ids._buffer, m.reach_ids._buffer + m.reach_ids._length);
+  w.picture_version = m.picture_version;
+  w.route_version = m.route_version;
   return w;
 }
 } // namespace
@@ -237,8 +245,15 @@ struct Pilot {
   std::shared_ptr<const Scenario> mission;
   std::uint64_t run_id = 0;
   SwarmBehavior behavior;
-  std::uint32_t route_version = 0;
+  std::uint32_t route_version = 0;        ///< the route the behaviour flies
   std::optional<RouteData> pending_route; // a route seen before its mission
+  /// The routes of this run held, by version (the newest few): in lock-step the world names the one
+  /// to fly each tick (a replan: every UAV switches at the same tick).
+  std::vector<RouteData> routes;
+  std::optional<SwarmPicture> picture;   ///< the newest threat picture (of any run: only this run's is used)
+  std::uint32_t flown_picture = 0;       ///< the picture the behaviour's threats come from (0: the mission's)
+  std::uint32_t named_picture = 0;       ///< what the pending own state names (WorldState)
+  std::uint32_t named_route = 0;
   // Flight state
   bool flying = false;
   /// Lock-step: when the command of a tick may be computed (status, neighbours' states, own state).
@@ -303,10 +318,76 @@ struct Pilot {
   }
 
   void onRoute(const RouteData& r) {
-    if (mission && r.run_id == run_id) {
-      applyRoute(r);
-    } else {
+    if (!mission || r.run_id != run_id) {
       pending_route = r;
+      return;
+    }
+    holdRoute(r);
+    if (!flying || mission->clock != ClockMode::Lockstep) {
+      applyRoute(r); // before the start (the world starts once every agent holds it), or realtime: at once
+    }
+    // Lock-step in flight: the world names the route each tick's command is flown on (syncInputs).
+  }
+
+  void holdRoute(const RouteData& r) {
+    for (auto& h : routes) {
+      if (h.version == r.version) {
+        h = r;
+        return;
+      }
+    }
+    routes.push_back(r);
+    constexpr std::size_t kRoutesHeld = 8;
+    if (routes.size() > kRoutesHeld) {
+      routes.erase(routes.begin());
+    }
+  }
+
+  const RouteData* heldRoute(std::uint32_t version) const {
+    for (const auto& h : routes) {
+      if (h.version == version) {
+        return &h;
+      }
+    }
+    return nullptr;
+  }
+
+  void onPicture(const SwarmPicture& p) {
+    if (!picture || p.run_id != picture->run_id || p.version > picture->version) {
+      picture = p;
+    }
+  }
+
+  /// Lock-step: what the pending tick still waits for besides the barrier (the named threat
+  /// picture and route), or empty.
+  std::string missingInputs() const {
+    if (mission->clock != ClockMode::Lockstep) {
+      return {};
+    }
+    if (named_picture != 0 && !(picture && picture->run_id == run_id && picture->version >= named_picture)) {
+      return "threat picture " + std::to_string(named_picture);
+    }
+    if (named_route != 0 && named_route != route_version && heldRoute(named_route) == nullptr) {
+      return fmt::format("route {:#010x}", named_route);
+    }
+    return {};
+  }
+
+  /// The behaviour's threats and route for the command of time `at`: the newest picture of this run
+  /// (its threats where they are at `at`), and in lock-step the route the world named.
+  void syncInputs(double at) {
+    if (picture && picture->run_id == run_id && (picture->version != flown_picture || picture->moving())) {
+      behavior.setThreats(picture->discsAt(at));
+      if (picture->version != flown_picture) {
+        s.log->info("UAV {}: threat picture {} ({}), {} threats", id, picture->version, picture->reason,
+                    picture->threats.size());
+      }
+      flown_picture = picture->version;
+    }
+    if (mission->clock == ClockMode::Lockstep && named_route != 0 && named_route != route_version) {
+      if (const RouteData* r = heldRoute(named_route)) {
+        applyRoute(*r);
+      }
     }
   }
 
@@ -370,6 +451,10 @@ struct Pilot {
     behavior.setTarget(mission->target);
     behavior.setArrival(mission->world.target_radius, mission->uavs.size());
     route_version = 0;
+    routes.clear();
+    flown_picture = 0;
+    named_picture = 0;
+    named_route = 0;
     flying = false;
     finished = false;
     barrier.start(run_id, id, mission->clock); // no own state, no neighbours' states (the status is kept)
@@ -390,7 +475,7 @@ struct Pilot {
     s.log->info("mission '{}' (run {:#018x}): UAV {} of {}, start ({:.1f}, {:.1f})", mission->name, run_id, id,
                 mission->uavs.size(), position.x(), position.y());
     if (pending_route && pending_route->run_id == run_id) {
-      applyRoute(*pending_route);
+      onRoute(*pending_route);
     }
     pending_route.reset();
     if (early_world && early_world->id == id) {
@@ -481,6 +566,8 @@ struct Pilot {
     position = m.position;
     velocity = m.velocity;
     t = m.t;
+    named_picture = m.picture_version;
+    named_route = m.route_version;
     barrier.onOwnState({m.tick, position, velocity}, m.reach);
     state_tick = m.tick;
     worldBack();
@@ -553,6 +640,11 @@ struct Pilot {
       return;
     }
     const std::uint64_t k = a.tick;
+    if (const std::string missing = missingInputs(); !missing.empty()) {
+      noteWaiting(k, missing);
+      return;
+    }
+    syncInputs(t);
     const BehaviorTerms terms = behavior.update(id, Kinematics{position, velocity}, a.neighbours);
     swarmnet_msg_SteeringCommand c{};
     c.id = id;
@@ -561,6 +653,8 @@ struct Pilot {
     c.tick = k;
     c.ax = terms.acceleration.x();
     c.ay = terms.acceleration.y();
+    c.picture_version = flown_picture;
+    c.route_version = route_version;
     s.w_cmd.write(c);
     ++commands;
     last_cmd = c;
@@ -635,12 +729,14 @@ struct AgentApp::Impl {
         r_route(sh.pp, sh.topics.route, qos::route()),
         r_status(sh.pp, sh.topics.status, qos::status()),
         r_grant(sh.pp, sh.topics.slot_grant, qos::grant()),
+        r_picture(sh.pp, sh.topics.picture, qos::picture()),
         c_mission(r_mission.get()),
         c_route(r_route.get()),
         c_status(r_status.get()),
-        c_grant(r_grant.get()) {
+        c_grant(r_grant.get()),
+        c_picture(r_picture.get()) {
     sh.ws.attach(sh.g_stop.get(), kStop);
-    for (auto e : {c_mission.get(), c_route.get(), c_status.get(), c_grant.get()}) {
+    for (auto e : {c_mission.get(), c_route.get(), c_status.get(), c_grant.get(), c_picture.get()}) {
       sh.ws.attach(e, kData);
     }
     const std::vector<std::uint32_t> wanted = opt.ids.empty() ? std::vector<std::uint32_t>{opt.id} : opt.ids;
@@ -695,7 +791,8 @@ struct AgentApp::Impl {
   dds::Reader<swarmnet_msg_Route> r_route;
   dds::Reader<swarmnet_msg_SwarmStatus> r_status;
   dds::Reader<swarmnet_msg_SlotGrant> r_grant;
-  dds::ReadCondition c_mission, c_route, c_status, c_grant;
+  dds::Reader<swarmnet_msg_ThreatPicture> r_picture;
+  dds::ReadCondition c_mission, c_route, c_status, c_grant, c_picture;
   std::vector<std::unique_ptr<Pilot>> pilots;
 
   void poll() {
@@ -744,6 +841,20 @@ struct AgentApp::Impl {
       }
       for (const auto& p : pilots) {
         p->onRoute(*r);
+      }
+    });
+    r_picture.take([&](const swarmnet_msg_ThreatPicture& m, const dds_sample_info_t& info) {
+      if (!info.valid_data) {
+        return;
+      }
+      std::string why;
+      auto pic = pictureFromMsg(m, kMaxPictureThreats, &why);
+      if (!pic) {
+        sh.dropped.drop("threat picture: " + why);
+        return;
+      }
+      for (const auto& p : pilots) {
+        p->onPicture(*pic);
       }
     });
     sh.status_samples += r_status.take([&](const swarmnet_msg_SwarmStatus& m, const dds_sample_info_t& info) {

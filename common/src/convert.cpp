@@ -55,6 +55,8 @@ MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(
   msg_.planner.mode = s.planner.mode == CostMode::Paper ? swarmnet_msg_COST_PAPER : swarmnet_msg_COST_SAFE;
   msg_.planner.clearance = s.planner.clearance;
   msg_.planner.length_scale = s.planner.length_scale;
+  msg_.planner.replan = s.planner.replan;
+  msg_.planner.replan_motion = s.planner.replan_motion;
 #define SWARMNET_BEHAVIOR_PARAM(member, ...) msg_.behavior.member = s.behavior.member;
 #include "swarmnet/behavior_params.def"
 }
@@ -79,13 +81,15 @@ Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
   s.planner.mode = msg.planner.mode == swarmnet_msg_COST_PAPER ? CostMode::Paper : CostMode::Safe;
   s.planner.clearance = msg.planner.clearance;
   s.planner.length_scale = msg.planner.length_scale;
+  s.planner.replan = msg.planner.replan;
+  s.planner.replan_motion = msg.planner.replan_motion;
 #define SWARMNET_BEHAVIOR_PARAM(member, ...) s.behavior.member = msg.behavior.member;
 #include "swarmnet/behavior_params.def"
   validateScenario(s);
   return s;
 }
 
-RouteMessage::RouteMessage(const RouteData& r) : mode_(r.mode) {
+RouteMessage::RouteMessage(const RouteData& r) : mode_(r.mode), reason_(r.reason) {
   for (const auto& w : r.waypoints) {
     waypoints_.push_back(toMsg(w));
   }
@@ -102,6 +106,8 @@ RouteMessage::RouteMessage(const RouteData& r) : mode_(r.mode) {
   msg_.length_scale = r.length_scale;
   msg_.mode = const_cast<char*>(mode_.c_str());
   msg_.voronoi_edges = {static_cast<uint32_t>(edges_.size()), static_cast<uint32_t>(edges_.size()), edges_.data(), false};
+  msg_.picture_version = r.picture_version;
+  msg_.reason = const_cast<char*>(reason_.c_str());
 }
 
 std::optional<RouteData> routeFromMsg(const swarmnet_msg_Route& m, std::string* why) {
@@ -114,6 +120,8 @@ std::optional<RouteData> routeFromMsg(const swarmnet_msg_Route& m, std::string* 
   r.k = m.k;
   r.length_scale = m.length_scale;
   r.mode = m.mode != nullptr ? m.mode : "";
+  r.picture_version = m.picture_version;
+  r.reason = m.reason != nullptr ? m.reason : "";
   for (uint32_t i = 0; i < m.waypoints._length; ++i) {
     const Vec2 p = toVec2(m.waypoints._buffer[i]);
     if (!isFinite(p)) {
@@ -134,6 +142,62 @@ std::optional<RouteData> routeFromMsg(const swarmnet_msg_Route& m, std::string* 
     }
   }
   return r;
+}
+
+PictureMessage::PictureMessage(const SwarmPicture& p) : reason_(p.reason) {
+  for (const ThreatTrack& k : p.threats) {
+    tracks_.push_back(swarmnet_msg_ThreatTrack{k.id, toMsg(k.base), k.base_t, k.radius, toMsg(k.velocity)});
+  }
+  msg_.run_id = p.run_id;
+  msg_.version = p.version;
+  msg_.tick = p.tick;
+  msg_.t = p.t;
+  msg_.replan_from = toMsg(p.replan_from);
+  msg_.reason = const_cast<char*>(reason_.c_str());
+  msg_.threats = {static_cast<uint32_t>(tracks_.size()), static_cast<uint32_t>(tracks_.size()), tracks_.data(), false};
+}
+
+std::optional<SwarmPicture> pictureFromMsg(const swarmnet_msg_ThreatPicture& m, std::size_t max_threats, std::string* why) {
+  SwarmPicture p;
+  p.run_id = m.run_id;
+  p.version = m.version;
+  p.tick = m.tick;
+  p.t = m.t;
+  p.replan_from = toVec2(m.replan_from);
+  p.reason = m.reason != nullptr ? m.reason : "";
+  if (p.version == 0) {
+    *why = "version 0";
+    return std::nullopt;
+  }
+  if (!std::isfinite(p.t) || p.t < 0.0 || !isFinite(p.replan_from)) {
+    *why = "non-finite or negative time or replan point in picture " + std::to_string(p.version);
+    return std::nullopt;
+  }
+  if (m.threats._length > max_threats) {
+    *why = std::to_string(m.threats._length) + " threats, more than the mission can have (" + std::to_string(max_threats) + ")";
+    return std::nullopt;
+  }
+  p.threats.reserve(m.threats._length);
+  for (uint32_t i = 0; i < m.threats._length; ++i) {
+    const auto& w = m.threats._buffer[i];
+    ThreatTrack k{w.id, toVec2(w.base), w.base_t, w.radius, toVec2(w.velocity)};
+    if (!isFinite(k.base) || !std::isfinite(k.base_t) || !isFinite(k.velocity) || !std::isfinite(k.radius) ||
+        !(k.radius > 0.0)) {
+      *why = "threat " + std::to_string(k.id) + " of picture " + std::to_string(p.version) +
+             " has a non-finite number or a radius <= 0";
+      return std::nullopt;
+    }
+    if (!p.threats.empty() && k.id <= p.threats.back().id) {
+      *why = "threat ids of picture " + std::to_string(p.version) + " are not ascending";
+      return std::nullopt;
+    }
+    if (!isFinite(k.centerAt(p.t))) {
+      *why = "threat " + std::to_string(k.id) + " of picture " + std::to_string(p.version) + " is out of range";
+      return std::nullopt;
+    }
+    p.threats.push_back(k);
+  }
+  return p;
 }
 
 namespace {

@@ -4,6 +4,7 @@
 namespace swarmnet::qos {
 
 dds::Qos mission() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
+dds::Qos picture() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
 dds::Qos route() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
 dds::Qos state(dds_duration_t lease) {
   return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
@@ -38,6 +39,7 @@ SwarmTopics::SwarmTopics(const Participant& pp, dds_duration_t lease)
       status(pp, qos::status()),
       slot_request(pp, qos::claim(lease)),
       slot_grant(pp, qos::grant()),
-      fault(pp, qos::event()) {}
+      fault(pp, qos::event()),
+      picture(pp, qos::picture()) {}
 
 } // namespace swarmnet::dds

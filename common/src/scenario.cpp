@@ -510,7 +510,19 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   }
 
   if (const YAML::Node p = root["planner"]) {
-    r.checkKeys(p, "planner", {"k", "cost", "clearance", "length_scale"});
+    r.checkKeys(p, "planner", {"k", "cost", "clearance", "length_scale", "replan", "replan_motion"});
+    s.planner.replan_motion = r.number(p, "planner", "replan_motion", false, s.planner.replan_motion);
+    if (p["replan"]) {
+      const YAML::Node rn = p["replan"];
+      const auto v = r.text(rn, "planner.replan");
+      if (v == "true") {
+        s.planner.replan = true;
+      } else if (v == "false") {
+        s.planner.replan = false;
+      } else {
+        r.fail("planner.replan", "expected true or false, got '" + v + "'", &rn);
+      }
+    }
     s.planner.k = r.number(p, "planner", "k", false, s.planner.k);
     s.planner.clearance = r.number(p, "planner", "clearance", false, s.planner.clearance);
     if (const YAML::Node ls = p["length_scale"]) {
@@ -552,12 +564,6 @@ namespace {
 // the scenario's own threats are.
 template <class Fail>
 void validateEvents(Scenario& s, const Fail& fail) {
-  if (!s.events.empty()) {
-    // Until the agents and the planner see them (issue 10 in progress), say so.
-    s.warnings.push_back("events: " + std::to_string(s.events.size()) +
-                         " threat event(s): the world judges hazards against the live threats, but the agents and "
-                         "the planner do not see the changes yet (they fly the threats as listed)");
-  }
   std::vector<bool> alive(s.threats.size(), true); // index = threat id - 1
   double last_t = 0.0;
   for (std::size_t i = 0; i < s.events.size(); ++i) {
@@ -674,6 +680,10 @@ void validateScenario(Scenario& s) {
   }
   nonNegative(s.planner.clearance, "planner.clearance");
   nonNegative(s.planner.length_scale, "planner.length_scale"); // 0: the mean threat radius
+  if (!(s.planner.replan_motion > 0.0 && s.planner.replan_motion <= 10.0)) {
+    fail("planner.replan_motion", "must lie in (0, 10] (a fraction of the threat's radius), got " +
+                                      std::to_string(s.planner.replan_motion));
+  }
   const auto& b = s.behavior;
   for (const auto& p : behaviorParamTable()) {
     const std::string key = std::string("behavior.") + p.yaml_key;

@@ -5,11 +5,18 @@
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
 
+#include <spdlog/fmt/fmt.h>
+
+#include <chrono>
+#include <optional>
+
 namespace swarmnet::planner {
 
 namespace {
 constexpr dds_attach_t kStop = 1;
 constexpr dds_attach_t kData = 2;
+/// The most threats a picture on the wire may hold (a bound on what a rogue sample can make the planner do).
+constexpr std::size_t kMaxPictureThreats = 1000000;
 } // namespace
 
 struct PlannerApp::Impl {
@@ -21,13 +28,16 @@ struct PlannerApp::Impl {
         w_route(pp, topics.route, qos::route()),
         r_mission(pp, topics.mission, qos::mission()),
         r_status(pp, topics.status, qos::status()),
+        r_picture(pp, topics.picture, qos::picture()),
         c_mission(r_mission.get()),
         c_status(r_status.get()),
+        c_picture(r_picture.get()),
         g_stop(pp),
         ws(pp) {
     ws.attach(g_stop.get(), kStop);
     ws.attach(c_mission.get(), kData);
     ws.attach(c_status.get(), kData);
+    ws.attach(c_picture.get(), kData);
   }
 
   PlannerOptions opt;
@@ -37,30 +47,47 @@ struct PlannerApp::Impl {
   dds::Writer<swarmnet_msg_Route> w_route;
   dds::Reader<swarmnet_msg_Mission> r_mission;
   dds::Reader<swarmnet_msg_SwarmStatus> r_status;
-  dds::ReadCondition c_mission, c_status;
+  dds::Reader<swarmnet_msg_ThreatPicture> r_picture;
+  dds::ReadCondition c_mission, c_status, c_picture;
   dds::GuardCondition g_stop;
   dds::WaitSet ws;
   RoutePlanner planner;
   std::uint64_t run_id = 0;
+  std::optional<Scenario> mission;     ///< of run_id, with the command line's overrides
+  std::optional<SwarmPicture> picture; ///< the newest threat picture of run_id
+  std::uint32_t planned_picture = 0;   ///< the picture the last route was planned on (0: the mission)
+  bool planned = false;                ///< a route of run_id was published
   bool finished = false;
   RateLimiter bad_limiter;
 
-  void plan(const swarmnet_msg_Mission& m) {
-    Scenario s = scenarioFromMission(m);
-    applyOverrides(s.planner, opt);
-    planner.setMission(s);
+  /// Plans the route of the mission (no picture: its threats, from swarmStart) or of a threat picture
+  /// (its threats at its time, from its replan point) and publishes it.
+  void plan(const SwarmPicture* on) {
+    const Scenario& s = *mission;
+    if (on != nullptr) {
+      planner.setThreats(on->discsAt(on->t));
+      planner.setStart(on->replan_from);
+      planner.setTarget(s.target);
+    } else {
+      planner.setMission(s);
+    }
     PlannerConfig config = PlannerConfig::from(s.planner);
     config.exact = opt.exact;
     config.cutoff_tolerance = opt.cutoff_tolerance;
     planner.setConfig(config);
+    const auto t0 = std::chrono::steady_clock::now();
     planner.update();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const Route& r = planner.route();
+    planned_picture = on != nullptr ? on->version : 0;
+    planned = true;
     if (!r.found) {
-      log->error("no route found for mission '{}'", s.name);
+      log->error("no route found for mission '{}'{}", s.name,
+                 on != nullptr ? fmt::format(" on threat picture {}", on->version) : std::string());
       return;
     }
     RouteData d;
-    d.run_id = m.run_id;
+    d.run_id = run_id;
     d.version = planner.version();
     d.waypoints = r.waypoints;
     d.cost = r.cost;
@@ -70,11 +97,34 @@ struct PlannerApp::Impl {
     d.length_scale = r.length_scale;
     d.mode = toString(r.mode);
     d.voronoi_edges = planner.graph().voronoiSegments();
+    d.picture_version = planned_picture;
+    d.reason = on != nullptr ? on->reason : "mission";
     RouteMessage msg(d);
     w_route.write(msg.msg());
-    run_id = m.run_id;
-    log->info("route {:#010x} for run {:#018x}: {} waypoints, length {:.1f} m, cost {:.6g}, min clearance {:.1f} m ({} mode, k = {})",
-              d.version, run_id, d.waypoints.size(), d.length, d.cost, r.min_clearance, d.mode, d.k);
+    log->info("route {:#010x} for run {:#018x} ({}): {} waypoints, length {:.1f} m, cost {:.6g}, min clearance {:.1f} m "
+              "({} mode, k = {}), planned in {:.1f} ms",
+              d.version, run_id, d.reason, d.waypoints.size(), d.length, d.cost, r.min_clearance, d.mode, d.k, ms);
+  }
+
+  /// What the newest mission and picture ask for: the route of the newest picture (when the
+  /// mission replans), else the mission's, each once.
+  void replanIfDue() {
+    if (!mission) {
+      return;
+    }
+    const bool on_picture = mission->planner.replan && picture && picture->run_id == run_id;
+    if (on_picture && (!planned || planned_picture != picture->version)) {
+      plan(&*picture);
+    } else if (!on_picture && !planned) {
+      plan(nullptr);
+    }
+  }
+
+  void warnBad(const std::string& what) {
+    std::uint64_t held = 0;
+    if (bad_limiter.allow(held)) {
+      log->warn("dropped a bad {}", what);
+    }
   }
 
   int run(ShutdownSignal& shutdown) {
@@ -92,14 +142,37 @@ struct PlannerApp::Impl {
           return;
         }
         try {
-          plan(m);
-        } catch (const std::exception& e) { // a bad mission (ScenarioError) or one the planner cannot use
-          std::uint64_t held = 0;
-          if (bad_limiter.allow(held)) {
-            log->warn("dropped a bad mission: {}", e.what());
+          Scenario sc = scenarioFromMission(m);
+          applyOverrides(sc.planner, opt);
+          mission = std::move(sc);
+          run_id = m.run_id;
+          planned = false;
+          if (picture && picture->run_id != run_id) {
+            picture.reset();
           }
+        } catch (const ScenarioError& e) {
+          warnBad(std::string("mission: ") + e.what());
         }
       });
+      r_picture.take([&](const swarmnet_msg_ThreatPicture& m, const dds_sample_info_t& info) {
+        if (!info.valid_data) {
+          return;
+        }
+        std::string why;
+        auto p = pictureFromMsg(m, kMaxPictureThreats, &why);
+        if (!p) {
+          warnBad("threat picture: " + why);
+          return;
+        }
+        if (!picture || p->run_id != picture->run_id || p->version > picture->version) {
+          picture = std::move(*p);
+        }
+      });
+      try {
+        replanIfDue();
+      } catch (const std::exception& e) { // a mission or picture the planner cannot use
+        warnBad(std::string("input: ") + e.what());
+      }
       r_status.take([&](const swarmnet_msg_SwarmStatus& m, const dds_sample_info_t& info) {
         if (info.valid_data && m.run_id == run_id && run_id != 0 && m.phase == swarmnet_msg_RUN_FINISHED) {
           finished = true;

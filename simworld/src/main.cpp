@@ -30,7 +30,11 @@ int main(int argc, char** argv) {
          "[s] end the run after this much wall time from the start of the world, with its report "
          "(end reason 'wall time limit'); 0: none")
         ("progress", po::value<double>(&opt.progress_interval_s)->default_value(1.0),
-         "[s] simulated time between progress lines");
+         "[s] simulated time between progress lines")
+        ("no-replan", po::bool_switch(&opt.no_replan),
+         "never replan: the planner keeps the route of the start's threats (the agents still see the live threats)")
+        ("replan-timeout", po::value<double>(&opt.replan_timeout_s)->default_value(5.0),
+         "[s] lock-step: wait this long (wall) for the planner's route on a new threat picture before flying on");
     swarmnet::cli::addCommonOptions(desc, common);
     if (const int rc = swarmnet::cli::parse("swarm-world", synopsis,
                                             desc, argc, argv, common);
@@ -48,6 +52,9 @@ int main(int argc, char** argv) {
     }
     if (!(opt.start_timeout_s > 0.0) || !(opt.lease_s > 0.0) || !(opt.progress_interval_s > 0.0) || !(opt.grace_s >= 0.0)) {
       return swarmnet::cli::usageError("swarm-world", synopsis, "--start-timeout, --lease and --progress must be > 0, --grace >= 0");
+    }
+    if (!(opt.replan_timeout_s > 0.0) || !std::isfinite(opt.replan_timeout_s)) {
+      return swarmnet::cli::usageError("swarm-world", synopsis, "option '--replan-timeout' must be a number of seconds > 0");
     }
     if (!(opt.wall_limit_s >= 0.0) || !std::isfinite(opt.wall_limit_s)) {
       return swarmnet::cli::usageError("swarm-world", synopsis, "option '--wall-limit' must be a number of seconds >= 0");

@@ -1,5 +1,7 @@
 #include "swarmnet/world/sim_world.hpp"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <algorithm>
 #include <limits>
 
@@ -79,6 +81,58 @@ void SimWorld::advancePicture() {
       hazards_.threatAppeared(l.id, l.disc, pos);
     }
   }
+}
+
+Vec2 SimWorld::flyingCentroid() const {
+  Vec2 sum = Vec2::Zero();
+  std::size_t n = 0;
+  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
+    if (flying(id)) {
+      sum += bodies_[id - 1].position;
+      ++n;
+    }
+  }
+  return n == 0 ? swarmStart(scenario_) : Vec2(sum / static_cast<double>(n));
+}
+
+std::optional<SwarmPicture> SimWorld::takePicture() {
+  std::vector<std::string> reasons = picture_.takeChanges();
+  const std::vector<LiveThreat>& live = picture_.threats();
+  if (told_version_ != 0 && reasons.empty()) {
+    // No event: due only when a moving threat has moved far enough from where the last picture had it.
+    std::size_t j = 0;
+    for (const LiveThreat& l : live) {
+      while (j < told_centres_.size() && told_centres_[j].first < l.id) {
+        ++j;
+      }
+      if (l.velocity == Vec2::Zero() || j == told_centres_.size() || told_centres_[j].first != l.id) {
+        continue;
+      }
+      const double moved = (l.disc.center - told_centres_[j].second).norm();
+      if (moved >= scenario_.planner.replan_motion * l.disc.radius) {
+        reasons.push_back(fmt::format("T{} moved {:.1f} m", l.id, moved));
+      }
+    }
+    if (reasons.empty()) {
+      return std::nullopt;
+    }
+  }
+  SwarmPicture p;
+  p.version = ++told_version_;
+  p.tick = tick_;
+  p.t = time();
+  p.replan_from = p.version == 1 ? swarmStart(scenario_) : flyingCentroid();
+  std::string why;
+  for (const auto& r : reasons) {
+    why += (why.empty() ? "" : ", ") + r;
+  }
+  p.reason = p.version == 1 ? (why.empty() ? std::string("start") : "start, " + why) : why;
+  p.threats = picture_.tracks();
+  told_centres_.clear();
+  for (const LiveThreat& l : live) {
+    told_centres_.emplace_back(l.id, l.disc.center);
+  }
+  return p;
 }
 
 bool SimWorld::flying(std::uint32_t id) const {

@@ -1,5 +1,7 @@
 #include "swarmnet/world/threat_picture.hpp"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -42,16 +44,21 @@ void ThreatPicture::apply(const ThreatEvent& e) {
       t.base_t = e.t;
       t.radius = e.threat.radius;
       tracks_.push_back(t);
+      changes_.push_back(fmt::format("T{} added", e.id));
       break;
     }
     case ThreatEvent::Kind::Remove:
       tracks_[e.id - 1].alive = false;
+      changes_.push_back(fmt::format("T{} removed", e.id));
       break;
     case ThreatEvent::Kind::Move: {
       Track& t = tracks_[e.id - 1];
       t.base += t.velocity * (e.t - t.base_t); // where it is when its velocity changes
       t.base_t = e.t;
       t.velocity = e.velocity;
+      changes_.push_back(e.velocity == Vec2::Zero()
+                             ? fmt::format("T{} stopped", e.id)
+                             : fmt::format("T{} moving at ({:.2f}, {:.2f}) m/s", e.id, e.velocity.x(), e.velocity.y()));
       break;
     }
   }
@@ -96,6 +103,23 @@ std::vector<Threat> ThreatPicture::discs() const {
   return out;
 }
 
+std::vector<ThreatTrack> ThreatPicture::tracks() const {
+  std::vector<ThreatTrack> out;
+  out.reserve(live_.size());
+  for (const auto& t : tracks_) {
+    if (t.alive) {
+      out.push_back(ThreatTrack{t.id, t.base, t.base_t, t.radius, t.velocity});
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> ThreatPicture::takeChanges() {
+  std::vector<std::string> out;
+  out.swap(changes_);
+  return out;
+}
+
 bool ThreatPicture::moving() const {
   for (const auto& l : live_) {
     if (l.velocity != Vec2::Zero()) {
@@ -105,4 +129,9 @@ bool ThreatPicture::moving() const {
   return false;
 }
 
+} // namespace swarmnet::world
+
+namespace swarmnet::world {
+// TEMPORARY until the report-replans branch lands (it implements this).
+std::vector<ThreatHistory> threatHistory(const std::vector<Threat>&, const std::vector<ThreatEvent>&, double) { return {}; }
 } // namespace swarmnet::world

@@ -68,6 +68,7 @@ struct WorldApp::Impl {
         w_hit(pp, topics.hit, qos::event()),
         w_status(pp, topics.status, qos::status()),
         w_grant(pp, topics.slot_grant, qos::grant()),
+        w_picture(pp, topics.picture, qos::picture()),
         r_route(pp, topics.route, qos::route()),
         r_cmd(pp, topics.command, qos::command(lease)),
         r_req(pp, topics.slot_request, qos::claim(lease)),
@@ -82,7 +83,9 @@ struct WorldApp::Impl {
         slots(sim),
         run_id(newRunId()),
         agents(scenario.uavs.size()),
-        cmd_tick(scenario.uavs.size(), -1) {
+        cmd_tick(scenario.uavs.size(), -1),
+        cmd_picture(scenario.uavs.size(), 0),
+        cmd_route(scenario.uavs.size(), 0) {
     ws.attach(g_stop.get(), kStop);
     ws.attach(c_route.get(), kData);
     ws.attach(c_cmd.get(), kData);
@@ -103,6 +106,7 @@ struct WorldApp::Impl {
   dds::Writer<swarmnet_msg_HitEvent> w_hit;
   dds::Writer<swarmnet_msg_SwarmStatus> w_status;
   dds::Writer<swarmnet_msg_SlotGrant> w_grant;
+  dds::Writer<swarmnet_msg_ThreatPicture> w_picture;
   dds::Reader<swarmnet_msg_Route> r_route;
   dds::Reader<swarmnet_msg_SteeringCommand> r_cmd;
   dds::Reader<swarmnet_msg_SlotRequest> r_req;
@@ -115,7 +119,17 @@ struct WorldApp::Impl {
   std::uint64_t run_id;
   std::vector<AgentView> agents;
   std::vector<std::int64_t> cmd_tick;
-  std::optional<RouteData> route;
+  std::vector<std::uint32_t> cmd_picture; ///< [id - 1] the picture of the UAV's newest command
+  std::vector<std::uint32_t> cmd_route;   ///< [id - 1] the route of the UAV's newest command
+  std::optional<RouteData> route;         ///< the route the agents are told to fly: the newest picture's
+  std::optional<SwarmPicture> told;       ///< the newest threat picture published
+  std::vector<RouteVersionRecord> routes; ///< every route version received, in order
+  /// Every picture after the first: how the swarm answered it (report.json `replans`).
+  struct Replan {
+    ReplanRecord record;
+    Clock::time_point published;
+  };
+  std::vector<Replan> replans;
   bool running = false;
   bool status_dirty = true;
   DroppedSamples dropped{log};
@@ -238,11 +252,7 @@ struct WorldApp::Impl {
       if (r->run_id != run_id) {
         return; // planned for another run of the world
       }
-      if (!route || route->version != r->version) {
-        log->info("route version {:#010x}: {} waypoints, length {:.1f} m, cost {:.6g} ({})", r->version,
-                  r->waypoints.size(), r->length, r->cost, r->mode);
-      }
-      route = std::move(*r);
+      onRoute(std::move(*r));
     });
     r_req.take([&](const swarmnet_msg_SlotRequest& m, const dds_sample_info_t& info) {
       if (!info.valid_data) {
@@ -304,6 +314,8 @@ struct WorldApp::Impl {
       }
       sim.setCommand(c.id, {c.ax, c.ay});
       cmd_tick[c.id - 1] = tick;
+      cmd_picture[c.id - 1] = c.picture_version;
+      cmd_route[c.id - 1] = c.route_version;
     });
   }
 
@@ -326,6 +338,7 @@ struct WorldApp::Impl {
     w_hit.flush();
     w_status.flush();
     w_grant.flush();
+    w_picture.flush();
   }
   std::optional<Clock::time_point> wall_deadline;
   bool wall_limit_hit = false;
@@ -400,6 +413,8 @@ struct WorldApp::Impl {
     s.vx = b.velocity.x();
     s.vy = b.velocity.y();
     s.status = toMsg(sim.status(id));
+    s.picture_version = told ? told->version : 0;
+    s.route_version = route ? route->version : 0;
     std::vector<std::uint32_t>* r = nullptr;
     if (reach_tick == sim.tick() && sim.flying(id) && id <= reach.size()) {
       r = &reach[id - 1];
@@ -431,6 +446,132 @@ struct WorldApp::Impl {
     }
   }
 
+  /// The route answers the newest picture (or nothing is replanned): the agents may be told to fly it.
+  bool routeCurrent() const {
+    return route && (!scenario.planner.replan || !told || route->picture_version >= told->version);
+  }
+
+  /// A route from the planner. The agents are told to fly the one planned on the newest picture: a
+  /// route of an older picture than the one held (a restarted planner's plan of the mission, before
+  /// it reads the picture) is not taken.
+  void onRoute(RouteData r) {
+    if (route && r.picture_version < route->picture_version) {
+      return;
+    }
+    const bool is_new = !route || route->version != r.version;
+    if (is_new) {
+      log->info("route version {:#010x} ({}): {} waypoints, length {:.1f} m, cost {:.6g} ({})", r.version, r.reason,
+                r.waypoints.size(), r.length, r.cost, r.mode);
+    }
+    bool seen = false;
+    for (const auto& v : routes) {
+      seen = seen || v.version == r.version;
+    }
+    if (!seen) {
+      RouteVersionRecord v;
+      v.version = r.version;
+      v.picture_version = r.picture_version;
+      v.reason = r.reason;
+      v.t = sim.time();
+      v.tick = sim.tick();
+      v.length = r.length;
+      v.cost = r.cost;
+      v.waypoints = r.waypoints;
+      routes.push_back(std::move(v));
+    }
+    for (auto& p : replans) {
+      if (p.record.route_version == 0 && r.picture_version >= p.record.picture_version) {
+        p.record.route_version = r.version;
+      }
+    }
+    route = std::move(r);
+  }
+
+  /// Publishes the threat picture when one is due (SimWorld::takePicture). True when it did.
+  bool publishPicture() {
+    auto p = sim.takePicture();
+    if (!p) {
+      return false;
+    }
+    p->run_id = run_id;
+    PictureMessage m(*p);
+    w_picture.write(m.msg());
+    if (p->version > 1) {
+      log->info("threat picture {} at t = {:.2f} s: {}{}", p->version, p->t, p->reason,
+                scenario.planner.replan ? "" : " (no replanning)");
+      Replan r;
+      r.record.picture_version = p->version;
+      r.record.reason = p->reason;
+      r.record.t = p->t;
+      r.record.tick = p->tick;
+      r.published = Clock::now();
+      replans.push_back(std::move(r));
+    }
+    told = std::move(*p);
+    return true;
+  }
+
+  /// Lock-step, after a new picture: holds the tick until the planner's route on it is in (the
+  /// agents then fly it from this very tick), or the replan timeout (the planner is down: the
+  /// swarm flies on with the route it has; the replan comes when the planner is back). Nothing
+  /// to wait for when nothing is replanned, or when no planner ever sent a route. False when interrupted.
+  bool waitForReplan(ShutdownSignal& shutdown) {
+    if (!scenario.planner.replan || !route) {
+      return true;
+    }
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(opt.replan_timeout_s));
+    while (!routeCurrent()) {
+      if (Clock::now() >= deadline) {
+        log->warn("no route on threat picture {} within {:g} s (is the planner down?): flying on with route {:#010x}; "
+                  "the replan follows when the planner is back", told->version, opt.replan_timeout_s, route->version);
+        return true;
+      }
+      if (!waitAndPoll(DDS_MSECS(20), shutdown)) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// The picture of the route `version` was planned on (0: unknown).
+  std::uint32_t routePicture(std::uint32_t version) const {
+    for (const auto& v : routes) {
+      if (v.version == version) {
+        return v.picture_version;
+      }
+    }
+    return 0;
+  }
+
+  /// After a tick's commands: a replan is flown once every flying UAV's command was computed on its
+  /// picture (or a newer one) and on a route planned on it (when routes are replanned).
+  void noteFlown() {
+    const std::vector<std::uint32_t> ids = sim.flyingIds();
+    for (auto& p : replans) {
+      if (p.record.tick_flown >= 0 || ids.empty()) {
+        continue;
+      }
+      if (scenario.planner.replan && p.record.route_version == 0) {
+        continue; // no route on it yet
+      }
+      bool all = true;
+      for (const std::uint32_t id : ids) {
+        all = all && cmd_tick[id - 1] >= static_cast<std::int64_t>(p.record.tick) &&
+              cmd_picture[id - 1] >= p.record.picture_version &&
+              (!scenario.planner.replan || routePicture(cmd_route[id - 1]) >= p.record.picture_version);
+      }
+      if (all) {
+        p.record.tick_flown = static_cast<std::int64_t>(sim.tick());
+        p.record.t_flown = sim.time();
+        p.record.latency_ticks = p.record.tick_flown - static_cast<std::int64_t>(p.record.tick);
+        p.record.latency_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - p.published).count();
+        log->info("threat picture {} flown by every UAV at tick {} ({} ticks, {:.1f} ms after it)", p.record.picture_version,
+                  p.record.tick_flown, p.record.latency_ticks, p.record.latency_wall_ms);
+      }
+    }
+  }
+
   /// Waits for every agent (with the current route) or the start timeout. False when interrupted.
   bool waitForAgents(ShutdownSignal& shutdown) {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -446,7 +587,7 @@ struct WorldApp::Impl {
       for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
         const bool holds = agentUp(id);
         up += holds ? 1 : 0;
-        ready += (holds && route && agents[id - 1].route_version == route->version) ? 1 : 0;
+        ready += (holds && routeCurrent() && agents[id - 1].route_version == route->version) ? 1 : 0;
       }
       const auto now = Clock::now();
       if (ready == agents.size()) {
@@ -529,6 +670,7 @@ struct WorldApp::Impl {
       log->warn("{}: {}", scenario.source, w);
     }
     publishMission();
+    publishPicture(); // version 1: the threats at the start
     std::string end_reason;
     bool interrupted = !waitForAgents(shutdown);
     const auto flight_start = Clock::now();
@@ -543,10 +685,17 @@ struct WorldApp::Impl {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scenario.world.dt));
     while (!interrupted && end_reason.empty()) {
       applyJoins();
+      if (publishPicture() && lockstep) {
+        interrupted = !waitForReplan(shutdown);
+        if (interrupted) {
+          break;
+        }
+      }
       publishStatus(swarmnet_msg_RUN_RUNNING, false);
       publishStates();
       if (lockstep) {
         interrupted = !collectCommands(shutdown);
+        noteFlown();
       } else {
         next_tick_time += period;
         const auto now = Clock::now();
@@ -564,6 +713,9 @@ struct WorldApp::Impl {
       }
       if (interrupted) {
         break;
+      }
+      if (!lockstep) {
+        noteFlown();
       }
       publishHits(sim.step());
       if (sim.time() + 1e-9 >= next_progress) {
@@ -603,6 +755,10 @@ struct WorldApp::Impl {
       report.faults.push_back(rec);
     }
     report.dropped_samples = dropped.count();
+    report.routes = routes;
+    for (const auto& r : replans) {
+      report.replans.push_back(r.record);
+    }
     if (route) {
       report.route.present = true;
       report.route.waypoints = route->waypoints;
@@ -630,6 +786,12 @@ struct WorldApp::Impl {
         g.voronoi_edges = route->voronoi_edges;
         g.route = route->waypoints;
       }
+      for (const auto& r : routes) {
+        if (!route || r.version != route->version) {
+          g.earlier_routes.push_back(r.waypoints);
+        }
+      }
+      g.threat_history = threatHistory(scenario.threats, scenario.events, report.mission_time_s);
       writeRunOutputs(opt.out_dir, report, g, sim.samples(), defaultSnapshotTimes(report.mission_time_s));
       log->info("report, trajectories and pictures written to {}", opt.out_dir);
     }
@@ -641,16 +803,20 @@ struct WorldApp::Impl {
 };
 
 namespace {
-Scenario withClock(Scenario s, const std::optional<ClockMode>& clock) {
-  if (clock) {
-    s.clock = *clock;
+/// The scenario with the command line's overrides: the clock, --no-replan.
+Scenario withOverrides(Scenario s, const WorldOptions& o) {
+  if (o.clock) {
+    s.clock = *o.clock;
+  }
+  if (o.no_replan) {
+    s.planner.replan = false;
   }
   return s;
 }
 } // namespace
 
 WorldApp::WorldApp(WorldOptions options, Scenario scenario, std::shared_ptr<spdlog::logger> log)
-    : impl_(std::make_unique<Impl>(options, withClock(std::move(scenario), options.clock), std::move(log))) {}
+    : impl_(std::make_unique<Impl>(options, withOverrides(std::move(scenario), options), std::move(log))) {}
 WorldApp::~WorldApp() = default;
 int WorldApp::run(ShutdownSignal& shutdown) { return impl_->run(shutdown); }
 

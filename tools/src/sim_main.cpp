@@ -11,19 +11,25 @@ int main(int argc, char** argv) {
   return swarmnet::cli::guarded("swarm-sim", [&] {
     namespace po = boost::program_options;
     swarmnet::cli::CommonOptions common;
-    const char* synopsis = "--scenario FILE [--out DIR]";
+    const char* synopsis = "--scenario FILE [--out DIR] [--no-replan]";
     std::string scenario_path;
     std::string out_dir;
+    bool no_replan = false;
     po::options_description desc("swarm-sim options");
     desc.add_options()
         ("scenario", po::value<std::string>(&scenario_path)->required(), "scenario YAML file")
-        ("out", po::value<std::string>(&out_dir), "folder for report.json, trajectories.csv and the SVG pictures");
+        ("out", po::value<std::string>(&out_dir), "folder for report.json, trajectories.csv and the SVG pictures")
+        ("no-replan", po::bool_switch(&no_replan),
+         "never replan: keep the route of the start's threats (the agents still see the live threats)");
     swarmnet::cli::addCommonOptions(desc, common);
     if (const int rc = swarmnet::cli::parse("swarm-sim", synopsis, desc, argc, argv, common); rc >= 0) {
       return rc;
     }
     auto log = swarmnet::makeLogger("sim", common.log_level);
-    const auto scenario = swarmnet::loadScenarioFile(scenario_path);
+    auto scenario = swarmnet::loadScenarioFile(scenario_path);
+    if (no_replan) {
+      scenario.planner.replan = false;
+    }
     const auto run = swarmnet::tools::flyOffline(scenario);
     const auto& r = run.report;
     log->info("mission {} ({}): {}/{} arrived, {} threat entries, {} collisions, min separation {:.2f} m, "

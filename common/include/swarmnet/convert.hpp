@@ -2,6 +2,7 @@
 // IDL <-> core conversions. A *Message class owns the storage its C struct points into, so the
 // struct stays valid for dds_write while the object lives.
 #include "swarmnet/scenario.hpp"
+#include "swarmnet/swarm_picture.hpp"
 #include "swarmnet/topics.hpp"
 
 #include <optional>
@@ -40,6 +41,8 @@ struct RouteData {
   double length_scale = 0.0; ///< [m] the unit of length of cost and threat_cost
   std::string mode;
   std::vector<std::pair<Vec2, Vec2>> voronoi_edges;
+  std::uint32_t picture_version = 0; ///< the threat picture planned on (0: the mission's threats)
+  std::string reason = "mission";    ///< why it was planned
 };
 
 class RouteMessage {
@@ -51,6 +54,7 @@ class RouteMessage {
 
  private:
   std::string mode_;
+  std::string reason_;
   std::vector<swarmnet_msg_Vec2> waypoints_;
   std::vector<swarmnet_msg_Segment2> edges_;
   swarmnet_msg_Route msg_{};
@@ -58,6 +62,23 @@ class RouteMessage {
 
 /// The route, or nullopt with `why` set when a value is not finite or there are no waypoints.
 std::optional<RouteData> routeFromMsg(const swarmnet_msg_Route& m, std::string* why);
+
+class PictureMessage {
+ public:
+  explicit PictureMessage(const SwarmPicture& p);
+  PictureMessage(const PictureMessage&) = delete;
+  PictureMessage& operator=(const PictureMessage&) = delete;
+  const swarmnet_msg_ThreatPicture& msg() const { return msg_; }
+
+ private:
+  std::string reason_;
+  std::vector<swarmnet_msg_ThreatTrack> tracks_;
+  swarmnet_msg_ThreatPicture msg_{};
+};
+
+/// The picture, or nullopt with `why` set when it is not sound: version 0, a non-finite number, a
+/// radius <= 0, ids not ascending, more than max_threats threats.
+std::optional<SwarmPicture> pictureFromMsg(const swarmnet_msg_ThreatPicture& m, std::size_t max_threats, std::string* why);
 
 /// Wire checks: false (with `why`) for a sample that must be dropped.
 bool checkUavState(const swarmnet_msg_UavState& s, std::uint32_t uav_count, double max_speed, std::string* why);

@@ -11,6 +11,9 @@ constexpr dds_duration_t kDefaultLease = DDS_SECS(1);
 dds::Qos mission();
 /// Route: reliable, transient-local, keep-last 1.
 dds::Qos route();
+/// Threat picture: reliable, transient-local, keep-last 1 (as the route: the newest picture to every
+/// late joiner).
+dds::Qos picture();
 /// The world's UAV states: reliable, transient-local, keep-last 1 per UAV, automatic liveliness
 /// `lease`. Transient-local so that an agent that joins mid-run gets its UAV's newest state at once
 /// (in lock-step it may have been written before the new reader matched).

@@ -33,6 +33,13 @@ struct PlannerParams {
   CostMode mode = CostMode::Safe; ///< default: the paper's cost under the clearance constraint
   double clearance = 10.0;        ///< [m] Safe mode: the constraint keeps this far from each threat disc
   double length_scale = 0.0;      ///< [m] unit of length of the cost; 0 (key absent): the mean threat radius
+  /// Replan when the threat picture changes (events: a threat added, removed, set moving, or a
+  /// moving one that moved far enough). false: the route planned on the start's threats is kept
+  /// (the agents still see the live threats).
+  bool replan = true;
+  /// [-] a moving threat asks for a new picture (and a replan) once its centre has moved this
+  /// fraction of its radius since the last picture.
+  double replan_motion = 0.5;
 };
 
 /// Bottom-level parameters. The paper gives none of them; docs/method.md says why these values.

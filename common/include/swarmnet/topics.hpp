@@ -9,6 +9,7 @@
 #include "Slot.h"
 #include "SteeringCommand.h"
 #include "SwarmStatus.h"
+#include "ThreatPicture.h"
 #include "UavState.h"
 #include "WorldUavState.h"
 
@@ -30,6 +31,7 @@ SWARMNET_TOPIC(swarmnet_msg_SwarmStatus, "swarmnet_swarm_status")
 SWARMNET_TOPIC(swarmnet_msg_SlotRequest, "swarmnet_slot_request")
 SWARMNET_TOPIC(swarmnet_msg_SlotGrant, "swarmnet_slot_grant")
 SWARMNET_TOPIC(swarmnet_msg_FaultEvent, "swarmnet_fault_event")
+SWARMNET_TOPIC(swarmnet_msg_ThreatPicture, "swarmnet_threat_picture")
 
 /// Every topic of the system, created once per participant with its named QoS (qos.hpp).
 struct SwarmTopics {
@@ -44,6 +46,7 @@ struct SwarmTopics {
   Topic<swarmnet_msg_SlotRequest> slot_request;
   Topic<swarmnet_msg_SlotGrant> slot_grant;
   Topic<swarmnet_msg_FaultEvent> fault;
+  Topic<swarmnet_msg_ThreatPicture> picture;
 };
 
 /// [s] -> the DDS duration of a liveliness lease.

@@ -9,6 +9,7 @@
 #include "swarmnet/world/threat_picture.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace swarmnet::world {
@@ -68,6 +69,16 @@ class SimWorld {
   /// the step that starts there; a UAV inside a threat as it appears is not entering it.
   const ThreatPicture& threatPicture() const { return picture_; }
 
+  /// The threat picture to tell the swarm now, if one is due (idl/ThreatPicture.idl): version 1 on
+  /// the first call (replan_from: swarmStart(), as the mission's route), then a new version when an
+  /// event has taken effect since the last one, or when a moving threat's centre has moved at least
+  /// planner.replan_motion of its radius from where the last version had it (replan_from: the
+  /// centroid of the flying UAVs). run_id is the caller's to set. Call it once a tick, before
+  /// the tick's commands are computed.
+  std::optional<SwarmPicture> takePicture();
+  /// [m] the mean position of the flying UAVs (swarmStart() when none flies).
+  Vec2 flyingCentroid() const;
+
   std::uint32_t threatEntries() const { return threat_entries_; }
   std::uint32_t collisions() const { return collisions_; }
   const std::vector<TrajectorySample>& samples() const { return samples_; }
@@ -100,6 +111,8 @@ class SimWorld {
   std::vector<char> leaving_start_threat_;
   HazardMonitor hazards_;
   ThreatPicture picture_;
+  std::uint32_t told_version_ = 0; ///< the last picture takePicture() gave (0: none yet)
+  std::vector<std::pair<std::uint32_t, Vec2>> told_centres_; ///< [m] its threats' centres, by id
   std::vector<HitRecord> hits_;
   std::uint32_t threat_entries_ = 0;
   std::uint32_t collisions_ = 0;

@@ -7,6 +7,7 @@
 // threat, so they do not depend on the step at which the picture is asked for.
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
+#include "swarmnet/swarm_picture.hpp"
 #include "swarmnet/world/report.hpp"
 
 #include <cstdint>
@@ -47,6 +48,12 @@ class ThreatPicture {
   std::size_t pendingEvents() const { return events_.size() - next_event_; }
   /// True while at least one threat moves.
   bool moving() const;
+  /// The live threats as tracks (where each was at its last event and its velocity since): the
+  /// form the world publishes them in (swarm_picture.hpp). centerAt(time()) is disc.center, bit for bit.
+  std::vector<ThreatTrack> tracks() const;
+  /// What the events applied since the last call did, in order ("T11 added", "T3 removed",
+  /// "T2 moving at (1.0, 0.0) m/s", "T2 stopped"), and forgets them.
+  std::vector<std::string> takeChanges();
 
  private:
   struct Track {
@@ -66,6 +73,7 @@ class ThreatPicture {
   double time_ = 0.0;
   std::uint32_t version_ = 1;
   std::vector<LiveThreat> live_;
+  std::vector<std::string> changes_;
 };
 
 /// The threats of `initial` + `events` that are not simply there from 0 to t_end (added, removed

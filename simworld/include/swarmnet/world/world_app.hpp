@@ -23,6 +23,10 @@ struct WorldOptions {
   double grace_s = 5.0;             ///< [s] simulated time a lost UAV's airframe is kept for a restarted agent
   double progress_interval_s = 1.0; ///< [s] of simulation time between progress lines
   double wall_limit_s = 0.0;        ///< [s] wall time from the world's start after which the run ends (0: none)
+  bool no_replan = false;           ///< sets the scenario's planner.replan to false (the route is never replanned)
+  /// [s] lock-step: after a new threat picture, wait this long (wall) for the planner's route on it
+  /// before flying on with the old one (a planner that is down replans when it is back).
+  double replan_timeout_s = 5.0;
 };
 
 /// Exit codes of swarm-world.
