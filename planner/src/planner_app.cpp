@@ -106,17 +106,19 @@ struct PlannerApp::Impl {
               d.version, run_id, d.reason, d.waypoints.size(), d.length, d.cost, r.min_clearance, d.mode, d.k, ms);
   }
 
-  /// What the newest mission and picture ask for: the route of the newest picture (when the
-  /// mission replans), else the mission's, each once.
+  /// What the newest mission and picture ask for, each once: when the mission replans, the route
+  /// of the newest threat picture (the world publishes version 1, the threats at the start, with
+  /// the mission; a planner that starts mid-run gets the newest); else the mission's route.
   void replanIfDue() {
     if (!mission) {
       return;
     }
-    const bool on_picture = mission->planner.replan && picture && picture->run_id == run_id;
-    if (on_picture && (!planned || planned_picture != picture->version)) {
+    if (!mission->planner.replan) {
+      if (!planned) {
+        plan(nullptr);
+      }
+    } else if (picture && picture->run_id == run_id && (!planned || planned_picture != picture->version)) {
       plan(&*picture);
-    } else if (!on_picture && !planned) {
-      plan(nullptr);
     }
   }
 

@@ -182,6 +182,64 @@ TEST_CASE("planner killed and restarted: the swarm keeps its route, the same ver
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
+TEST_CASE("a pop-up while the planner is down: the replan comes when it is back", "[fault][planner][replan]") {
+  // Realtime (the world does not hold its clock): the planner is killed at t = 1 s, T11 pops up at
+  // t = 3 s (scenarios/paper2012-popup.yaml), the planner comes back at t = 3.5 s, reads the
+  // mission and the newest threat picture (both transient-local) and plans on it.
+  DomainLease domain;
+  const auto out = freshDir("fault-planner-replan");
+  const std::string popup = "scenarios/paper2012-popup.yaml";
+  const auto res = runSwarm(popup, out, domain.id(), "--mode realtime --kill planner@1 --restart planner@3.5");
+  INFO(res.output);
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["collisions"] == 0);
+  for (const auto& h : r["hits"]) {
+    CHECK(h["other_id"] == 11); // if the late replan let a UAV in, only into the pop-up
+  }
+  REQUIRE(r["replans"].size() == 1);
+  const auto& p = r["replans"][0];
+  INFO(p.dump());
+  CHECK(p["picture_version"] == 2);
+  REQUIRE(p["route_version"].is_number());
+  REQUIRE(p["t_flown"].is_number());
+  CHECK(p["t_flown"].get<double>() >= 3.5); // not before the planner was back
+  CHECK(p["latency_ticks"].get<int>() > 0);
+  bool replanned = false;
+  for (const auto& v : r["routes"]) {
+    replanned = replanned || (v["version"] == p["route_version"] && v["picture_version"] == 2 && v["t"].get<double>() >= 3.5);
+  }
+  CHECK(replanned);
+  CHECK(r["route"]["version"] == p["route_version"]);
+  // The second planner process planned on picture 2 only (never on the mission's threats again).
+  const auto log = readFile(out + "/logs/planner.log");
+  CHECK(log.find("(T11 added)") != std::string::npos);
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("an agent restarted after a pop-up gets the newest threat picture and route", "[fault][restart][replan]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-restart-replan");
+  const auto res = runSwarm("scenarios/paper2012-popup.yaml", out, domain.id(), "--kill 4@4 --restart 4@4.5 --grace 100");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto r = readJson(out + "/report.json");
+  checkAllArrivedSafely(r);
+  CHECK(uav(r, 4)["lost_time_s"].get<double>() >= 4.0);
+  REQUIRE(r["routes"].size() == 2);
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "%#010x", r["routes"][1]["version"].get<std::uint32_t>());
+  // The second agent process of UAV 4 took the replanned route and picture 2 at its start.
+  const auto log = readFile(out + "/logs/agent-4.log");
+  const auto second = log.rfind("mission '");
+  REQUIRE(second != std::string::npos);
+  REQUIRE(second != log.find("mission '"));
+  const auto tail = log.substr(second);
+  CHECK(tail.find(std::string("route ") + hex) != std::string::npos);
+  CHECK(tail.find("threat picture 2 (T11 added)") != std::string::npos);
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
 TEST_CASE("no planner at the start: agents migrate, then pick the route up", "[fault][planner]") {
   DomainLease domain;
   const auto out = freshDir("fault-no-planner");

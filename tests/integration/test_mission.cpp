@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -247,47 +249,179 @@ TEST_CASE("the in-process flight (swarm-sim) is the processes' lock-step flight,
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
-TEST_CASE("threat events: the world judges the live threats, over DDS as in swarm-sim, byte for byte",
-          "[integration][determinism][events]") {
-  // The paper's scenario with a threat that pops up on the swarm's way at t = 4 s (where UAV 5 is
-  // at t = 8 s), one that drifts, and the pop-up removed at t = 12 s. The agents do not see the
-  // changes yet (issue 10 in progress): they fly into the pop-up, and the world counts it.
+namespace {
+/// The report's replans, each flown by every UAV within `max_ticks` of its tick on a route planned
+/// on it (a version that report.routes holds with that picture_version or a newer one).
+void checkReplansFlown(const nlohmann::json& r, int max_ticks) {
+  REQUIRE(r["replans"].is_array());
+  for (const auto& p : r["replans"]) {
+    INFO(p.dump());
+    REQUIRE(p["route_version"].is_number());
+    REQUIRE(p["latency_ticks"].is_number());
+    CHECK(p["latency_ticks"].get<int>() >= 0);
+    CHECK(p["latency_ticks"].get<int>() <= max_ticks);
+    CHECK(p["tick_flown"].get<int>() == p["tick"].get<int>() + p["latency_ticks"].get<int>());
+    CHECK(p["latency_wall_ms"].get<double>() >= 0.0);
+    bool planned_on_it = false;
+    for (const auto& v : r["routes"]) {
+      planned_on_it = planned_on_it || (v["version"] == p["route_version"] &&
+                                        v["picture_version"].get<int>() >= p["picture_version"].get<int>());
+    }
+    CHECK(planned_on_it);
+  }
+}
+
+/// The threat entries of a report, each into threat `id`, at `from` or later.
+void checkEntriesOnlyInto(const nlohmann::json& r, int id, double from) {
+  for (const auto& h : r["hits"]) {
+    if (h["kind"] == "threat_entry") {
+      CHECK(h["other_id"] == id);
+      CHECK(h["t"].get<double>() > from);
+    }
+  }
+}
+} // namespace
+
+TEST_CASE("a pop-up threat on the route: replanned, every agent on the new route at its tick, byte for byte swarm-sim",
+          "[integration][determinism][events][replan]") {
+  // scenarios/paper2012-popup.yaml: T11 appears at t = 3 s on the route ahead. The world publishes
+  // threat picture 2, holds the tick for the planner's new route, and names both in the states of
+  // that tick: every agent flies the new route from tick 60 (0 ticks of latency, the bound is 3).
+  DomainLease domain;
+  const auto dir = freshDir("popup");
+  const std::string scenario = std::string(SWARMNET_SOURCE_DIR) + "/scenarios/paper2012-popup.yaml";
+  const auto dds = dir + "/dds";
+  const auto rd = runSwarm(scenario, dds, domain.id());
+  INFO(rd.output);
+  REQUIRE(rd.exit_code == 0);
+  const auto r = readJson(dds + "/report.json");
+  CHECK(r["arrived_count"] == 10);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  CHECK(r["min_threat_clearance"].get<double>() > 0.0);
+  // Two route versions: the start's and the replan on picture 2, which goes another way.
+  REQUIRE(r["routes"].size() == 2);
+  CHECK(r["routes"][0]["picture_version"] == 1);
+  CHECK(r["routes"][1]["picture_version"] == 2);
+  CHECK(r["routes"][1]["reason"] == "T11 added");
+  CHECK(r["routes"][1]["tick"] == 60);
+  CHECK(r["routes"][0]["version"] != r["routes"][1]["version"]);
+  CHECK(r["route"]["version"] == r["routes"][1]["version"]);
+  REQUIRE(r["replans"].size() == 1);
+  CHECK(r["replans"][0]["picture_version"] == 2);
+  CHECK(r["replans"][0]["reason"] == "T11 added");
+  CHECK(r["replans"][0]["tick"] == 60);
+  CHECK(r["replans"][0]["t"].get<double>() == Approx(3.0).margin(1e-9));
+  CHECK(r["replans"][0]["latency_ticks"] == 0);
+  checkReplansFlown(r, 3);
+  // The new route keeps out of T11 grown by the clearance (10 m): the start's ran through it.
+  const auto dist = [](const nlohmann::json& wps, double x, double y) {
+    double best = 1e300;
+    for (std::size_t i = 1; i < wps.size(); ++i) {
+      const double ax = wps[i - 1][0], ay = wps[i - 1][1], bx = wps[i][0], by = wps[i][1];
+      const double dx = bx - ax, dy = by - ay;
+      const double u = std::clamp(((x - ax) * dx + (y - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+      best = std::min(best, std::hypot(ax + u * dx - x, ay + u * dy - y));
+    }
+    return best;
+  };
+  CHECK(dist(r["routes"][0]["waypoints"], -25, -10) < 10.0);
+  CHECK(dist(r["routes"][1]["waypoints"], -25, -10) >= 20.0 - 1e-9);
+  // Every agent logged the new picture and switched to the new route.
+  for (int id = 1; id <= 10; ++id) {
+    const auto a = readFile(dds + "/logs/agent-" + std::to_string(id) + ".log");
+    CHECK(a.find("threat picture 2 (T11 added)") != std::string::npos);
+  }
+  // The same flight in one process.
+  const auto sim = dir + "/sim";
+  const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + scenario + " --out " + sim);
+  INFO(rs.output);
+  CHECK(rs.exit_code == 0);
+  CHECK(readFile(dds + "/trajectories.csv") == readFile(sim + "/trajectories.csv"));
+  const auto rsj = readJson(sim + "/report.json");
+  CHECK(rsj["routes"].size() == 2);
+  CHECK(rsj["routes"][1]["version"] == r["routes"][1]["version"]);
+  // Without replanning the swarm keeps the start's route: the threat behaviour alone does not keep
+  // it out of T11.
+  const auto no = dir + "/no-replan";
+  const auto rn = runSwarm(scenario, no, domain.id(), "--no-replan");
+  INFO(rn.output);
+  CHECK(rn.exit_code == 1);
+  const auto n = readJson(no + "/report.json");
+  CHECK(n["threat_entries_total"].get<int>() > 0);
+  checkEntriesOnlyInto(n, 11, 3.0);
+  CHECK(n["routes"].size() == 1);
+  REQUIRE(n["replans"].size() == 1);
+  CHECK(n["replans"][0]["route_version"].is_null());
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("threat events add, move and remove: a replan on each, over DDS as in swarm-sim, byte for byte",
+          "[integration][determinism][events][replan]") {
+  // The paper's scenario with T2 drifting from t = 0, a threat that pops up on the swarm's way at
+  // t = 4 s and is removed at t = 12 s; and the moving-threat scenario (T11 crossing the last leg).
   DomainLease domain;
   const auto dir = freshDir("threat-events");
-  const auto scenario = dir + "/popup.yaml";
+  const auto events = dir + "/events.yaml";
   {
-    std::ofstream f(scenario);
+    std::ofstream f(events);
     f << readFile(std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper)
       << "events:\n"
          "  - {t: 0, move_threat: {id: 2, velocity: [1, 0]}}\n"
          "  - {t: 4, add_threat: [-22, -17, 6]}\n"
          "  - {t: 12, remove_threat: 11}\n";
   }
-  const auto dds = dir + "/dds";
-  const auto sim = dir + "/sim";
-  const auto rd = runSwarm(scenario, dds, domain.id());
-  INFO(rd.output);
-  CHECK(rd.exit_code == 1); // the mission failed: threat entries
-  const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + scenario + " --out " + sim);
-  INFO(rs.output);
-  CHECK(rs.exit_code == 1);
-  const auto a = readFile(dds + "/trajectories.csv");
-  CHECK(csvRows(a) > 100);
-  CHECK(a == readFile(sim + "/trajectories.csv"));
-  const auto ja = readJson(dds + "/report.json");
-  const auto jb = readJson(sim + "/report.json");
-  for (const char* key : {"threat_entries_total", "collisions", "min_threat_clearance", "uavs", "hits", "success"}) {
-    INFO(key);
-    CHECK(ja[key] == jb[key]);
-  }
-  // Every entry is into the pop-up (threat 11, the 10 threats then the added one), between its
-  // appearance and its removal; the same flight without events has none (the paper test above).
-  REQUIRE(ja["threat_entries_total"].get<int>() > 0);
-  for (const auto& h : ja["hits"]) {
-    if (h["kind"] == "threat_entry") {
-      CHECK(h["other_id"] == 11);
-      CHECK(h["t"].get<double>() > 4.0);
-      CHECK(h["t"].get<double>() <= 12.0 + 0.05);
+  for (const std::string scenario : {events, std::string(SWARMNET_SOURCE_DIR) + "/scenarios/paper2012-moving.yaml"}) {
+    INFO(scenario);
+    const auto dds = dir + "/dds";
+    const auto sim = dir + "/sim";
+    const auto rd = runSwarm(scenario, dds, domain.id());
+    INFO(rd.output);
+    CHECK(rd.exit_code == 0);
+    const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + scenario + " --out " + sim);
+    INFO(rs.output);
+    CHECK(rs.exit_code == 0);
+    const auto a = readFile(dds + "/trajectories.csv");
+    CHECK(csvRows(a) > 100);
+    CHECK(a == readFile(sim + "/trajectories.csv"));
+    const auto r = readJson(dds + "/report.json");
+    const auto q = readJson(sim + "/report.json");
+    for (const char* key : {"arrived_count", "threat_entries_total", "collisions", "min_threat_clearance", "uavs", "hits",
+                            "success"}) {
+      INFO(key);
+      CHECK(r[key] == q[key]);
+    }
+    CHECK(r["threat_entries_total"] == 0);
+    CHECK(r["arrived_count"] == 10);
+    checkReplansFlown(r, 3);
+    // The same pictures and routes as the in-process flight (wall times aside).
+    REQUIRE(r["replans"].size() == q["replans"].size());
+    for (std::size_t i = 0; i < r["replans"].size(); ++i) {
+      for (const char* key : {"picture_version", "reason", "tick", "route_version", "tick_flown"}) {
+        INFO(i << " " << key);
+        CHECK(r["replans"][i][key] == q["replans"][i][key]);
+      }
+    }
+    REQUIRE(r["routes"].size() == q["routes"].size());
+    for (std::size_t i = 0; i < r["routes"].size(); ++i) {
+      CHECK(r["routes"][i]["version"] == q["routes"][i]["version"]);
+      CHECK(r["routes"][i]["waypoints"] == q["routes"][i]["waypoints"]);
+    }
+    if (scenario == events) {
+      // T2 moves at 1 m/s (radius 10, replan_motion 0.5: a picture each 5 m), T11 added, T11 removed.
+      std::vector<std::string> reasons;
+      for (const auto& p : r["replans"]) {
+        reasons.push_back(p["reason"].get<std::string>());
+      }
+      CHECK(std::count(reasons.begin(), reasons.end(), "T11 added") == 1);
+      CHECK(std::count(reasons.begin(), reasons.end(), "T11 removed") == 1);
+      CHECK(std::count_if(reasons.begin(), reasons.end(), [](const std::string& x) { return x.rfind("T2 moved ", 0) == 0; }) >= 2);
+    } else {
+      // T11 moves 4 m/s, radius 8: a picture every 4 m, i.e. each second.
+      CHECK(r["replans"].size() >= 10);
+      for (const auto& p : r["replans"]) {
+        CHECK(p["reason"].get<std::string>().rfind("T11 moved ", 0) == 0);
+      }
     }
   }
   CHECK(processesOnDomain(domain.id()).empty());

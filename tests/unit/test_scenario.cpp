@@ -5,9 +5,11 @@
 
 #include <catch2/catch.hpp>
 
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
@@ -191,9 +193,79 @@ TEST_CASE("every behaviour parameter goes YAML -> scenario -> mission message ->
   CHECK(pb.planner.mode == swarmnet::CostMode::Paper);
   CHECK(pb.planner.clearance == 4.0);
   CHECK(pb.planner.length_scale == 7.5);
+  CHECK(pb.planner.replan); // the default
+  CHECK(pb.planner.replan_motion == 0.5);
+  const auto q = parseScenario(kGood + "planner: {replan: false, replan_motion: 0.25}\n", "good.yaml");
+  const auto qb = swarmnet::scenarioFromMission(swarmnet::MissionMessage(q, 7).msg());
+  CHECK_FALSE(q.planner.replan);
+  CHECK_FALSE(qb.planner.replan);
+  CHECK(qb.planner.replan_motion == 0.25);
   // The IDL side by name, for two rows whose keys differ from their field names.
   CHECK(message.msg().behavior.desired_distance == s.behavior.desired_distance);
   CHECK(message.msg().behavior.w_path == s.behavior.w_path);
+}
+
+TEST_CASE("planner.replan and planner.replan_motion: bad values name their key", "[scenario][params]") {
+  using Catch::Matchers::Contains;
+  auto errorOfPlanner = [](const std::string& p) {
+    try {
+      parseScenario(kGood + "planner: " + p + "\n", "bad.yaml");
+    } catch (const swarmnet::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(errorOfPlanner("{replan: maybe}"), Contains("bad.yaml") && Contains("planner.replan") && Contains("true or false"));
+  CHECK_THAT(errorOfPlanner("{replan_motion: 0}"), Contains("planner.replan_motion") && Contains("(0, 10]"));
+  CHECK_THAT(errorOfPlanner("{replan_motion: -1}"), Contains("planner.replan_motion"));
+  CHECK_THAT(errorOfPlanner("{replan_motion: .nan}"), Contains("planner.replan_motion"));
+}
+
+TEST_CASE("a threat picture goes picture -> message -> picture exactly; unsound ones are refused", "[scenario][picture]") {
+  using Catch::Matchers::Contains;
+  swarmnet::SwarmPicture p;
+  p.run_id = 9;
+  p.version = 3;
+  p.tick = 120;
+  p.t = 6.0;
+  p.replan_from = {-12.5, 3.25};
+  p.reason = "T11 added";
+  p.threats = {{1, {0.1, -0.2}, 0.0, 10.0, {0.0, 0.0}}, {11, {-25.0, -10.0}, 3.0, 8.0, {1.5, -0.5}}};
+  const swarmnet::PictureMessage m(p);
+  std::string why;
+  const auto back = swarmnet::pictureFromMsg(m.msg(), 100, &why);
+  REQUIRE(back);
+  CHECK(back->run_id == 9);
+  CHECK(back->version == 3);
+  CHECK(back->tick == 120);
+  CHECK(back->t == 6.0);
+  CHECK(back->replan_from == p.replan_from);
+  CHECK(back->reason == "T11 added");
+  REQUIRE(back->threats.size() == 2);
+  CHECK(back->threats[1].id == 11);
+  CHECK(back->threats[1].base == swarmnet::Vec2(-25.0, -10.0));
+  CHECK(back->threats[1].base_t == 3.0);
+  CHECK(back->threats[1].velocity == swarmnet::Vec2(1.5, -0.5));
+  // c(t) = base + v (t - base_t): at t = 7, (-25 + 1.5 * 4, -10 - 0.5 * 4).
+  CHECK(back->discsAt(7.0)[1].center == swarmnet::Vec2(-19.0, -12.0));
+  CHECK(back->discsAt(7.0)[0].center == swarmnet::Vec2(0.1, -0.2));
+  CHECK(back->moving());
+  auto refused = [&](const std::function<void(swarmnet::SwarmPicture&)>& spoil, std::size_t max = 100) {
+    swarmnet::SwarmPicture q = p;
+    spoil(q);
+    const swarmnet::PictureMessage qm(q);
+    std::string w;
+    const bool bad = !swarmnet::pictureFromMsg(qm.msg(), max, &w);
+    return bad ? w : std::string("accepted");
+  };
+  CHECK_THAT(refused([](auto& q) { q.version = 0; }), Contains("version 0"));
+  CHECK_THAT(refused([](auto& q) { q.t = std::nan(""); }), Contains("non-finite"));
+  CHECK_THAT(refused([](auto& q) { q.replan_from.x() = INFINITY; }), Contains("non-finite"));
+  CHECK_THAT(refused([](auto& q) { q.threats[1].radius = 0.0; }), Contains("threat 11") && Contains("radius"));
+  CHECK_THAT(refused([](auto& q) { q.threats[0].velocity.y() = std::nan(""); }), Contains("threat 1 "));
+  CHECK_THAT(refused([](auto& q) { std::swap(q.threats[0], q.threats[1]); }), Contains("not ascending"));
+  CHECK_THAT(refused([](auto& q) { q.threats[1].velocity = {1e308, 0}; q.threats[1].base_t = -1e10; }), Contains("out of range"));
+  CHECK_THAT(refused([](auto&) {}, 1), Contains("2 threats"));
 }
 
 TEST_CASE("every behaviour parameter's bound is enforced, naming its key", "[scenario][params]") {
