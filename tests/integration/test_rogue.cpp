@@ -78,6 +78,7 @@ struct Rogue {
         t_state(pp, qos::state()),
         t_cmd(pp, qos::command()),
         t_world(pp, qos::state()),
+        t_picture(pp, qos::picture()),
         // Where the real agents' states go (one partition), and the world's states (batched, filtered by id): a
         // rogue on the domain can find both (discovery tells every partition; issue 11 is the cure).
         s_state(pp, dds::Qos().partition({interest::kOnePartition})),
@@ -87,7 +88,8 @@ struct Rogue {
         r_state(s_state, t_state, qos::neighbourState()),
         w_state(p_state, t_state, qos::neighbourState()),
         w_cmd(pp, t_cmd, qos::command()),
-        w_world(p_world, t_world, qos::state()) {
+        w_world(p_world, t_world, qos::state()),
+        w_picture(pp, t_picture, qos::picture()) {
     ws.attach(c_status.get(), 1);
     ws.attach(c_state.get(), 2);
   }
@@ -97,6 +99,7 @@ struct Rogue {
   dds::Topic<swarmnet_msg_UavState> t_state;
   dds::Topic<swarmnet_msg_SteeringCommand> t_cmd;
   dds::Topic<swarmnet_msg_WorldUavState> t_world;
+  dds::Topic<swarmnet_msg_ThreatPicture> t_picture;
   dds::Subscriber s_state;
   dds::Publisher p_state;
   dds::Publisher p_world;
@@ -105,6 +108,7 @@ struct Rogue {
   dds::Writer<swarmnet_msg_UavState> w_state;
   dds::Writer<swarmnet_msg_SteeringCommand> w_cmd;
   dds::Writer<swarmnet_msg_WorldUavState> w_world;
+  dds::Writer<swarmnet_msg_ThreatPicture> w_picture;
 
   dds::WaitSet ws{pp};
   dds::ReadCondition c_status{r_status.get()};
@@ -352,6 +356,20 @@ RogueRun flyWithRogue(int domain, const std::string& name) {
       writeCommand("command tick 0", c);
     }
     writeWorld(tick);
+    {
+      // A threat picture newer than any real one, with a NaN centre: the agents and the planner
+      // drop it (and keep flying the real picture they hold).
+      swarmnet_msg_ThreatTrack k{1, {kNaN, 0.0}, 0.0, 10.0, {0.0, 0.0}};
+      swarmnet_msg_ThreatPicture p{};
+      p.run_id = run_id;
+      p.version = 1000 + run.cycles;
+      p.tick = tick;
+      p.t = static_cast<double>(tick) * kDt;
+      p.reason = const_cast<char*>("rogue");
+      p.threats = {1, 1, &k, false};
+      rogue.w_picture.write(p);
+      ++sent.n["picture NaN"];
+    }
     ++run.cycles;
     next += kRoguePeriod;
     std::this_thread::sleep_until(next); // the rogue's own publishing rate, not a stand-in for sync
@@ -473,7 +491,9 @@ TEST_CASE("rogue samples on the wire are dropped, counted and warned about at a 
     const auto lines = countLines(log, warn);
     CHECK(lines >= 1);
     CHECK(lines <= max_lines);
-    CHECK(countLines(log, warn + ": neighbour state: ") + countLines(log, warn + ": world state: ") == lines);
+    CHECK(countLines(log, warn + ": neighbour state: ") + countLines(log, warn + ": world state: ") +
+              countLines(log, warn + ": threat picture: ") ==
+          lines);
     CHECK(countLines(log, "the world is gone") == 0);
     CHECK(countLines(log, "run finished") == 1);
     summary << "; agent " << id << ": " << lines << " lines, >= " << lastDropTotal(log) << " dropped";
@@ -481,6 +501,11 @@ TEST_CASE("rogue samples on the wire are dropped, counted and warned about at a 
   for (const auto& [kind, n] : sent.n) {
     summary << "; sent " << n << " x " << kind;
   }
+  // The planner dropped the rogue pictures (it reads no other topic a rogue wrote), at a limited rate.
+  const auto planner_log = readFile(out + "/logs/planner.log");
+  CHECK(countLines(planner_log, "dropped a bad threat picture: threat 1 of picture ") >= 1);
+  CHECK(countLines(planner_log, "dropped a bad") <= max_lines);
+  CHECK(countLines(planner_log, "(rogue)") == 0); // never planned on it
   std::cout << summary.str() << std::endl;
 
   CHECK(processesOnDomain(domain.id()).empty());
