@@ -80,7 +80,8 @@ void checkAccepted(const swarmnet::Scenario& s) {
   const auto& p = s.planner;
   finite(p.k, "planner.k");
   finite(p.clearance, "planner.clearance");
-  if (!(p.k >= 0.0 && p.k <= 1.0) || !(p.clearance >= 0.0)) {
+  finite(p.replan_motion, "planner.replan_motion");
+  if (!(p.k >= 0.0 && p.k <= 1.0) || !(p.clearance >= 0.0) || !(p.replan_motion > 0.0 && p.replan_motion <= 10.0)) {
     broken("planner parameters out of range");
   }
   // Every behaviour parameter, from the table (swarmnet/params.hpp) that behavior_params.def

@@ -45,6 +45,7 @@ const std::vector<BadScenario> kBadScenarios = {
     {"nonscalar_key.yaml", ":6: key 'world': expected a plain key name, got a list as a key"},
     {"planner_k_range.yaml", ": key 'planner.k': must lie in [0, 1], got 2"},
     {"planner_length_scale.yaml", ":37: key 'planner.length_scale': must be a finite number > 0 [m] (leave the key out for the mean threat radius), got -12.5"},
+    {"planner_replan.yaml", ":38: key 'planner.replan': expected true or false, got 'sometimes'"},
     {"bad_cost.yaml", ":35: key 'planner.cost': expected 'paper' or 'safe', got 'cheap'"},
     {"unbalanced_brackets.yaml", ":14: not valid YAML: illegal block entry"},
     {"binary.yaml", ":1: not valid YAML"},

@@ -18,6 +18,8 @@ planner:
   cost: paper
   clearance: 0
   length_scale: 12.5
+  replan: false
+  replan_motion: 0.25
 behavior:
   d: 8
   r: 10
