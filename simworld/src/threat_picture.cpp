@@ -132,6 +132,3 @@ bool ThreatPicture::moving() const {
 } // namespace swarmnet::world
 
 namespace swarmnet::world {
-// TEMPORARY until the report-replans branch lands (it implements this).
-std::vector<ThreatHistory> threatHistory(const std::vector<Threat>&, const std::vector<ThreatEvent>&, double) { return {}; }
-} // namespace swarmnet::world
