@@ -1,5 +1,7 @@
 #include "swarmnet/world/threat_picture.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -103,6 +105,102 @@ bool ThreatPicture::moving() const {
     }
   }
   return false;
+}
+
+std::vector<ThreatHistory> threatHistory(const std::vector<Threat>& initial, const std::vector<ThreatEvent>& events,
+                                         double t_end) {
+  if (!std::isfinite(t_end) || t_end < 0.0) {
+    return {};
+  }
+  struct Entry {
+    ThreatHistory h;
+    Vec2 velocity = Vec2::Zero(); ///< [m/s] since the last corner of the track
+    bool alive = true;
+    bool moved = false;           ///< had a velocity other than 0 for some time before t_end
+  };
+  ThreatPicture picture(initial, events);
+  std::vector<Entry> entries; // id order
+  for (const LiveThreat& l : picture.threats()) {
+    Entry e;
+    e.h.id = l.id;
+    e.h.radius = l.disc.radius;
+    e.h.track.emplace_back(0.0, l.disc.center);
+    entries.push_back(e);
+  }
+  // The highest id seen: one added and removed at the same time never shows, so ids may skip.
+  std::uint32_t last_id = static_cast<std::uint32_t>(initial.size());
+
+  // The picture at each event time up to t_end, then at t_end.
+  std::vector<double> times;
+  for (const ThreatEvent& e : events) {
+    if (e.t <= t_end && (times.empty() || e.t > times.back())) {
+      times.push_back(std::max(e.t, 0.0));
+    }
+  }
+  times.push_back(t_end);
+  for (const double t : times) {
+    picture.update(t);
+    const auto& live = picture.threats(); // id order
+    std::size_t k = 0;
+    for (Entry& e : entries) {
+      if (!e.alive) {
+        continue;
+      }
+      while (k < live.size() && live[k].id < e.h.id) {
+        ++k;
+      }
+      if (k < live.size() && live[k].id == e.h.id) {
+        const LiveThreat& l = live[k];
+        if (l.velocity != e.velocity && t < t_end) { // a corner of the track
+          if (e.h.track.back().first == t) {
+            e.h.track.back().second = l.disc.center;
+          } else {
+            e.h.track.emplace_back(t, l.disc.center);
+          }
+          e.velocity = l.velocity;
+          e.moved = e.moved || l.velocity != Vec2::Zero();
+        }
+        continue;
+      }
+      // Removed: where it was then, in the picture's closed form from the last corner.
+      e.alive = false;
+      e.h.t_removed = t;
+      if (e.moved) {
+        const auto [t0, c0] = e.h.track.back(); // a copy: emplace_back may reallocate
+        const Vec2 c = c0 + e.velocity * (t - t0);
+        e.h.track.emplace_back(t, c);
+      }
+    }
+    for (const LiveThreat& l : live) {
+      if (l.id > last_id) { // appeared now
+        last_id = l.id;
+        Entry e;
+        e.h.id = l.id;
+        e.h.radius = l.disc.radius;
+        e.h.t_appeared = t;
+        e.h.added = true;
+        e.h.track.emplace_back(t, l.disc.center);
+        if (t < t_end) {
+          e.velocity = l.velocity;
+          e.moved = l.velocity != Vec2::Zero();
+        }
+        entries.push_back(e);
+      }
+    }
+  }
+
+  std::vector<ThreatHistory> out;
+  for (Entry& e : entries) {
+    if (e.alive && e.moved && e.h.track.back().first < t_end) {
+      const auto [t0, c0] = e.h.track.back();
+      const Vec2 c = c0 + e.velocity * (t_end - t0);
+      e.h.track.emplace_back(t_end, c);
+    }
+    if (e.h.added || !e.alive || e.moved) {
+      out.push_back(std::move(e.h));
+    }
+  }
+  return out;
 }
 
 } // namespace swarmnet::world

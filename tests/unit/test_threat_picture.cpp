@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
 #include <random>
 
 using swarmnet::Threat;
@@ -116,6 +117,126 @@ TEST_CASE("threat picture: events that name no threat are refused", "[threat_pic
   CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {remove(1.0, 2)}), std::invalid_argument);
   CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {add(1.0, 3, Vec2(5, 5), 1)}), std::invalid_argument);
   CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {remove(2.0, 1), move(1.0, 1, Vec2(1, 0))}), std::invalid_argument);
+}
+
+// ---- threatHistory: what the pictures draw ---------------------------------------------------------
+using swarmnet::world::ThreatHistory;
+using swarmnet::world::threatHistory;
+
+namespace {
+/// The point of a track at `i`, checked to 1e-12.
+void checkPoint(const ThreatHistory& h, std::size_t i, double t, Vec2 c) {
+  INFO("T" << h.id << " point " << i);
+  REQUIRE(i < h.track.size());
+  CHECK(h.track[i].first == Approx(t).margin(1e-12));
+  CHECK(h.track[i].second.x() == Approx(c.x()).margin(1e-12));
+  CHECK(h.track[i].second.y() == Approx(c.y()).margin(1e-12));
+}
+} // namespace
+
+TEST_CASE("threatHistory: added, removed and moving threats with their tracks", "[threat_picture]") {
+  // T1 never changes; T2 moves north at 2 m/s from 3 to 5 s, then stops; T3 appears at 2 s moving
+  // east at 1 m/s and is removed at 7 s; T4 appears at 4 s and moves west at 1 m/s from 8 s.
+  const std::vector<ThreatEvent> events = {
+      add(2.0, 3, Vec2(0, 0), 3),       move(2.0, 3, Vec2(1, 0)), move(3.0, 2, Vec2(0, 2)),
+      add(4.0, 4, Vec2(20, 20), 2),     move(5.0, 2, Vec2::Zero()), remove(7.0, 3),
+      move(8.0, 4, Vec2(-1, 0))};
+  const auto h = threatHistory({{Vec2(100, 100), 5}, {Vec2(-10, 0), 4}}, events, 10.0);
+  REQUIRE(h.size() == 3);
+
+  CHECK(h[0].id == 2);
+  CHECK(h[0].radius == 4);
+  CHECK_FALSE(h[0].added);
+  CHECK(h[0].t_appeared == 0.0);
+  CHECK(h[0].t_removed < 0.0);
+  REQUIRE(h[0].track.size() == 4); // start, starts moving, stops, the end
+  checkPoint(h[0], 0, 0.0, Vec2(-10, 0));
+  checkPoint(h[0], 1, 3.0, Vec2(-10, 0));
+  checkPoint(h[0], 2, 5.0, Vec2(-10, 4));
+  checkPoint(h[0], 3, 10.0, Vec2(-10, 4));
+
+  CHECK(h[1].id == 3);
+  CHECK(h[1].radius == 3);
+  CHECK(h[1].added);
+  CHECK(h[1].t_appeared == 2.0);
+  CHECK(h[1].t_removed == 7.0);
+  REQUIRE(h[1].track.size() == 2); // appearance (already moving), removal
+  checkPoint(h[1], 0, 2.0, Vec2(0, 0));
+  checkPoint(h[1], 1, 7.0, Vec2(5, 0));
+
+  CHECK(h[2].id == 4);
+  CHECK(h[2].added);
+  CHECK(h[2].t_appeared == 4.0);
+  CHECK(h[2].t_removed < 0.0);
+  REQUIRE(h[2].track.size() == 3);
+  checkPoint(h[2], 0, 4.0, Vec2(20, 20));
+  checkPoint(h[2], 1, 8.0, Vec2(20, 20));
+  checkPoint(h[2], 2, 10.0, Vec2(18, 20));
+}
+
+TEST_CASE("threatHistory: a threat that never moves is one point; later events do not count", "[threat_picture]") {
+  const std::vector<Threat> initial = {{Vec2(0, 0), 10}, {Vec2(50, 0), 5}, {Vec2(-50, 0), 5}};
+  // T1 removed at 3 s; T4 added at 6 s; T2 starts moving at the end (10 s): no motion before it;
+  // T3 moves and T5 appears after the end.
+  const std::vector<ThreatEvent> events = {remove(3.0, 1), add(6.0, 4, Vec2(5, 5), 1),
+                                           move(10.0, 2, Vec2(3, 0)), move(11.0, 3, Vec2(1, 1)),
+                                           add(12.0, 5, Vec2(9, 9), 1)};
+  const auto h = threatHistory(initial, events, 10.0);
+  REQUIRE(h.size() == 2);
+  CHECK(h[0].id == 1);
+  CHECK_FALSE(h[0].added);
+  CHECK(h[0].t_removed == 3.0);
+  REQUIRE(h[0].track.size() == 1);
+  checkPoint(h[0], 0, 0.0, Vec2(0, 0));
+  CHECK(h[1].id == 4);
+  CHECK(h[1].added);
+  CHECK(h[1].t_appeared == 6.0);
+  CHECK(h[1].t_removed < 0.0);
+  REQUIRE(h[1].track.size() == 1);
+  checkPoint(h[1], 0, 6.0, Vec2(5, 5));
+
+  CHECK(threatHistory(initial, {}, 10.0).empty());
+  CHECK(threatHistory(initial, events, std::numeric_limits<double>::quiet_NaN()).empty());
+  // Everything by 20 s: T2 and T3 move, T5 is there too.
+  CHECK(threatHistory(initial, events, 20.0).size() == 5);
+}
+
+TEST_CASE("threatHistory: ids skip a threat added and removed at the same time", "[threat_picture]") {
+  const auto h = threatHistory({{Vec2(0, 0), 1}}, {add(1.0, 2, Vec2(5, 0), 1), remove(1.0, 2), add(2.0, 3, Vec2(9, 0), 2)}, 5.0);
+  REQUIRE(h.size() == 1); // T2 was never in a picture
+  CHECK(h[0].id == 3);
+  CHECK(h[0].t_appeared == 2.0);
+  CHECK(h[0].radius == 2);
+}
+
+TEST_CASE("threatHistory: the track interpolated linearly is the picture's centre", "[threat_picture][property]") {
+  std::mt19937_64 rng(20261218);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<ThreatEvent> events;
+    double t = 0.0;
+    for (int k = 0; k < 5; ++k) {
+      t += 0.5 + (u(rng) + 5.0) / 2.0;
+      events.push_back(move(t, 1, Vec2(u(rng), u(rng))));
+    }
+    const double end = t + 2.0;
+    const auto h = threatHistory({{Vec2(u(rng), u(rng)), 5}}, events, end);
+    REQUIRE(h.size() == 1);
+    REQUIRE(h[0].track.size() == 7); // start, 5 changes, end
+    ThreatPicture picture({{h[0].track[0].second, 5}}, events);
+    for (double s = 0.0; s <= end; s += 0.25) {
+      picture.update(s);
+      std::size_t i = 1;
+      while (i + 1 < h[0].track.size() && h[0].track[i].first < s) {
+        ++i;
+      }
+      const auto& [ta, ca] = h[0].track[i - 1];
+      const auto& [tb, cb] = h[0].track[i];
+      const Vec2 c = ca + (cb - ca) * ((s - ta) / (tb - ta));
+      CHECK(c.x() == Approx(picture.threats()[0].disc.center.x()).margin(1e-9));
+      CHECK(c.y() == Approx(picture.threats()[0].disc.center.y()).margin(1e-9));
+    }
+  }
 }
 
 // ---- SimWorld judges hazards against the live picture --------------------------------------------

@@ -70,6 +70,9 @@ class ThreatPicture {
 
 /// The threats of `initial` + `events` that are not simply there from 0 to t_end (added, removed
 /// or moving before t_end), for the pictures: id order. (Implemented with ThreatPicture.)
+/// Listed: a threat an event added or removed by t_end (as the picture at t_end has applied them),
+/// or one with a velocity other than 0 for some time before t_end. A non-finite or negative t_end
+/// gives an empty list.
 std::vector<ThreatHistory> threatHistory(const std::vector<Threat>& initial, const std::vector<ThreatEvent>& events,
                                          double t_end);
 
