@@ -61,6 +61,9 @@ Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 /// A time where < 0 means "never".
 Json timeOrNull(double t) { return (std::isfinite(t) && t >= 0.0) ? Json(t) : Json(nullptr); }
 
+/// A tick count where < 0 means "never".
+Json countOrNull(std::int64_t n) { return n >= 0 ? Json(n) : Json(nullptr); }
+
 Json point(const Vec2& p) { return Json::array({number(p.x()), number(p.y())}); }
 
 Json series(const MetricSeries& s) {
@@ -458,6 +461,41 @@ std::string reportJson(const RunReport& r) {
   } else {
     j["route"] = nullptr;
   }
+
+  Json routes = Json::array();
+  for (const RouteVersionRecord& rv : r.routes) {
+    Json jr = Json::object();
+    jr["version"] = rv.version;
+    jr["picture_version"] = rv.picture_version;
+    jr["reason"] = rv.reason;
+    jr["t"] = number(rv.t);
+    jr["tick"] = rv.tick;
+    jr["length"] = number(rv.length);
+    jr["cost"] = number(rv.cost);
+    Json wps = Json::array();
+    for (const Vec2& p : rv.waypoints) {
+      wps.push_back(point(p));
+    }
+    jr["waypoints"] = std::move(wps);
+    routes.push_back(std::move(jr));
+  }
+  j["routes"] = std::move(routes);
+
+  Json replans = Json::array();
+  for (const ReplanRecord& rp : r.replans) {
+    Json jp = Json::object();
+    jp["picture_version"] = rp.picture_version;
+    jp["reason"] = rp.reason;
+    jp["t"] = number(rp.t);
+    jp["tick"] = rp.tick;
+    jp["route_version"] = rp.route_version != 0 ? Json(rp.route_version) : Json(nullptr);
+    jp["t_flown"] = timeOrNull(rp.t_flown);
+    jp["tick_flown"] = countOrNull(rp.tick_flown);
+    jp["latency_ticks"] = countOrNull(rp.latency_ticks);
+    jp["latency_wall_ms"] = timeOrNull(rp.latency_wall_ms);
+    replans.push_back(std::move(jp));
+  }
+  j["replans"] = std::move(replans);
 
   Json uavs = Json::array();
   for (const UavRecord& u : r.uavs) {

@@ -199,7 +199,8 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
       "scenario",     "scenario_source",      "mode",           "uav_count",
       "arrived_count", "mission_time_s",      "wall_time_s",    "threat_entries_total",
       "collisions",   "min_separation",       "min_threat_clearance", "metrics",
-      "route",        "uavs",                 "hits",           "faults",          "dropped_samples",
+      "route",        "routes",               "replans",        "uavs",
+      "hits",         "faults",               "dropped_samples",
       "success",      "end_reason",           "warnings"};
   REQUIRE(j.is_object());
   CHECK(j.size() == keys.size());
@@ -312,8 +313,133 @@ TEST_CASE("reportJson writes null for values that do not exist", "[report]") {
   CHECK(j["hits"].empty());
   CHECK(j["faults"].empty());
   CHECK(j["warnings"].empty());
+  CHECK(j["routes"] == json::array());
+  CHECK(j["replans"] == json::array());
+  CHECK(text.find("\n  \"routes\": [],\n  \"replans\": [],\n  \"uavs\": ") != std::string::npos);
   // Pretty, indent 2.
   CHECK(text.rfind("{\n  \"scenario\": ", 0) == 0);
+}
+
+TEST_CASE("reportJson writes the route versions and the replans", "[report]") {
+  RunReport r = sampleReport();
+  RouteVersionRecord first;
+  first.version = 0xdeadbeefu;
+  first.picture_version = 0;
+  first.reason = "mission";
+  first.t = 0.0;
+  first.tick = 0;
+  first.length = 210.0;
+  first.cost = 123.5;
+  first.waypoints = {{-75.0, -80.0}, {90.0, 10.0}};
+  RouteVersionRecord second;
+  second.version = 42;
+  second.picture_version = 2;
+  second.reason = "T11 added";
+  second.t = 4.05;
+  second.tick = 81;
+  second.length = 230.25;
+  second.cost = 140.0;
+  second.waypoints = {{-40.0, -20.0}, {10.0, -5.0}, {90.0, 10.0}};
+  r.routes = {first, second};
+  ReplanRecord flown;
+  flown.picture_version = 2;
+  flown.reason = "T11 added";
+  flown.t = 4.0;
+  flown.tick = 80;
+  flown.route_version = 42;
+  flown.t_flown = 4.1;
+  flown.tick_flown = 82;
+  flown.latency_ticks = 2;
+  flown.latency_wall_ms = 3.5;
+  ReplanRecord never; // the run ended before a route came
+  never.picture_version = 3;
+  never.reason = "T2 moved 6.3 m";
+  never.t = 15.0;
+  never.tick = 300;
+  r.replans = {flown, never};
+
+  const std::string text = reportJson(r);
+  CHECK_FALSE(hasNonFiniteText(text));
+  const json j = json::parse(text);
+  const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(text);
+  // Right after "route".
+  std::vector<std::string> keys;
+  for (auto it = ordered.begin(); it != ordered.end(); ++it) {
+    keys.push_back(it.key());
+  }
+  REQUIRE(keys.size() > 15);
+  CHECK(keys[12] == "route");
+  CHECK(keys[13] == "routes");
+  CHECK(keys[14] == "replans");
+  CHECK(keys[15] == "uavs");
+
+  REQUIRE(j["routes"].size() == 2);
+  const auto& r0 = j["routes"][0];
+  std::vector<std::string> route_keys;
+  for (auto it = ordered["routes"][0].begin(); it != ordered["routes"][0].end(); ++it) {
+    route_keys.push_back(it.key());
+  }
+  CHECK(route_keys == std::vector<std::string>{"version", "picture_version", "reason", "t", "tick",
+                                               "length", "cost", "waypoints"});
+  CHECK(r0["version"] == 0xdeadbeefu);
+  CHECK(r0["picture_version"] == 0);
+  CHECK(r0["reason"] == "mission");
+  CHECK(r0["t"].get<double>() == 0.0);
+  CHECK(r0["tick"] == 0);
+  CHECK(r0["length"].get<double>() == 210.0);
+  CHECK(r0["cost"].get<double>() == 123.5);
+  CHECK(r0["waypoints"] == json::parse("[[-75.0, -80.0], [90.0, 10.0]]"));
+  const auto& r1 = j["routes"][1];
+  CHECK(r1["version"] == 42);
+  CHECK(r1["picture_version"] == 2);
+  CHECK(r1["reason"] == "T11 added");
+  CHECK(r1["t"].get<double>() == 4.05);
+  CHECK(r1["tick"] == 81);
+  CHECK(r1["length"].get<double>() == 230.25);
+  CHECK(r1["cost"].get<double>() == 140.0);
+  REQUIRE(r1["waypoints"].size() == 3);
+  CHECK(r1["waypoints"][1] == json::array({10.0, -5.0}));
+
+  REQUIRE(j["replans"].size() == 2);
+  const auto& p0 = j["replans"][0];
+  std::vector<std::string> replan_keys;
+  for (auto it = ordered["replans"][0].begin(); it != ordered["replans"][0].end(); ++it) {
+    replan_keys.push_back(it.key());
+  }
+  CHECK(replan_keys == std::vector<std::string>{"picture_version", "reason", "t", "tick", "route_version",
+                                                "t_flown", "tick_flown", "latency_ticks",
+                                                "latency_wall_ms"});
+  CHECK(p0["picture_version"] == 2);
+  CHECK(p0["reason"] == "T11 added");
+  CHECK(p0["t"].get<double>() == 4.0);
+  CHECK(p0["tick"] == 80);
+  CHECK(p0["route_version"] == 42);
+  CHECK(p0["t_flown"].get<double>() == 4.1);
+  CHECK(p0["tick_flown"] == 82);
+  CHECK(p0["latency_ticks"] == 2);
+  CHECK(p0["latency_wall_ms"].get<double>() == 3.5);
+  const auto& p1 = j["replans"][1];
+  CHECK(p1["picture_version"] == 3);
+  CHECK(p1["reason"] == "T2 moved 6.3 m");
+  CHECK(p1["t"].get<double>() == 15.0);
+  CHECK(p1["tick"] == 300);
+  for (const char* never_key : {"route_version", "t_flown", "tick_flown", "latency_ticks", "latency_wall_ms"}) {
+    INFO(never_key);
+    CHECK(p1[never_key].is_null());
+  }
+
+  // The rest of the report does not change.
+  RunReport plain = sampleReport();
+  plain.wall_time_s = r.wall_time_s;
+  std::string without = reportJson(plain);
+  const std::size_t at = without.find("  \"routes\": [],\n  \"replans\": [],\n");
+  REQUIRE(at != std::string::npos);
+  const std::size_t from = text.find("  \"routes\": [");
+  const std::size_t to = text.find("  \"uavs\": [");
+  REQUIRE(from != std::string::npos);
+  REQUIRE(to != std::string::npos);
+  CHECK(text.substr(0, from) + text.substr(to) ==
+        without.substr(0, at) + without.substr(at + std::string("  \"routes\": [],\n  \"replans\": [],\n").size()));
 }
 
 TEST_CASE("trajectory CSV round trip is exact and byte-identical", "[report]") {

@@ -133,13 +133,17 @@ struct RunReport {
 ///   threat_entries_total, collisions, min_separation, min_threat_clearance,
 ///   metrics {order, safety, union, algebraic_connectivity: {min, mean, final}},
 ///   route {waypoints [[x, y]...], cost, length, threat_cost, k, length_scale, mode, version} or null,
+///   routes [{version, picture_version, reason, t, tick, length, cost, waypoints [[x, y]...]}],
+///   replans [{picture_version, reason, t, tick, route_version, t_flown, tick_flown,
+///             latency_ticks, latency_wall_ms}],
 ///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s}],
 ///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
-///   faults [{kind, uav_id, t_injected, t_detected, outcome}],
-///   success, end_reason, warnings [string...].
+///   faults [{kind, uav_id, t_injected, t_detected, detection_delay_s, outcome}],
+///   dropped_samples, success, end_reason, warnings [string...].
 /// Null: an empty metric series' min/mean/final, an infinite min_separation or
-/// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected, and any other
-/// non-finite number.
+/// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected /
+/// detection_delay_s, a replan's route_version 0 and negative t_flown / tick_flown /
+/// latency_ticks / latency_wall_ms, and any other non-finite number.
 std::string reportJson(const RunReport& report);
 
 /// CSV with header `t,id,x,y,vx,vy`, one row per sample in the given order, numbers as %.17g
