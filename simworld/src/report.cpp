@@ -95,6 +95,40 @@ constexpr const char* kThreatFill = "#e53935";
 constexpr const char* kThreatStroke = "#b71c1c";
 constexpr const char* kRouteColour = "#0d47a1";
 constexpr const char* kVoronoiColour = "#8a8a8a";
+constexpr const char* kAddedFill = "#8e24aa";   // threats that events added
+constexpr const char* kAddedStroke = "#4a148c";
+
+/// [s] A threat event at t is in effect from t - this on (as kEventTimeTolerance of the threat
+/// picture): a sample time that rounds a hair below it still sees it.
+constexpr double kHistoryTimeTolerance = 1.0e-9;
+
+/// True when `h` exists at time t [s].
+bool aliveAt(const ThreatHistory& h, double t) {
+  return t >= h.t_appeared - kHistoryTimeTolerance &&
+         (h.t_removed < 0.0 || t < h.t_removed - kHistoryTimeTolerance);
+}
+
+/// [m] The centre of `h` at time t [s]: linear between the corners of its track (exact for its
+/// piecewise constant velocity), its first or last point outside them.
+Vec2 centreAt(const ThreatHistory& h, double t) {
+  const auto& track = h.track;
+  if (t <= track.front().first) {
+    return track.front().second;
+  }
+  for (std::size_t i = 1; i < track.size(); ++i) {
+    const auto& [ta, ca] = track[i - 1];
+    const auto& [tb, cb] = track[i];
+    if (t <= tb) {
+      return tb > ta ? Vec2(ca + (cb - ca) * ((t - ta) / (tb - ta))) : cb;
+    }
+  }
+  return track.back().second;
+}
+
+/// True when `h` is one of the scenario's threats, which drawThreats draws at its start.
+bool isScenarioThreat(const SceneGeometry& scene, const ThreatHistory& h) {
+  return !h.added && h.id >= 1 && h.id <= scene.threats.size();
+}
 
 /// Axis-aligned box of world points [m].
 struct Bounds {
@@ -143,6 +177,16 @@ Frame makeFrame(const SceneGeometry& scene, const std::vector<TrajectorySample>&
   }
   for (const Vec2& p : scene.route) {
     b.add(p);
+  }
+  for (const auto& route : scene.earlier_routes) {
+    for (const Vec2& p : route) {
+      b.add(p);
+    }
+  }
+  for (const ThreatHistory& h : scene.threat_history) {
+    for (const auto& point : h.track) {
+      b.add(point.second, std::max(0.0, h.radius));
+    }
   }
   for (const TrajectorySample& s : samples) {
     if (std::isfinite(s.t)) {
@@ -209,6 +253,18 @@ class Svg {
       first = false;
     }
     out_ += "\" fill=\"none\" " + style + "/>\n";
+  }
+  /// Arrowhead centred at (cx, cy) px pointing along (dx, dy) px, `size` px long.
+  void arrow(double cx, double cy, double dx, double dy, double size, const std::string& style) {
+    const double n = std::hypot(dx, dy);
+    if (!(n > 0.0)) {
+      return;
+    }
+    const double ux = dx / n * 0.5 * size;
+    const double uy = dy / n * 0.5 * size;
+    out_ += "<polygon points=\"" + fx(cx + ux) + "," + fx(cy + uy) + " " + fx(cx - ux - 0.7 * uy) +
+            "," + fx(cy - uy + 0.7 * ux) + " " + fx(cx - ux + 0.7 * uy) + "," + fx(cy - uy - 0.7 * ux) +
+            "\" " + style + "/>\n";
   }
   /// Five-pointed star centred at (cx, cy) px.
   void star(double cx, double cy, double r, const std::string& style) {
@@ -294,12 +350,13 @@ void drawAxes(Svg& svg, const Frame& f, const std::string& clip_id, int label_ev
   svg.raw("</g>\n");
 }
 
+/// `hidden[i]`: threat i is not drawn (the snapshots draw it from its history instead).
 void drawThreats(Svg& svg, const Frame& f, const std::vector<Threat>& threats, bool radii,
-                 int font_size) {
+                 int font_size, const std::vector<bool>& hidden = {}) {
   svg.raw("<g id=\"threats\">\n");
   for (std::size_t i = 0; i < threats.size(); ++i) {
     const Threat& t = threats[i];
-    if (!isFinite(t.center) || !std::isfinite(t.radius)) {
+    if (!isFinite(t.center) || !std::isfinite(t.radius) || (i < hidden.size() && hidden[i])) {
       continue;
     }
     const double cx = f.X(t.center.x());
@@ -325,6 +382,146 @@ void drawThreats(Svg& svg, const Frame& f, const std::vector<Threat>& threats, b
       svg.text(cx, cy + 0.35 * font_size, label, font_size,
                std::string("text-anchor=\"middle\" fill=\"") + kThreatStroke + "\"");
     }
+  }
+  svg.raw("</g>\n");
+}
+
+/// Fill, stroke and dashes of a history threat's disc; `opacity` of the fill.
+std::string historyDiscStyle(const ThreatHistory& h, double opacity) {
+  return std::string("fill=\"") + (h.added ? kAddedFill : kThreatFill) + "\" fill-opacity=\"" +
+         fx(opacity) + "\" stroke=\"" + (h.added ? kAddedStroke : kThreatStroke) +
+         "\" stroke-width=\"1.2\"" + (h.added ? " stroke-dasharray=\"6,3\"" : "");
+}
+
+/// Figure-3 style: the threats that were not simply there for the whole run. An added one dashed
+/// in its own colour, labelled with its times; a moving one as its track, faded at its start (the
+/// scenario's disc, drawn by drawThreats, for the scenario's threats) and solid where it was last;
+/// a removed scenario threat with the time it went.
+void drawThreatHistory(Svg& svg, const Frame& f, const SceneGeometry& scene, int font_size) {
+  if (scene.threat_history.empty()) {
+    return;
+  }
+  const std::string halo = " stroke=\"#ffffff\" stroke-width=\"3\" paint-order=\"stroke\"";
+  svg.raw("<g id=\"threat-history\">\n");
+  for (const ThreatHistory& h : scene.threat_history) {
+    if (h.track.empty() || !std::isfinite(h.radius)) {
+      continue;
+    }
+    const std::string name = "T" + std::to_string(h.id);
+    const std::string stroke = h.added ? kAddedStroke : kThreatStroke;
+    const std::string cls = h.added ? "added-threat" : "history-threat";
+    const double r = std::max(0.0, h.radius) * f.scale;
+    const bool moving = h.track.size() >= 2;
+    const Vec2& start = h.track.front().second;
+    if (!isScenarioThreat(scene, h) && isFinite(start)) {
+      svg.circle(f.X(start.x()), f.Y(start.y()), r,
+                 "class=\"" + cls + "\" " + historyDiscStyle(h, moving ? 0.10 : 0.22));
+    }
+    if (moving) {
+      std::vector<Vec2> centres;
+      for (const auto& point : h.track) {
+        centres.push_back(point.second);
+      }
+      svg.polyline(f, centres, "class=\"threat-track\" stroke=\"" + stroke +
+                                   "\" stroke-width=\"1.5\" stroke-dasharray=\"4,3\"");
+      for (std::size_t i = 1; i < centres.size(); ++i) {
+        const Vec2& a = centres[i - 1];
+        const Vec2& b = centres[i];
+        if (isFinite(a) && isFinite(b) && (b - a).norm() * f.scale > 1.0) {
+          const Vec2 m = 0.5 * (a + b);
+          svg.arrow(f.X(m.x()), f.Y(m.y()), f.X(b.x()) - f.X(a.x()), f.Y(b.y()) - f.Y(a.y()), 9.0,
+                    "class=\"threat-arrow\" fill=\"" + stroke + "\"");
+        }
+      }
+      const auto& [t_last, end] = h.track.back();
+      if (isFinite(end)) {
+        const double ex = f.X(end.x());
+        const double ey = f.Y(end.y());
+        svg.circle(ex, ey, r, "class=\"threat-end\" " + historyDiscStyle(h, 0.45));
+        svg.text(ex, ey + font_size + 2.0,
+                 name + " at " + fx(t_last, 1) + " s" + (h.t_removed >= 0.0 ? ", removed" : ""),
+                 font_size - 1,
+                 "class=\"threat-label\" text-anchor=\"middle\" fill=\"" + stroke + "\"" + halo);
+      }
+    }
+    if (!isFinite(start)) {
+      continue;
+    }
+    const double cx = f.X(start.x());
+    const double cy = f.Y(start.y());
+    if (h.added) {
+      svg.circle(cx, cy, 1.6, "fill=\"" + stroke + "\"");
+      const std::string times = h.t_removed >= 0.0
+                                    ? fx(h.t_appeared, 1) + "-" + fx(h.t_removed, 1) + " s"
+                                    : "from " + fx(h.t_appeared, 1) + " s";
+      svg.text(cx, cy + font_size + 2.0, name + " (" + times + ")", font_size,
+               "class=\"threat-label\" text-anchor=\"middle\" font-weight=\"bold\" fill=\"" +
+                   stroke + "\"" + halo);
+    } else if (h.t_removed >= 0.0 && !moving) {
+      // Under drawThreats' label of the scenario's threat (a moving one says it at its end).
+      svg.text(cx, cy + 2.0 * (font_size + 2.0), "(until " + fx(h.t_removed, 1) + " s)",
+               font_size - 1, "class=\"threat-label\" text-anchor=\"middle\" fill=\"" + stroke +
+                                  "\"" + halo);
+    }
+  }
+  svg.raw("</g>\n");
+}
+
+/// Figure-6 style: the history's threats that exist at time t [s], where they are then, with the
+/// track a moving one has come along. (drawThreats leaves the scenario's among them out.)
+void drawThreatsAt(Svg& svg, const Frame& f, const SceneGeometry& scene, double t, int font_size) {
+  if (scene.threat_history.empty()) {
+    return;
+  }
+  svg.raw("<g id=\"threat-history\">\n");
+  for (const ThreatHistory& h : scene.threat_history) {
+    if (h.track.empty() || !std::isfinite(h.radius) || !std::isfinite(t) || !aliveAt(h, t)) {
+      continue;
+    }
+    const Vec2 c = centreAt(h, t);
+    if (!isFinite(c)) {
+      continue;
+    }
+    const std::string stroke = h.added ? kAddedStroke : kThreatStroke;
+    if (h.track.size() >= 2 && t > h.track.front().first) {
+      std::vector<Vec2> come;
+      for (const auto& point : h.track) {
+        if (point.first < t) {
+          come.push_back(point.second);
+        }
+      }
+      come.push_back(c);
+      svg.polyline(f, come,
+                   "class=\"threat-track\" stroke=\"" + stroke +
+                       "\" stroke-width=\"1\" stroke-dasharray=\"3,3\" stroke-opacity=\"0.7\"");
+    }
+    const double cx = f.X(c.x());
+    const double cy = f.Y(c.y());
+    svg.circle(cx, cy, std::max(0.0, h.radius) * f.scale,
+               std::string("class=\"") + (h.added ? "added-threat" : "threat") + "\" " +
+                   historyDiscStyle(h, 0.22));
+    svg.text(cx, cy + 0.35 * font_size, "T" + std::to_string(h.id), font_size,
+             "text-anchor=\"middle\" fill=\"" + stroke + "\"");
+  }
+  svg.raw("</g>\n");
+}
+
+/// The route versions before the current one, dashed and faded.
+void drawEarlierRoutes(Svg& svg, const Frame& f, const std::vector<std::vector<Vec2>>& routes,
+                       double width) {
+  if (routes.empty()) {
+    return;
+  }
+  svg.raw("<g id=\"earlier-routes\">\n");
+  for (std::size_t i = 0; i < routes.size(); ++i) {
+    if (routes[i].empty()) {
+      continue;
+    }
+    svg.polyline(f, routes[i],
+                 std::string("class=\"earlier-route\" stroke=\"") + kRouteColour +
+                     "\" stroke-width=\"" + fx(width, 1) +
+                     "\" stroke-opacity=\"0.35\" stroke-dasharray=\"7,4\" "
+                     "stroke-linejoin=\"round\" data-route=\"" + std::to_string(i + 1) + "\"");
   }
   svg.raw("</g>\n");
 }
@@ -591,7 +788,14 @@ std::string trajectorySvg(const SceneGeometry& scene, const std::vector<Trajecto
   const auto ids = uavIds(scene, tracks);
 
   const double legend_x = f.left + f.width() + 24.0;
-  const double legend_rows = 7.0 + static_cast<double>(std::min<std::size_t>(ids.size(), 30));
+  const bool any_added = std::any_of(scene.threat_history.begin(), scene.threat_history.end(),
+                                     [](const ThreatHistory& h) { return h.added; });
+  const bool any_moving = std::any_of(scene.threat_history.begin(), scene.threat_history.end(),
+                                      [](const ThreatHistory& h) { return h.track.size() >= 2; });
+  const bool any_earlier = !scene.earlier_routes.empty();
+  const double legend_rows = 7.0 + static_cast<double>(std::min<std::size_t>(ids.size(), 30)) +
+                             (any_added ? 1.0 : 0.0) + (any_moving ? 1.0 : 0.0) +
+                             (any_earlier ? 1.0 : 0.0);
   const double width = legend_x + kLegendW;
   const double height = std::max(f.top + f.height() + kBottom, f.top + 20.0 + 20.0 * legend_rows);
 
@@ -605,6 +809,8 @@ std::string trajectorySvg(const SceneGeometry& scene, const std::vector<Trajecto
   svg.raw("<g clip-path=\"url(#plot-clip)\">\n");
   drawVoronoi(svg, f, scene.voronoi_edges);
   drawThreats(svg, f, scene.threats, true, kFont);
+  drawThreatHistory(svg, f, scene, kFont);
+  drawEarlierRoutes(svg, f, scene.earlier_routes, 2.5);
   drawRoute(svg, f, scene.route, 4.0, false, kFont);
 
   // Trajectories, one colour per UAV, with a dot at the last sample.
@@ -667,6 +873,23 @@ std::string trajectorySvg(const SceneGeometry& scene, const std::vector<Trajecto
                  kThreatStroke + "\"");
   svg.text(lx + 26.0, y, "Threat Ti, radius r [m]", kFont);
   y += 20.0;
+  if (any_added) {
+    svg.circle(lx + 10.0, y - 4.0, 7.0,
+               std::string("fill=\"") + kAddedFill + "\" fill-opacity=\"0.22\" stroke=\"" +
+                   kAddedStroke + "\" stroke-dasharray=\"6,3\"");
+    svg.text(lx + 26.0, y, "Added threat (its times)", kFont);
+    y += 20.0;
+  }
+  if (any_moving) {
+    svg.line(lx, y - 4.0, lx + 14.0, y - 4.0,
+             std::string("stroke=\"") + kThreatStroke +
+                 "\" stroke-width=\"1.5\" stroke-dasharray=\"4,3\"");
+    svg.circle(lx + 17.0, y - 4.0, 4.0,
+               std::string("fill=\"") + kThreatFill + "\" fill-opacity=\"0.45\" stroke=\"" +
+                   kThreatStroke + "\"");
+    svg.text(lx + 26.0, y, "Moving threat's track", kFont);
+    y += 20.0;
+  }
   svg.line(lx, y - 4.0, lx + 20.0, y - 4.0,
            std::string("stroke=\"") + kVoronoiColour + "\" stroke-width=\"0.9\" stroke-dasharray=\"5,3\"");
   svg.text(lx + 26.0, y, "Voronoi edge", kFont);
@@ -675,6 +898,13 @@ std::string trajectorySvg(const SceneGeometry& scene, const std::vector<Trajecto
            std::string("stroke=\"") + kRouteColour + "\" stroke-width=\"4\" stroke-opacity=\"0.8\"");
   svg.text(lx + 26.0, y, "Planned route", kFont);
   y += 20.0;
+  if (any_earlier) {
+    svg.line(lx, y - 4.0, lx + 20.0, y - 4.0,
+             std::string("stroke=\"") + kRouteColour +
+                 "\" stroke-width=\"2.5\" stroke-opacity=\"0.35\" stroke-dasharray=\"7,4\"");
+    svg.text(lx + 26.0, y, "Earlier route versions", kFont);
+    y += 20.0;
+  }
   svg.circle(lx + 10.0, y - 4.0, 4.5,
              std::string("fill=\"#ffffff\" stroke=\"") + kRouteColour + "\" stroke-width=\"2\"");
   svg.text(lx + 26.0, y, "Waypoint (numbered)", kFont);
@@ -727,6 +957,14 @@ std::string snapshotsSvg(const SceneGeometry& scene, const std::vector<Trajector
   const double height = kTitleH + static_cast<double>(rows) * cell_h + kLegendH;
 
   const auto tracks = byUav(samples);
+  // The scenario's threats that the panels draw from their history, as they were at the time.
+  std::vector<bool> hidden;
+  for (const ThreatHistory& h : scene.threat_history) {
+    if (isScenarioThreat(scene, h)) {
+      hidden.resize(scene.threats.size(), false);
+      hidden[h.id - 1] = true;
+    }
+  }
 
   Svg svg;
   svg.raw(svgOpen(width, height));
@@ -761,7 +999,9 @@ std::string snapshotsSvg(const SceneGeometry& scene, const std::vector<Trajector
     }
 
     svg.raw("<g clip-path=\"url(#" + clip + ")\">\n");
-    drawThreats(svg, f, scene.threats, false, kFont - 1);
+    drawThreats(svg, f, scene.threats, false, kFont - 1, hidden);
+    drawThreatsAt(svg, f, scene, t_panel, kFont - 1);
+    drawEarlierRoutes(svg, f, scene.earlier_routes, 1.5);
     drawRoute(svg, f, scene.route, 2.5, false, kFont);
     drawTarget(svg, f, scene.target, false, kFont);
     if (have_data) {
@@ -829,10 +1069,25 @@ std::string snapshotsSvg(const SceneGeometry& scene, const std::vector<Trajector
                  kThreatStroke + "\"");
   svg.text(lx + 18.0, ly, "Threat", kFont + 1);
   lx += 72.0;
+  if (std::any_of(scene.threat_history.begin(), scene.threat_history.end(),
+                  [](const ThreatHistory& h) { return h.added; })) {
+    svg.circle(lx + 7.0, ly - 4.0, 6.0,
+               std::string("fill=\"") + kAddedFill + "\" fill-opacity=\"0.22\" stroke=\"" +
+                   kAddedStroke + "\" stroke-dasharray=\"6,3\"");
+    svg.text(lx + 18.0, ly, "Added threat", kFont + 1);
+    lx += 110.0;
+  }
   svg.line(lx, ly - 4.0, lx + 18.0, ly - 4.0,
            std::string("stroke=\"") + kRouteColour + "\" stroke-width=\"2.5\" stroke-opacity=\"0.8\"");
   svg.text(lx + 24.0, ly, "Route", kFont + 1);
   lx += 72.0;
+  if (!scene.earlier_routes.empty()) {
+    svg.line(lx, ly - 4.0, lx + 18.0, ly - 4.0,
+             std::string("stroke=\"") + kRouteColour +
+                 "\" stroke-width=\"1.5\" stroke-opacity=\"0.35\" stroke-dasharray=\"7,4\"");
+    svg.text(lx + 24.0, ly, "Earlier routes", kFont + 1);
+    lx += 112.0;
+  }
   svg.star(lx + 7.0, ly - 4.0, 7.0, "fill=\"#ffd600\" stroke=\"#000000\" stroke-width=\"1\"");
   svg.text(lx + 18.0, ly, "Target", kFont + 1);
   lx += 72.0;

@@ -188,6 +188,69 @@ std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
+/// FNV-1a, 64 bits: a fingerprint of a picture's bytes.
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : s) {
+    h = (h ^ c) * 1099511628211ull;
+  }
+  return h;
+}
+
+/// The text of the first element `<tag ` at or after `from` whose attributes hold `has`.
+std::string elementWith(const std::string& svg, const std::string& tag, const std::string& has,
+                        std::size_t from = 0) {
+  const std::string open = "<" + tag + " ";
+  for (std::size_t p = svg.find(open, from); p != std::string::npos; p = svg.find(open, p + 1)) {
+    const std::string element = svg.substr(p, svg.find('>', p) - p);
+    if (element.find(has) != std::string::npos) {
+      return element;
+    }
+  }
+  return {};
+}
+
+/// The number in attribute `name` of an element's text (NaN when absent).
+double attribute(const std::string& element, const std::string& name) {
+  const std::string key = " " + name + "=\"";
+  const std::size_t p = element.find(key);
+  return p == std::string::npos ? std::numeric_limits<double>::quiet_NaN()
+                                : std::strtod(element.c_str() + p + key.size(), nullptr);
+}
+
+/// paperScene() after replans and threat events: two earlier route versions; T2 moving east at
+/// 2 m/s from 3 s; T4 removed at 8 s; T11 added at 4 s and removed at 12 s; T12 added at 6 s at
+/// (60, 20), moving south at 2 m/s until 15 s.
+SceneGeometry replannedScene() {
+  SceneGeometry g = paperScene();
+  g.earlier_routes = {{{-80.9, -80.0}, {-45.0, -12.0}, {90.0, 10.0}},
+                      {{-80.9, -80.0}, {-48.0, -52.0}, {0.0, -22.0}, {90.0, 10.0}}};
+  ThreatHistory t2;
+  t2.id = 2;
+  t2.radius = 10;
+  t2.track = {{0.0, Vec2(-75, -10)}, {3.0, Vec2(-75, -10)}, {15.0, Vec2(-51, -10)}};
+  ThreatHistory t4;
+  t4.id = 4;
+  t4.radius = 10;
+  t4.t_removed = 8.0;
+  t4.track = {{0.0, Vec2(-25, -40)}};
+  ThreatHistory t11;
+  t11.id = 11;
+  t11.radius = 8;
+  t11.added = true;
+  t11.t_appeared = 4.0;
+  t11.t_removed = 12.0;
+  t11.track = {{4.0, Vec2(10, 30)}};
+  ThreatHistory t12;
+  t12.id = 12;
+  t12.radius = 6;
+  t12.added = true;
+  t12.t_appeared = 6.0;
+  t12.track = {{6.0, Vec2(60, 20)}, {15.0, Vec2(60, 2)}};
+  g.threat_history = {t2, t4, t11, t12};
+  return g;
+}
+
 } // namespace
 
 TEST_CASE("reportJson has every key with the right type", "[report]") {
@@ -564,6 +627,118 @@ TEST_CASE("snapshot SVG has one panel per time with the time written", "[report]
     const std::string svg3 = snapshotsSvg(scene, {}, {5.4}, "empty");
     CHECK(svg3.find("(no data)") != std::string::npos);
   }
+}
+
+TEST_CASE("pictures without threat history or earlier routes are the bytes they were before them", "[report]") {
+  // Fingerprints of the pictures as they were before issue 10 added earlier_routes and
+  // threat_history (the same scene and run as the tests above). A deliberate change of the
+  // pictures updates them.
+  const SceneGeometry scene = paperScene();
+  const auto samples = syntheticRun(scene, scene.starts.size(), 15.0, 0.1);
+  const std::string trajectory = trajectorySvg(scene, samples, "paper2012");
+  const std::string snapshots = snapshotsSvg(scene, samples, {5.4, 9.7, 14.6}, "snapshots");
+  CHECK(fnv1a(trajectory) == 0x561331c2fcb9c0cdull);
+  CHECK(fnv1a(snapshots) == 0x9388d051bec45a38ull);
+  for (const std::string* svg : {&trajectory, &snapshots}) {
+    CHECK(svg->find("threat-history") == std::string::npos);
+    CHECK(svg->find("earlier-route") == std::string::npos);
+    CHECK(svg->find("added-threat") == std::string::npos);
+  }
+}
+
+TEST_CASE("trajectory SVG draws the earlier routes and the threats' histories", "[report]") {
+  const SceneGeometry scene = replannedScene();
+  const auto samples = syntheticRun(scene, scene.starts.size(), 15.0, 0.1);
+  const std::string svg = trajectorySvg(scene, samples, "replanned");
+  std::string why;
+  const bool balanced = tagsBalanced(svg, why);
+  INFO(why);
+  CHECK(balanced);
+  CHECK_FALSE(hasNonFiniteText(svg));
+  // The scenario's discs as before; the added threats dashed in their own colour.
+  CHECK(countElements(svg, "circle", "threat") == scene.threats.size());
+  CHECK(countElements(svg, "circle", "added-threat") == 2);
+  CHECK(countElements(svg, "circle", "added-threat", "stroke-dasharray") == 2);
+  CHECK(countElements(svg, "polyline", "earlier-route") == 2);
+  CHECK(countElements(svg, "polyline", "earlier-route", "stroke-dasharray") == 2);
+  CHECK(svg.find("Earlier route versions") != std::string::npos);
+  CHECK(svg.find("Added threat") != std::string::npos);
+  // Under the current route.
+  CHECK(svg.find("class=\"earlier-route\"") < svg.find("<g id=\"route\">"));
+  // The moving T2 and T12: their tracks, arrows, and a solid disc where they were last.
+  CHECK(countElements(svg, "polyline", "threat-track") == 2);
+  CHECK(countElements(svg, "polygon", "threat-arrow") == 2); // T2: 1 of its 2 segments moves; T12: 1
+  CHECK(countElements(svg, "circle", "threat-end") == 2);
+  CHECK(svg.find(">T2 at 15.0 s<") != std::string::npos);
+  CHECK(svg.find(">T12 at 15.0 s<") != std::string::npos);
+  CHECK(svg.find(">T11 (4.0-12.0 s)<") != std::string::npos);
+  CHECK(svg.find(">T12 (from 6.0 s)<") != std::string::npos);
+  CHECK(svg.find(">(until 8.0 s)<") != std::string::npos); // T4 removed
+  CHECK(svg.find(">T2<") != std::string::npos);            // T2's scenario label as before
+
+  SECTION("the view takes in the tracks") {
+    SceneGeometry far = scene;
+    far.threat_history.back().track.back().second = Vec2(400, 20); // T12 ends far east
+    const std::string wide = trajectorySvg(far, samples, "far");
+    const std::string plot = elementWith(wide, "rect", "", wide.find("<clipPath id=\"plot-clip\">"));
+    const std::string end = elementWith(wide, "circle", "class=\"threat-end\"", wide.find(">T2 at 15.0 s<"));
+    REQUIRE_FALSE(plot.empty());
+    REQUIRE_FALSE(end.empty());
+    CHECK(attribute(end, "cx") + attribute(end, "r") <= attribute(plot, "x") + attribute(plot, "width"));
+    CHECK(attribute(end, "cx") - attribute(end, "r") >= attribute(plot, "x"));
+  }
+}
+
+TEST_CASE("snapshot SVG draws each threat as it was at the panel's time", "[report]") {
+  const SceneGeometry scene = replannedScene();
+  const auto samples = syntheticRun(scene, scene.starts.size(), 15.0, 0.1);
+  const std::string svg = snapshotsSvg(scene, samples, {5.4, 9.7, 14.6}, "replanned");
+  std::string why;
+  const bool balanced = tagsBalanced(svg, why);
+  INFO(why);
+  CHECK(balanced);
+  CHECK_FALSE(hasNonFiniteText(svg));
+  CHECK(countElements(svg, "polyline", "earlier-route") == 3 * 2);
+  CHECK(svg.find("Earlier routes") != std::string::npos);
+  CHECK(svg.find("Added threat") != std::string::npos);
+  const auto panel = [&svg](int k) {
+    const std::size_t from = svg.find("<g id=\"panel-" + std::to_string(k) + "\">");
+    const std::size_t to = svg.find("<g id=\"panel-" + std::to_string(k + 1) + "\">");
+    return svg.substr(from, to == std::string::npos ? std::string::npos : to - from);
+  };
+  // 5.4 s: T1..T10 (T4 not yet removed) and T11; 9.7 s: T4 gone, T12 there; 14.6 s: T11 gone.
+  const std::string p0 = panel(0), p1 = panel(1), p2 = panel(2);
+  CHECK(countElements(p0, "circle", "threat") == 10);
+  CHECK(countElements(p0, "circle", "added-threat") == 1);
+  CHECK(countOf(p0, ">T4<") == 1);
+  CHECK(countOf(p0, ">T11<") == 1);
+  CHECK(countOf(p0, ">T12<") == 0);
+  CHECK(countElements(p1, "circle", "threat") == 9);
+  CHECK(countElements(p1, "circle", "added-threat") == 2);
+  CHECK(countOf(p1, ">T4<") == 0);
+  CHECK(countOf(p1, ">T11<") == 1);
+  CHECK(countOf(p1, ">T12<") == 1);
+  CHECK(countElements(p2, "circle", "threat") == 9);
+  CHECK(countElements(p2, "circle", "added-threat") == 1);
+  CHECK(countOf(p2, ">T11<") == 0);
+  CHECK(countOf(p2, ">T12<") == 1);
+  for (const std::string* p : {&p0, &p1, &p2}) {
+    CHECK(countOf(*p, ">T2<") == 1); // once, where it is, not also at its start
+  }
+  // Where they are, against T1 at (-50, -80), radius 15, drawn first: T2 at
+  // (-75 + 2 (9.7 - 3), -10) = (-61.6, -10) at 9.7 s; T12 at (60, 20 - 2 (14.6 - 6)) = (60, 2.8).
+  const auto checkAt = [](const std::string& p, const std::string& cls, Vec2 c) {
+    const std::string t1 = elementWith(p, "circle", "class=\"threat\"");
+    const std::string disc = elementWith(p, "circle", "class=\"" + cls + "\"", p.find("id=\"threat-history\""));
+    REQUIRE_FALSE(disc.empty());
+    const double scale = attribute(t1, "r") / 15.0; // [px/m]
+    CHECK(attribute(disc, "cx") - attribute(t1, "cx") == Approx((c.x() + 50.0) * scale).margin(0.05));
+    CHECK(attribute(t1, "cy") - attribute(disc, "cy") == Approx((c.y() + 80.0) * scale).margin(0.05));
+  };
+  checkAt(p1, "threat", Vec2(-61.6, -10.0));
+  checkAt(p2, "added-threat", Vec2(60.0, 2.8));
+  // T2's track so far, dashed.
+  CHECK(countElements(p1, "polyline", "threat-track") == 2); // T2 and T12
 }
 
 TEST_CASE("default snapshot times", "[report]") {
