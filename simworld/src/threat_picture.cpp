@@ -228,5 +228,3 @@ std::vector<ThreatHistory> threatHistory(const std::vector<Threat>& initial, con
 }
 
 } // namespace swarmnet::world
-
-namespace swarmnet::world {
