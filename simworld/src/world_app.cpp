@@ -286,6 +286,7 @@ struct WorldApp::Impl {
       faults.push_back(std::move(f));
     });
     const auto n = sim.uavCount();
+    bool got_command = false;
     r_cmd.take([&](const swarmnet_msg_SteeringCommand& c, const dds_sample_info_t& info) {
       if (c.id < 1 || c.id > n) {
         if (info.valid_data) {
@@ -316,7 +317,12 @@ struct WorldApp::Impl {
       cmd_tick[c.id - 1] = tick;
       cmd_picture[c.id - 1] = c.picture_version;
       cmd_route[c.id - 1] = c.route_version;
+      got_command = true;
     });
+    if (got_command && running && scenario.clock == ClockMode::Realtime && !replans.empty() &&
+        replans.back().record.tick_flown < 0) {
+      noteFlown(); // realtime: the latency ends with the command that completes the set, not at the next step
+    }
   }
 
   /// False when the run must end: a signal, or the wall time limit (which says so).
