@@ -29,7 +29,7 @@ add_subdirectory(fuzz)
 add_subdirectory(docker)
 
 swarmnet_unit_test(unit_tools unit/test_scenario_gen.cpp unit/test_campaign.cpp)
-target_link_libraries(unit_tools PRIVATE swarmnet_scenario_gen swarmnet_planner_core swarmnet_campaign nlohmann_json::nlohmann_json)
+target_link_libraries(unit_tools PRIVATE swarmnet_scenario_gen swarmnet_planner_core swarmnet_offline swarmnet_campaign nlohmann_json::nlohmann_json)
 target_compile_definitions(unit_tools PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The agent's core beyond the behaviours: the lock-step tick barrier (no DDS).

@@ -21,7 +21,7 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/paper2012_yaml.cpp.tmp ${CMAKE_CURREN
 
 add_library(swarmnet_scenario_gen STATIC src/scenario_gen.cpp ${CMAKE_CURRENT_BINARY_DIR}/paper2012_yaml.cpp)
 target_include_directories(swarmnet_scenario_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarmnet_scenario_gen PUBLIC swarmnet_core swarmnet_planner_core PRIVATE yaml-cpp)
+target_link_libraries(swarmnet_scenario_gen PUBLIC swarmnet_core swarmnet_planner_core PRIVATE swarmnet_offline yaml-cpp) # offline: --popups flies the field
 
 add_executable(swarm-scenario src/scenario_main.cpp)
 target_link_libraries(swarm-scenario PRIVATE swarmnet_scenario_gen swarmnet_dds Boost::program_options) # swarmnet_dds: cli.hpp's headers

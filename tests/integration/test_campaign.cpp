@@ -168,6 +168,8 @@ TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options wit
       {"--seed 1 --uavs 3 --threats 2 --spacing 0.5", "option '--spacing' must exceed the collision radius"},
       {"--seed 1 --uavs 3 --threats 2 --spacing x", "option '--spacing'"},
       {"--seed 1 --uavs 3 --threats 2 --clearance -1", "option '--clearance'"},
+      {"--seed 1 --uavs 3 --threats 2 --popups 11", "option '--popups' must be a whole number 0..10, got '11'"},
+      {"--seed 1 --uavs 3 --threats 2 --popups x", "option '--popups'"},
       {"--seed 1 --uavs 3 --threats 2 --base /nonexistent.yaml", "option '--base'"},
       {"--seed 1 --uavs 3 --threats 2 extra", "too many positional options"},
       {"--seed 1 --uavs 3 --threats 2 --colour red", "unrecognised option '--colour'"},

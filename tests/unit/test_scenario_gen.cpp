@@ -1,6 +1,7 @@
 // swarm-scenario's generator: determinism, validity of the file, and the layout's guarantees.
 #include "swarmnet/planner/route_planner.hpp"
 #include "swarmnet/scenario.hpp"
+#include "swarmnet/tools/offline.hpp"
 #include "swarmnet/tools/scenario_gen.hpp"
 
 #include <catch2/catch.hpp>
@@ -12,7 +13,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
+#include <vector>
+#include <utility>
 #include <unistd.h>
 
 using swarmnet::Scenario;
@@ -21,12 +25,38 @@ namespace tools = swarmnet::tools;
 
 namespace {
 
-tools::GeneratorOptions options(std::uint64_t seed, int uavs, int threats) {
+tools::GeneratorOptions options(std::uint64_t seed, int uavs, int threats, int popups = 0) {
   tools::GeneratorOptions o;
   o.seed = seed;
   o.uavs = uavs;
   o.threats = threats;
+  o.popups = popups;
   return o;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  REQUIRE(in);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Arc length along the polyline of the point nearest p, and that distance.
+std::pair<double, double> projectOnto(const std::vector<Vec2>& line, const Vec2& p) {
+  double best = std::numeric_limits<double>::infinity(), best_arc = 0.0, arc = 0.0;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    const Vec2 a = line[i - 1], b = line[i];
+    const double len = (b - a).norm();
+    const double u = len > 0.0 ? std::clamp((p - a).dot(b - a) / (len * len), 0.0, 1.0) : 0.0;
+    const double dist = (a + u * (b - a) - p).norm();
+    if (dist < best) {
+      best = dist;
+      best_arc = arc + u * len;
+    }
+    arc += len;
+  }
+  return {best_arc, best};
 }
 
 std::string yamlOf(const tools::GeneratorOptions& o, const Scenario& base) {
@@ -243,6 +273,10 @@ TEST_CASE("bad generator options are rejected with the option's name", "[scenari
   CHECK_THROWS_WITH(tools::generateScenario(options(1, 0, 10), base), Contains("--uavs"));
   CHECK_THROWS_WITH(tools::generateScenario(options(1, tools::kMaxUavs + 1, 10), base), Contains("--uavs"));
   CHECK_THROWS_WITH(tools::generateScenario(options(1, 5, -1), base), Contains("--threats"));
+  CHECK_THROWS_WITH(tools::validate(options(1, 5, 10, -1), base), Contains("option '--popups' must be 0..10"));
+  CHECK_THROWS_WITH(tools::validate(options(1, 5, 10, tools::kMaxPopups + 1), base), Contains("--popups"));
+  CHECK_THROWS_WITH(tools::generateScenario(options(1, 5, 10, tools::kMaxPopups + 1), base), Contains("--popups"));
+  CHECK_NOTHROW(tools::validate(options(1, 5, 10, tools::kMaxPopups), base));
   auto o = options(1, 5, 10);
   o.spacing = 1.0; // == the collision radius
   CHECK_THROWS_WITH(tools::generateScenario(o, base), Contains("--spacing"));
@@ -265,4 +299,242 @@ TEST_CASE("many threats still give a valid field", "[scenario_gen]") {
   CHECK(s.threats.size() == 60);
   CHECK(info.route_clearance >= base.planner.clearance);
   CHECK_NOTHROW(swarmnet::parseScenario(tools::toYaml(s, ""), "many.yaml"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pop-ups (--popups P)
+
+TEST_CASE("without pop-ups the files are byte for byte those of before --popups existed", "[scenario_gen][popups]") {
+  // tests/data/generated/: swarm-scenario's output before --popups was added (same options, no --base).
+  struct Golden {
+    const char* file;
+    tools::GeneratorOptions options;
+  };
+  auto with = [](tools::GeneratorOptions o, double spacing, double clearance) {
+    o.spacing = spacing;
+    o.clearance = clearance;
+    return o;
+  };
+  const std::vector<Golden> golden = {
+      {"s0-n1-m0.yaml", options(0, 1, 0)},
+      {"s1-n10-m3.yaml", options(1, 10, 3)},
+      {"s42-n30-m10.yaml", options(42, 30, 10)},
+      {"s18446744073709551615-n5-m10.yaml", options(18446744073709551615ULL, 5, 10)},
+      {"s5-n9-m8-spacing7.5-clearance12.yaml", with(options(5, 9, 8), 7.5, 12.0)},
+  };
+  const Scenario base = tools::defaultBase();
+  for (const auto& g : golden) {
+    INFO(g.file);
+    const std::string expected = readText(std::string(SWARMNET_SOURCE_DIR "/tests/data/generated/") + g.file);
+    CHECK(yamlOf(g.options, base) == expected);
+    tools::GeneratorInfo info;
+    const Scenario s = tools::generateScenario(g.options, base, &info);
+    CHECK(s.events.empty());
+    CHECK(info.popups.empty());
+    CHECK(info.popup_free_time == 0.0); // not flown
+  }
+}
+
+TEST_CASE("pop-ups: add_threat events on the route ahead of the swarm, clear of every UAV", "[scenario_gen][popups]") {
+  const Scenario base = tools::defaultBase();
+  const double l = base.behavior.safety_margin;
+  const double v = base.behavior.migration_speed;
+  const double rt = base.world.target_radius;
+  struct Case {
+    std::uint64_t seed;
+    int uavs, threats;
+  };
+  for (const Case c : {Case{1, 10, 8}, Case{2, 10, 8}, Case{3, 30, 8}, Case{4, 5, 10}, Case{5, 1, 0}, Case{6, 100, 10}}) {
+    INFO("seed " << c.seed << " n " << c.uavs << " m " << c.threats);
+    const auto o = options(c.seed, c.uavs, c.threats, 2);
+    tools::GeneratorInfo info;
+    const Scenario gen = tools::generateScenario(o, base, &info);
+    const std::string text = yamlOf(o, base);
+    CHECK(text.rfind("# Generated by: swarm-scenario --seed " + std::to_string(c.seed) + " --uavs " +
+                         std::to_string(c.uavs) + " --threats " + std::to_string(c.threats) + " --popups 2\n",
+                     0) == 0);
+    CHECK(text.find("\nevents:") != std::string::npos);
+    const Scenario s = loadViaFile(text, "popups-" + std::to_string(c.seed));
+    CHECK(s.name == tools::generatedName(o));
+    CHECK(s.name == "gen-s" + std::to_string(c.seed) + "-n" + std::to_string(c.uavs) + "-m" +
+                        std::to_string(c.threats) + "-p2");
+
+    // The field is the one without pop-ups.
+    const Scenario plain = tools::generateScenario(options(c.seed, c.uavs, c.threats), base);
+    REQUIRE(s.threats.size() == plain.threats.size());
+    for (std::size_t i = 0; i < s.threats.size(); ++i) {
+      CHECK(s.threats[i].center == plain.threats[i].center);
+      CHECK(s.threats[i].radius == plain.threats[i].radius);
+    }
+    CHECK(s.target == plain.target);
+    CHECK(s.uavs == plain.uavs);
+    CHECK(s.world.duration == plain.world.duration);
+
+    // Two add_threat events in time order, ids M+1 and M+2, read back exactly.
+    REQUIRE(s.events.size() == 2);
+    REQUIRE(gen.events.size() == 2);
+    REQUIRE(info.popups.size() == 2);
+    CHECK(s.events[0].t <= s.events[1].t);
+    for (std::size_t k = 0; k < 2; ++k) {
+      CHECK(s.events[k].kind == swarmnet::ThreatEvent::Kind::Add);
+      CHECK(s.events[k].id == static_cast<std::uint32_t>(c.threats + 1 + static_cast<int>(k)));
+      CHECK(s.events[k].t == gen.events[k].t);
+      CHECK(s.events[k].threat.center == gen.events[k].threat.center);
+      CHECK(s.events[k].threat.radius == gen.events[k].threat.radius);
+    }
+
+    // The flight without pop-ups, and the route it flies (planned here independently).
+    const auto flight = tools::flyOffline(plain);
+    const auto route = swarmnet::planner::plan(plain.threats, swarmnet::swarmStart(plain), plain.target,
+                                               swarmnet::planner::PlannerConfig::from(plain.planner));
+    REQUIRE(route.found);
+    CHECK(route.waypoints == info.popup_route);
+    double first_arrival = std::numeric_limits<double>::infinity();
+    for (const auto& u : flight.report.uavs) {
+      if (u.arrived) {
+        first_arrival = std::min(first_arrival, u.arrival_time_s);
+      }
+    }
+    CHECK(info.popup_free_time == first_arrival);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto& e = s.events[k];
+      const double r = e.threat.radius;
+      INFO("pop-up " << k + 1 << " at t = " << e.t << ", centre (" << e.threat.center.x() << ", "
+                     << e.threat.center.y() << "), r = " << r);
+      CHECK(r >= o.radius_min);
+      CHECK(r <= o.radius_max);
+      CHECK(e.t >= 0.2 * first_arrival - 0.05);
+      CHECK(e.t <= 0.6 * first_arrival + 0.05);
+      // On the route (the centre is rounded to 0.01 m).
+      const auto [centre_arc, off_route] = projectOnto(route.waypoints, e.threat.center);
+      CHECK(off_route < 1.0);
+      CHECK((s.target - e.threat.center).norm() >= r + rt);
+      // The UAVs of the flight at the first tick at or after t.
+      double tick = -1.0;
+      for (const auto& smp : flight.samples) {
+        if (smp.t >= e.t - 1e-9) {
+          tick = smp.t;
+          break;
+        }
+      }
+      REQUIRE(tick >= 0.0);
+      CHECK(tick == info.popups[k].tick_time);
+      Vec2 centroid = Vec2::Zero();
+      int count = 0;
+      double front_arc = -std::numeric_limits<double>::infinity();
+      for (const auto& smp : flight.samples) {
+        if (smp.t != tick) {
+          continue;
+        }
+        centroid += smp.position;
+        ++count;
+        CHECK((smp.position - e.threat.center).norm() >= r + l); // not on top of (or next to) a UAV
+        front_arc = std::max(front_arc, projectOnto(route.waypoints, smp.position).first);
+      }
+      REQUIRE(count > 0);
+      centroid /= count;
+      const double centroid_arc = projectOnto(route.waypoints, centroid).first;
+      CHECK(centroid_arc == Approx(info.popups[k].centroid_arc).margin(1e-6));
+      // Ahead of the centroid and of the whole swarm along the route: r + l + 2 s x v beyond its front.
+      CHECK(centre_arc > centroid_arc);
+      CHECK(centre_arc - front_arc >= r + l + tools::kPopupLead * v - 0.05);
+    }
+    // At least min(3 s, window / 4) apart.
+    CHECK(s.events[1].t - s.events[0].t >= info.popup_separation - 1e-9);
+    CHECK(info.popup_separation ==
+          Approx(std::min(tools::kPopupSeparation, (info.popup_window_end - 0.2 * first_arrival) / 4.0)));
+    // In the way: a UAV of the flight without pop-ups (a swarm that does not replan) is inside each
+    // disc after it appeared.
+    for (const auto& e : s.events) {
+      bool entered = false;
+      for (const auto& smp : flight.samples) {
+        entered = entered || (smp.t >= e.t && (smp.position - e.threat.center).norm() < e.threat.radius);
+      }
+      CHECK(entered);
+    }
+  }
+}
+
+TEST_CASE("pop-ups keep the gap to the other threats when they can", "[scenario_gen][popups]") {
+  const Scenario base = tools::defaultBase();
+  const double gap = 2.0 * base.behavior.safety_margin + base.behavior.desired_distance;
+  int kept = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    tools::GeneratorInfo info;
+    const Scenario s = tools::generateScenario(options(seed, 10, 8, 2), base, &info);
+    for (std::size_t k = 0; k < s.events.size(); ++k) {
+      const auto& t = s.events[k].threat;
+      double nearest = std::numeric_limits<double>::infinity(); // edge to edge
+      for (const auto& other : s.threats) {
+        nearest = std::min(nearest, (t.center - other.center).norm() - t.radius - other.radius);
+      }
+      for (std::size_t j = 0; j < k; ++j) {
+        const auto& other = s.events[j].threat;
+        nearest = std::min(nearest, (t.center - other.center).norm() - t.radius - other.radius);
+      }
+      INFO("seed " << seed << " pop-up " << k + 1 << ": pass " << info.popups[k].pass << ", nearest " << nearest);
+      if (info.popups[k].pass == 0) {
+        CHECK(nearest >= gap);
+        ++kept;
+      } else if (info.popups[k].pass == 1) {
+        CHECK(nearest >= 0.0);
+      }
+    }
+  }
+  CHECK(kept > 0);
+}
+
+TEST_CASE("pop-ups: same seed, same text; another seed, other pop-ups", "[scenario_gen][popups]") {
+  const Scenario base = tools::defaultBase();
+  const std::string a = yamlOf(options(7, 10, 8, 2), base);
+  CHECK(a == yamlOf(options(7, 10, 8, 2), base));
+  const std::string b = yamlOf(options(8, 10, 8, 2), base);
+  CHECK(a != b);
+  const std::string three = yamlOf(options(7, 10, 8, 3), base);
+  CHECK(three != a);
+  CHECK(swarmnet::parseScenario(three, "three.yaml").events.size() == 3);
+}
+
+TEST_CASE("pop-ups without room on the route: a GeneratorError", "[scenario_gen][popups]") {
+  const Scenario base = tools::defaultBase();
+  auto o = options(1, 1, 0, 1);
+  o.base_distance = 20.0; // a 32 m route: no room ahead of the UAV before the target region
+  CHECK_THROWS_AS(tools::generateScenario(o, base), tools::GeneratorError);
+  CHECK_THROWS_WITH(tools::generateScenario(o, base), Catch::Matchers::Contains("no room for pop-ups"));
+  o.popups = 0;
+  CHECK_NOTHROW(tools::generateScenario(o, base));
+}
+
+TEST_CASE("toYaml writes every kind of event so that it reads back", "[scenario_gen][popups]") {
+  Scenario s = tools::generateScenario(options(3, 4, 2), tools::defaultBase());
+  swarmnet::ThreatEvent move;
+  move.t = 0.0;
+  move.kind = swarmnet::ThreatEvent::Kind::Move;
+  move.id = 2;
+  move.velocity = Vec2(0.0, -1.5);
+  swarmnet::ThreatEvent add;
+  add.t = 5.25;
+  add.kind = swarmnet::ThreatEvent::Kind::Add;
+  add.id = 3;
+  add.threat.center = Vec2(120.5, 80.0);
+  add.threat.radius = 10.0;
+  swarmnet::ThreatEvent remove;
+  remove.t = 9.0;
+  remove.kind = swarmnet::ThreatEvent::Kind::Remove;
+  remove.id = 1;
+  s.events = {move, add, remove};
+  const std::string text = tools::toYaml(s, "");
+  CHECK(text.find("  - {t: 0, move_threat: {id: 2, velocity: [0, -1.5]}}") != std::string::npos);
+  CHECK(text.find("  - {t: 5.25, add_threat: [120.5, 80, 10]}") != std::string::npos);
+  CHECK(text.find("  - {t: 9, remove_threat: 1}") != std::string::npos);
+  const Scenario back = swarmnet::parseScenario(text, "events.yaml");
+  REQUIRE(back.events.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(back.events[i].kind == s.events[i].kind);
+    CHECK(back.events[i].t == s.events[i].t);
+    CHECK(back.events[i].id == s.events[i].id);
+    CHECK(back.events[i].threat.center == s.events[i].threat.center);
+    CHECK(back.events[i].threat.radius == s.events[i].threat.radius);
+    CHECK(back.events[i].velocity == s.events[i].velocity);
+  }
 }

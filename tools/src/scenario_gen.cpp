@@ -2,6 +2,7 @@
 
 #include "swarmnet/params.hpp"
 #include "swarmnet/planner/route_planner.hpp"
+#include "swarmnet/tools/offline.hpp"
 
 #include <algorithm>
 #include <array>
@@ -62,6 +63,15 @@ std::string num(double v) {
   return std::string(buf.data(), r.ptr);
 }
 
+/// Fixed-point with `decimals` decimals (for messages and the header).
+std::string fixed(double v, int decimals) {
+  std::ostringstream f;
+  f.setf(std::ios::fixed);
+  f.precision(decimals);
+  f << v;
+  return f.str();
+}
+
 /// `text`, padded to a column, then "# comment", then a line end.
 std::string commented(const std::string& text, const std::string& comment) {
   constexpr std::size_t kColumn = 28;
@@ -96,11 +106,219 @@ void writeBehavior(std::ostream& os, const BehaviorParams& b, const std::string&
   }
 }
 
+/// A route as a polyline parameterised by arc length.
+class Polyline {
+ public:
+  explicit Polyline(std::vector<Vec2> points) : points_(std::move(points)) {
+    arc_.push_back(0.0);
+    for (std::size_t i = 1; i < points_.size(); ++i) {
+      arc_.push_back(arc_.back() + (points_[i] - points_[i - 1]).norm());
+    }
+  }
+  double length() const { return arc_.back(); }
+  /// Arc length of the point of the polyline nearest p (the first such point).
+  double project(const Vec2& p) const {
+    if (points_.size() < 2) {
+      return 0.0;
+    }
+    double best = std::numeric_limits<double>::infinity();
+    double best_arc = 0.0;
+    for (std::size_t i = 1; i < points_.size(); ++i) {
+      double u = 0.0;
+      const Vec2 q = closestPointOnSegment(p, points_[i - 1], points_[i], &u);
+      const double dist = (q - p).norm();
+      if (dist < best) {
+        best = dist;
+        best_arc = arc_[i - 1] + u * (arc_[i] - arc_[i - 1]);
+      }
+    }
+    return best_arc;
+  }
+  /// The point at arc length s (clamped to the ends).
+  Vec2 at(double s) const {
+    if (points_.size() < 2 || s <= 0.0) {
+      return points_.front();
+    }
+    for (std::size_t i = 1; i < points_.size(); ++i) {
+      if (s <= arc_[i]) {
+        const double seg = arc_[i] - arc_[i - 1];
+        const double u = seg > 0.0 ? (s - arc_[i - 1]) / seg : 0.0;
+        return points_[i - 1] + u * (points_[i] - points_[i - 1]);
+      }
+    }
+    return points_.back();
+  }
+
+ private:
+  std::vector<Vec2> points_;
+  std::vector<double> arc_;
+};
+
 double effectiveSpacing(const GeneratorOptions& o, const Scenario& base) {
   return o.spacing > 0.0 ? o.spacing : base.behavior.desired_distance;
 }
 double effectiveClearance(const GeneratorOptions& o, const Scenario& base) {
   return o.clearance >= 0.0 ? o.clearance : base.planner.clearance;
+}
+
+/// Adds o.popups add_threat events to `s` (its field drawn and accepted, no events yet), drawing
+/// from `rng` after the field's draws. The rule: scenario_gen.hpp's top comment.
+void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap, GeneratorInfo& info) {
+  const int p = o.popups;
+  const OfflineRun run = flyOffline(s);
+  // T: the first arrival (the swarm's front at the target), else the flight's end.
+  double total = -1.0;
+  for (const auto& u : run.report.uavs) {
+    if (u.arrived && u.arrival_time_s >= 0.0 && (total < 0.0 || u.arrival_time_s < total)) {
+      total = u.arrival_time_s;
+    }
+  }
+  if (total < 0.0) {
+    total = run.report.mission_time_s;
+  }
+  info.popup_free_time = total;
+  info.popup_free_end = run.report.end_reason;
+  info.popup_free_mission_time = run.report.mission_time_s;
+  info.popup_route = run.scene.route;
+  const Polyline route(run.scene.route);
+  const double l = s.behavior.safety_margin;
+  const double v = s.behavior.migration_speed;
+  const double rt = s.world.target_radius;
+
+  // The flight's ticks in [0.2 T, 0.6 T] (the samples of one tick are consecutive, SimWorld::record):
+  // the UAVs' positions, their centroid's arc length s_c and the swarm's front f.
+  struct Tick {
+    double t;
+    std::size_t begin, end; // samples
+    double s_c, front;
+  };
+  const auto& samples = run.samples;
+  std::vector<Tick> ticks;
+  const double t_lo = 0.2 * total;
+  double t_hi = 0.6 * total;
+  for (std::size_t i = 0; i < samples.size();) {
+    std::size_t j = i;
+    while (j < samples.size() && samples[j].t == samples[i].t) {
+      ++j;
+    }
+    if (samples[i].t >= t_lo - 1e-9 && samples[i].t <= t_hi + 1e-9) {
+      Vec2 c = Vec2::Zero();
+      for (std::size_t k = i; k < j; ++k) {
+        c += samples[k].position;
+      }
+      c /= static_cast<double>(j - i);
+      const double s_c = route.project(c);
+      double front = 0.0;
+      for (std::size_t k = i; k < j; ++k) {
+        front = std::max(front, route.project(samples[k].position) - s_c);
+      }
+      ticks.push_back(Tick{samples[i].t, i, j, s_c, front});
+    }
+    i = j;
+  }
+  // The window ends at the last tick that leaves room on the route for the smallest pop-up ahead of
+  // the front and clear of the target region (measured along the route).
+  auto room = [&](const Tick& k) {
+    return k.s_c + o.radius_min + l + kPopupLead * v + k.front <= route.length() - (o.radius_min + rt);
+  };
+  while (!ticks.empty() && !room(ticks.back())) {
+    ticks.pop_back();
+  }
+  if (ticks.empty()) {
+    throw GeneratorError("no room for pop-ups: in the flight without them (first arrival T = " + fixed(total, 1) +
+                         " s) no tick in [0.2 T, 0.6 T] leaves room on the route for a pop-up " +
+                         fixed(o.radius_min + l, 1) + " m + " + num(kPopupLead) +
+                         " s x v ahead of the swarm's front and clear of the target region (route " +
+                         fixed(route.length(), 1) + " m; try --popups 0 or fewer UAVs)");
+  }
+  t_hi = std::min(t_hi, ticks.back().t);
+  const double separation = std::min(kPopupSeparation, (t_hi - t_lo) / (2.0 * p));
+  info.popup_window_end = t_hi;
+  info.popup_separation = separation;
+
+  struct Placed {
+    Threat threat;
+    PopupInfo info;
+  };
+  std::vector<Placed> placed;
+  for (int n = 0; n < p; ++n) {
+    bool done = false;
+    for (int pass = 0; pass < 3 && !done; ++pass) {
+      for (int draw = 0; draw < kPopupDraws && !done; ++draw) {
+        const double t = round1(rng.uniform(t_lo, t_hi));
+        const double r = std::clamp(round1(rng.uniform(o.radius_min, o.radius_max)), o.radius_min, o.radius_max);
+        bool apart_in_time = true;
+        for (const Placed& q : placed) {
+          apart_in_time = apart_in_time && std::abs(q.info.t - t) >= separation;
+        }
+        // The first tick at or after t: the event is in effect from there (within 1e-9 s).
+        const auto it = std::lower_bound(ticks.begin(), ticks.end(), t - 1e-9,
+                                         [](const Tick& k, double x) { return k.t < x; });
+        if (!apart_in_time || it == ticks.end()) {
+          continue;
+        }
+        const double ahead = r + l + kPopupLead * v + it->front;
+        if (it->s_c + ahead > route.length()) {
+          continue;
+        }
+        Threat th;
+        const Vec2 on_route = route.at(it->s_c + ahead);
+        th.center = Vec2(round2(on_route.x()), round2(on_route.y()));
+        th.radius = r;
+        double nearest_uav = std::numeric_limits<double>::infinity();
+        for (std::size_t k = it->begin; k < it->end; ++k) {
+          nearest_uav = std::min(nearest_uav, (samples[k].position - th.center).norm());
+        }
+        if (nearest_uav < r + l) {
+          continue;
+        }
+        if ((s.target - th.center).norm() < r + (pass < 2 ? l : 0.0) + rt) {
+          continue;
+        }
+        // Edge to edge to the other threats: gap (pass 0), no overlap (pass 1), anything (pass 2).
+        const double keep = pass == 0 ? gap : 0.0;
+        bool apart = true;
+        for (const Threat& other : s.threats) {
+          apart = apart && (th.center - other.center).norm() - r - other.radius >= keep;
+        }
+        for (const Placed& q : placed) {
+          apart = apart && (th.center - q.threat.center).norm() - r - q.threat.radius >= keep;
+        }
+        if (!apart && pass < 2) {
+          continue;
+        }
+        PopupInfo pi;
+        pi.t = t;
+        pi.tick_time = it->t;
+        pi.centroid_arc = it->s_c;
+        pi.front = it->front;
+        pi.centre_arc = it->s_c + ahead;
+        pi.min_uav_distance = nearest_uav;
+        pi.pass = pass;
+        placed.push_back(Placed{th, pi});
+        done = true;
+      }
+    }
+    if (!done) {
+      throw GeneratorError("pop-up " + std::to_string(n + 1) + " of " + std::to_string(p) +
+                           ": no place on the route ahead of the swarm in " + std::to_string(3 * kPopupDraws) +
+                           " draws (pop-up window " + fixed(t_lo, 1) + ".." + fixed(t_hi, 1) + " s, >= " +
+                           fixed(separation, 2) + " s apart, route " + fixed(route.length(), 1) +
+                           " m; try fewer --popups)");
+    }
+  }
+  std::stable_sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.info.t < b.info.t; });
+  auto id = static_cast<std::uint32_t>(s.threats.size());
+  for (Placed& q : placed) {
+    ThreatEvent ev;
+    ev.t = q.info.t;
+    ev.kind = ThreatEvent::Kind::Add;
+    ev.id = ++id;
+    ev.threat = q.threat;
+    s.events.push_back(ev);
+    q.info.id = ev.id;
+    info.popups.push_back(q.info);
+  }
 }
 
 } // namespace
@@ -113,6 +331,10 @@ void validate(const GeneratorOptions& o, const Scenario& base) {
   if (o.threats < 0 || o.threats > kMaxThreats) {
     throw std::invalid_argument("option '--threats' must be 0.." + std::to_string(kMaxThreats) + ", got " +
                                 std::to_string(o.threats));
+  }
+  if (o.popups < 0 || o.popups > kMaxPopups) {
+    throw std::invalid_argument("option '--popups' must be 0.." + std::to_string(kMaxPopups) + ", got " +
+                                std::to_string(o.popups));
   }
   if (!std::isfinite(o.spacing) || o.spacing < 0.0) {
     throw std::invalid_argument("option '--spacing' must be a finite number of metres > 0");
@@ -256,6 +478,11 @@ Scenario generateScenario(const GeneratorOptions& o, const Scenario& base, Gener
     const double duration = 3.0 * (kMaxDetour * info.distance + block_diag) / s.behavior.migration_speed + 30.0;
     s.world.duration = std::ceil(duration);
     validateScenario(s);
+    if (o.popups > 0) {
+      placePopups(o, s, rng, gap, info);
+      s.warnings.clear(); // the final scenario's warnings: validated again, with the events
+      validateScenario(s);
+    }
     if (info_out != nullptr) {
       *info_out = info;
     }
@@ -302,6 +529,29 @@ std::string toYaml(const Scenario& s, const std::string& header) {
                       "T" + std::to_string(i + 1));
     }
   }
+  if (!s.events.empty()) {
+    os << commented("events:", "t [s]; add_threat [x, y, radius] in m");
+    for (std::size_t i = 0; i < s.events.size(); ++i) {
+      const ThreatEvent& e = s.events[i];
+      std::string item = "  - {t: " + num(e.t) + ", " + toString(e.kind) + ": ";
+      switch (e.kind) {
+        case ThreatEvent::Kind::Add:
+          item += "[" + num(e.threat.center.x()) + ", " + num(e.threat.center.y()) + ", " + num(e.threat.radius) + "]}";
+          break;
+        case ThreatEvent::Kind::Remove:
+          item += std::to_string(e.id) + "}";
+          break;
+        case ThreatEvent::Kind::Move:
+          item += "{id: " + std::to_string(e.id) + ", velocity: [" + num(e.velocity.x()) + ", " + num(e.velocity.y()) +
+                  "]}}";
+          break;
+      }
+      const char* what = e.kind == ThreatEvent::Kind::Add      ? " appears"
+                         : e.kind == ThreatEvent::Kind::Remove ? " is removed"
+                                                               : " moves";
+      os << commented(item, "T" + std::to_string(e.id) + what);
+    }
+  }
   os << "target: [" << num(s.target.x()) << ", " << num(s.target.y()) << "]\n";
   os << commented("uavs:", "[x, y] in m, UAV id = index + 1");
   for (std::size_t i = 0; i < s.uavs.size(); ++i) {
@@ -322,13 +572,17 @@ std::string toYaml(const Scenario& s, const std::string& header) {
 Scenario defaultBase() { return parseScenario(kPaper2012Yaml, "scenarios/paper2012.yaml"); }
 
 std::string generatedName(const GeneratorOptions& o) {
-  return "gen-s" + std::to_string(o.seed) + "-n" + std::to_string(o.uavs) + "-m" + std::to_string(o.threats);
+  return "gen-s" + std::to_string(o.seed) + "-n" + std::to_string(o.uavs) + "-m" + std::to_string(o.threats) +
+         (o.popups > 0 ? "-p" + std::to_string(o.popups) : std::string());
 }
 
 std::string generatorHeader(const GeneratorOptions& o, const std::string& base_path, const GeneratorInfo& info,
                             const Scenario& s) {
   std::ostringstream h;
   h << "Generated by: swarm-scenario --seed " << o.seed << " --uavs " << o.uavs << " --threats " << o.threats;
+  if (o.popups > 0) {
+    h << " --popups " << o.popups;
+  }
   if (!base_path.empty()) {
     h << " --base " << base_path;
   }
@@ -363,6 +617,20 @@ std::string generatorHeader(const GeneratorOptions& o, const std::string& base_p
     h << fixed1(info.route_clearance) << " m (>= " << num(info.required_clearance) << ")";
   }
   h << "; field " << info.fields << " drawn.\n";
+  if (!info.popups.empty()) {
+    int kept_gap = 0, no_overlap = 0, relaxed = 0;
+    h << info.popups.size() << (info.popups.size() == 1 ? " pop-up" : " pop-ups") << " (add_threat events) at t =";
+    for (std::size_t i = 0; i < info.popups.size(); ++i) {
+      h << (i == 0 ? " " : ", ") << num(info.popups[i].t);
+      const int pass = info.popups[i].pass;
+      (pass == 0 ? kept_gap : pass == 1 ? no_overlap : relaxed) += 1;
+    }
+    h << " s: on the route, r + l + " << num(kPopupLead) << " s x v ahead of the swarm's front\n";
+    h << "and >= r + l from its UAVs in the flight without them (first arrival " << fixed1(info.popup_free_time)
+      << " s; " << info.popup_free_end << " at " << fixed1(info.popup_free_mission_time) << " s);\n";
+    h << kept_gap << " keep the gap to the other threats, " << no_overlap << " only no overlap, " << relaxed
+      << " relaxed.\n";
+  }
   h << "duration = ceil(3 (" << num(kMaxDetour) << " x distance + block diagonal) / v + 30 s). Settings (world, planner, behavior) from "
     << (base_path.empty() ? std::string("scenarios/paper2012.yaml") : base_path) << ".";
   return h.str();

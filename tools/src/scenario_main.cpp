@@ -1,5 +1,6 @@
 // swarm-scenario: writes a seeded, valid scenario YAML (tools/include/swarmnet/tools/scenario_gen.hpp
-// says how the field is laid out). Exit 0: written; 1: no acceptable field found; 2: bad options.
+// says how the field and the pop-ups are laid out). Exit 0: written; 1: no acceptable field (or no
+// place for the pop-ups) found; 2: bad options.
 #include "swarmnet/cli.hpp"
 #include "swarmnet/tools/scenario_gen.hpp"
 
@@ -16,7 +17,7 @@ namespace {
 
 const char* const kProgram = "swarm-scenario";
 const char* const kSynopsis =
-    "--seed S --uavs N --threats M [--out FILE] [--base FILE] [--spacing D] [--clearance C]";
+    "--seed S --uavs N --threats M [--popups P] [--out FILE] [--base FILE] [--spacing D] [--clearance C]";
 
 /// Whole decimal number without sign, spaces or overflow; false otherwise.
 bool parseUnsigned(const std::string& text, std::uint64_t& out) {
@@ -59,13 +60,23 @@ int main(int argc, char** argv) {
   return swarmnet::cli::guarded(kProgram, [&] {
     namespace po = boost::program_options;
     namespace tools = swarmnet::tools;
-    std::string seed_text, uavs_text, threats_text, spacing_text, clearance_text, out_path, base_path;
+    std::string seed_text, uavs_text, threats_text, popups_text, spacing_text, clearance_text, out_path, base_path;
     po::options_description desc("swarm-scenario options");
     desc.add_options()
         ("help,h", "print this help and exit")
         ("seed", po::value<std::string>(&seed_text)->required(), "random seed, 0..2^64-1 (same seed, same file)")
         ("uavs", po::value<std::string>(&uavs_text)->required(), "number of UAVs N, 1..10000")
         ("threats", po::value<std::string>(&threats_text)->required(), "number of threats M, 0..1000")
+        ("popups", po::value<std::string>(&popups_text)->default_value("0"),
+         "number of pop-up threats P, 0..10 (0: none, the file as without the option): P add_threat events "
+         "whose threats appear on the route ahead of the swarm, so that a swarm that does not replan flies into "
+         "them. The field is flown once without them (in-process, lock-step; T = the first arrival); each "
+         "appears at a t drawn in [0.2 T, 0.6 T] (0.1 s steps, >= min(3 s, window / 2P) apart; the window ends "
+         "earlier when the route leaves no room), radius as the threats', centred on the route r + l + 2 s x v "
+         "ahead of the swarm's front at t; redrawn until it is >= r + l from every UAV of that flight at t, "
+         ">= r + l + target_radius from the target and 2 (l + d/2) edge to edge from every other threat (then "
+         "no overlap; then, if need be, only >= r + target_radius from the target). Exact rule: "
+         "tools/include/swarmnet/tools/scenario_gen.hpp")
         ("out", po::value<std::string>(&out_path), "write the scenario to FILE (default: standard output)")
         ("base", po::value<std::string>(&base_path),
          "take clock, world dt/collision_radius/target_radius, planner and behavior from this scenario "
@@ -95,6 +106,11 @@ int main(int argc, char** argv) {
                  threats_text + "'");
     }
     opt.threats = static_cast<int>(v);
+    if (!parseUnsigned(popups_text, v) || v > static_cast<std::uint64_t>(tools::kMaxPopups)) {
+      return bad("option '--popups' must be a whole number 0.." + std::to_string(tools::kMaxPopups) + ", got '" +
+                 popups_text + "'");
+    }
+    opt.popups = static_cast<int>(v);
     if (!spacing_text.empty() && (!parseNumber(spacing_text, opt.spacing) || !(opt.spacing > 0.0))) {
       return bad("option '--spacing' must be a number of metres > 0, got '" + spacing_text + "'");
     }

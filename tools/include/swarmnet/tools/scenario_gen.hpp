@@ -26,12 +26,43 @@
 //  - world.duration = ceil(3 * (kMaxDetour * L + block diagonal) / v + 30) s: at least
 //    3 x route length / v + 30 s, and growing with N (L and the block do).
 //  - world dt / collision_radius / target_radius, clock, planner and behavior: the base's.
+//  - Pop-ups (--popups P, 0..kMaxPopups = 10; default 0, and then nothing below happens: no
+//    flight, no draws, the file byte for byte as without the option): P `add_threat` events
+//    (`events:`, threat ids M+1..M+P in time order) whose threats appear on the route ahead of the
+//    swarm, so that a swarm that does not replan flies into them. The scenario above is flown once
+//    without them by flyOffline() (tools/offline.hpp: lock-step; R = the route it flies, the one
+//    swarm-planner plans for the scenario, as a polyline); T = the earliest arrival_time_s of
+//    that flight (the swarm's front at the target; its mission_time_s when no UAV arrives). For
+//    each of its ticks in [0.2 T, 0.6 T]: c = the centroid of the UAVs flying then, s_c = the arc
+//    length along R of the point of R nearest c, and the swarm's front f = max over those UAVs of
+//    (the arc length of the point of R nearest the UAV) - s_c, at least 0. The window
+//    [0.2 T, t_hi] ends at the last such tick with
+//      s_c + radius_min + l + kPopupLead v + f <= length(R) - radius_min - target_radius
+//    (no such tick: GeneratorError). Then pop-up by pop-up, from the same random stream right
+//    after the field's draws, each draw takes
+//      * t uniform in [0.2 T, t_hi], rounded to 0.1 s; refused when closer than
+//        min(kPopupSeparation = 3 s, (t_hi - 0.2 T) / (2 P)) to an earlier pop-up's t;
+//      * r uniform in [radius_min, radius_max], 0.1 m steps (as the threats');
+//    and, at the first tick at or after t (when the event is in effect), puts the centre at the
+//    point of R at arc length s_c + A, A = r + l + kPopupLead x v + f (kPopupLead = 2 s,
+//    v = behavior.v), rounded to 0.01 m: on R (within 0.01 m), 2 s of flight beyond r + l ahead
+//    of the swarm's front. The draw is refused when s_c + A is beyond R's end or the centre is
+//    closer than
+//      * r + l to any UAV flying at that tick (in the flight without pop-ups),
+//      * r + l + target_radius to the target,
+//      * gap, edge to edge, to any threat or earlier pop-up.
+//    After kPopupDraws = 2000 refused draws the last condition becomes "no overlap" (edge to edge
+//    >= 0) for 2000 more draws; then for 2000 more it is dropped and the target's becomes
+//    r + target_radius (the disc stays off the arrival region); PopupInfo::pass says which
+//    (0, 1, 2). None accepted: GeneratorError. The events are sorted by t (ties in draw order);
+//    world.duration is not changed.
 // Random numbers: std::mt19937_64(seed), u = (x >> 11) * 2^-53 (the same on every platform).
 #include "swarmnet/scenario.hpp"
 
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace swarmnet::tools {
 
@@ -39,6 +70,7 @@ struct GeneratorOptions {
   std::uint64_t seed = 1;
   int uavs = 10;             ///< N, 1..kMaxUavs
   int threats = 10;          ///< M, 0..kMaxThreats
+  int popups = 0;            ///< P, 0..kMaxPopups: add_threat events on the route ahead of the swarm
   double spacing = 0.0;      ///< [m] start grid spacing; <= 0: the base's behavior.d
   double clearance = -1.0;   ///< [m] route.min_clearance required; < 0: the base's planner.clearance
   double radius_min = 8.0;   ///< [m] threat radii
@@ -52,6 +84,25 @@ inline constexpr int kMaxUavs = 10000;
 /// [-] longest accepted route, as a multiple of the straight distance L from the block to the target.
 inline constexpr double kMaxDetour = 1.5;
 inline constexpr int kMaxThreats = 1000;
+inline constexpr int kMaxPopups = 10;
+/// [s] of flight at the migration speed v: how far beyond r + l ahead of the swarm's front a pop-up appears.
+inline constexpr double kPopupLead = 2.0;
+/// [s] wanted spacing of the pop-ups' times (less when the window is short for P of them).
+inline constexpr double kPopupSeparation = 3.0;
+/// Draws per pop-up and pass (gap, no overlap, relaxed) before the next pass or giving up.
+inline constexpr int kPopupDraws = 2000;
+
+/// One pop-up as placed (for the header and the tests).
+struct PopupInfo {
+  double t = 0.0;                ///< [s] appearance time (the event's t)
+  double tick_time = 0.0;        ///< [s] the flight's tick it was placed at (first at or after t)
+  std::uint32_t id = 0;          ///< its threat id (M + 1, ...)
+  double centroid_arc = 0.0;     ///< [m] s_c: arc length along the route of the centroid there
+  double front = 0.0;            ///< [m] f: the swarm's front ahead of s_c
+  double centre_arc = 0.0;       ///< [m] s_c + A
+  double min_uav_distance = 0.0; ///< [m] from the centre to the nearest UAV of the flight there
+  int pass = 0;                  ///< 0: gap to other threats kept, 1: no overlap, 2: relaxed
+};
 
 /// What the generator did, for the file's header and the tests.
 struct GeneratorInfo {
@@ -63,6 +114,13 @@ struct GeneratorInfo {
   double required_clearance = 0.0; ///< [m]
   double min_gap = 0.0;          ///< [m] edge-to-edge gap kept between threats
   int fields = 0;                ///< fields drawn (1 = the first was accepted)
+  double popup_free_time = 0.0;  ///< [s] T: the first arrival in the flight without pop-ups (0: not flown)
+  double popup_free_mission_time = 0.0; ///< [s] that flight's mission_time_s
+  std::string popup_free_end;    ///< its end_reason ("all arrived", ...)
+  std::vector<Vec2> popup_route; ///< [m] R: the route that flight flew
+  double popup_window_end = 0.0; ///< [s] t_hi: the pop-ups appear in [0.2 T, t_hi]
+  double popup_separation = 0.0; ///< [s] the least spacing of their times
+  std::vector<PopupInfo> popups; ///< in time order (as the events)
 };
 
 /// Thrown when no acceptable field was found within max_fields draws.
@@ -81,7 +139,8 @@ void validate(const GeneratorOptions& options, const Scenario& base);
 Scenario generateScenario(const GeneratorOptions& options, const Scenario& base, GeneratorInfo* info = nullptr);
 
 /// The YAML text of a scenario: `header` (each line prefixed with "# "), then name, clock, world,
-/// threats, target, uavs, planner, behavior. Numbers are written in the shortest form that reads
+/// threats, events (only when there are any: one flow mapping per event, as docs/running.md
+/// writes them), target, uavs, planner, behavior. Numbers are written in the shortest form that reads
 /// back to the same double. parseScenario() of the text gives back the same values.
 std::string toYaml(const Scenario& scenario, const std::string& header);
 
@@ -93,7 +152,7 @@ Scenario defaultBase();
 std::string generatorHeader(const GeneratorOptions& options, const std::string& base_path,
                             const GeneratorInfo& info, const Scenario& scenario);
 
-/// gen-s<S>-n<N>-m<M>
+/// gen-s<S>-n<N>-m<M>, with -p<P> appended when there are pop-ups
 std::string generatedName(const GeneratorOptions& options);
 
 } // namespace swarmnet::tools
