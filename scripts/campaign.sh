@@ -13,6 +13,8 @@ usage: scripts/campaign.sh --seeds A..B|S --uavs LIST [options]
   --seeds A..B | S       seeds A to B (whole numbers, A <= B), or the single seed S
   --uavs LIST            comma-separated swarm sizes, e.g. 5,10,30 (each 1..10000)
   --threats M            threats per scenario, 0..1000 (default 10)
+  --popups P             pop-up threats per scenario, 0..10 (default 0): swarm-scenario --popups P,
+                         add_threat events on the route ahead of the swarm (docs/running.md)
   --out DIR              campaign folder (default: runs/campaign)
   --build-dir DIR        build tree (default: build); built once at the start
   --no-build             use the binaries in the build tree as they are
@@ -31,12 +33,13 @@ source "$root/scripts/lib.sh"
 die() { echo "campaign.sh: error: $*" >&2; usage >&2; exit 2; }
 # need OPTION ARGC WHAT NEXT: OPTION must be followed by a value (not by another option).
 need() { [ "$2" -ge 2 ] && [[ "$4" != --* ]] || die "$1 needs $3"; }
-seeds="" sizes_text="" threats=10 out="" build="$root/build" no_build=0 mode=lockstep engine=dds
+seeds="" sizes_text="" threats=10 popups=0 out="" build="$root/build" no_build=0 mode=lockstep engine=dds
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) need "$1" $# "A..B or a seed" "${2-}"; seeds=$2; shift 2 ;;
     --uavs) need "$1" $# "a comma-separated list of swarm sizes" "${2-}"; sizes_text=$2; shift 2 ;;
     --threats) need "$1" $# "a number" "${2-}"; threats=$2; shift 2 ;;
+    --popups) need "$1" $# "a number" "${2-}"; popups=$2; shift 2 ;;
     --out) need "$1" $# "a folder" "${2-}"; out=$2; shift 2 ;;
     --build-dir) need "$1" $# "a folder" "${2-}"; build=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
@@ -71,6 +74,8 @@ for p in "${parts[@]}"; do
 done
 [[ "$threats" =~ ^[0-9]{1,4}$ ]] && [ $((10#$threats)) -le 1000 ] || die "--threats must be a whole number 0..1000, got '$threats'"
 threats=$((10#$threats))
+[[ "$popups" =~ ^[0-9]{1,2}$ ]] && [ $((10#$popups)) -le 10 ] || die "--popups must be a whole number 0..10, got '$popups'"
+popups=$((10#$popups))
 case "$mode" in lockstep|realtime) ;; *) die "--mode must be lockstep or realtime, got '$mode'" ;; esac
 case "$engine" in dds|sim) ;; *) die "--engine must be dds or sim, got '$engine'" ;; esac
 [ "$engine" = dds ] || [ "$mode" = lockstep ] || die "--engine sim flies lock-step only (got --mode $mode)"
@@ -92,7 +97,7 @@ json_string() { local s=${1//\\/\\\\}; s=${s//\"/\\\"}; printf '"%s"' "$s"; }
 interrupted=0
 trap 'interrupted=1' INT TERM
 total=$(( ${#sizes[@]} * (last - first + 1) ))
-echo "campaign: $total scenarios (UAVs ${sizes[*]}, seeds $first..$last, $threats threats, $mode, engine $engine), output $out"
+echo "campaign: $total scenarios (UAVs ${sizes[*]}, seeds $first..$last, $threats threats, $popups pop-ups, $mode, engine $engine), output $out"
 runs=() i=0
 for n in "${sizes[@]}"; do
   for ((s = first; s <= last; s++)); do
@@ -101,7 +106,8 @@ for n in "${sizes[@]}"; do
     mkdir -p "$dir"
     rm -f "$dir/report.json" "$dir/campaign-run.json"
     scenario="$dir/scenario.yaml"
-    "$bin/swarm-scenario" --seed "$s" --uavs "$n" --threats "$threats" --out "$scenario" 2>"$dir/generate.log"
+    "$bin/swarm-scenario" --seed "$s" --uavs "$n" --threats "$threats" --popups "$popups" --out "$scenario" \
+      2>"$dir/generate.log"
     gen_rc=$?
     rc=null
     if [ "$gen_rc" -eq 0 ]; then
@@ -113,8 +119,8 @@ for n in "${sizes[@]}"; do
       fi
       rc=$?
     fi
-    printf '{"seed": %s, "uavs": %s, "threats": %s, "scenario": %s, "generator_exit_code": %s, "exit_code": %s}\n' \
-      "$s" "$n" "$threats" "$(json_string "$scenario")" "$gen_rc" "$rc" >"$dir/campaign-run.json"
+    printf '{"seed": %s, "uavs": %s, "threats": %s, "popups": %s, "scenario": %s, "generator_exit_code": %s, "exit_code": %s}\n' \
+      "$s" "$n" "$threats" "$popups" "$(json_string "$scenario")" "$gen_rc" "$rc" >"$dir/campaign-run.json"
     runs+=("$dir")
     if [ "$gen_rc" -ne 0 ]; then
       verdict="FAILED: scenario generation (exit $gen_rc, see $dir/generate.log)"

@@ -80,6 +80,7 @@ TEST_CASE("campaign.sh: 2 seeds x 2 swarm sizes, entries equal the reports", "[c
     CHECK(e["uavs"] == n);
     CHECK(e["seed"] == seed);
     CHECK(e["threats"] == 10);
+    CHECK(e["popups"] == 0);
     CHECK(e["generator_exit_code"] == 0);
 
     // The generated scenario loads and is what was asked for.
@@ -147,6 +148,7 @@ TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options wit
       {"--seeds 1..2 --uavs 0", "--uavs: each swarm size must be 1..10000"},
       {"--seeds 1 --uavs 3 --threats many", "--threats must be a whole number"},
       {"--seeds 1 --uavs 3 --mode fast", "--mode must be lockstep or realtime"},
+      {"--seeds 1 --uavs 3 --popups 11", "--popups must be a whole number 0..10, got '11'"},
       {"--seeds 1 --uavs 3 --bogus", "unknown option '--bogus'"},
       {"--seeds 1 --uavs 3 stray", "unexpected argument 'stray'"},
       {"--seeds", "--seeds needs"},

@@ -63,11 +63,15 @@ json report(int uavs, int arrived, int entries, int collisions, const json& min_
               {"end_reason", end_reason}};
 }
 
-std::string meta(int seed, int uavs, int threats, const json& exit_code, int generator_exit_code = 0) {
-  return json{{"seed", seed},          {"uavs", uavs},
-              {"threats", threats},    {"scenario", "/nonexistent/scenario.yaml"},
-              {"generator_exit_code", generator_exit_code}, {"exit_code", exit_code}}
-      .dump();
+std::string meta(int seed, int uavs, int threats, const json& exit_code, int generator_exit_code = 0,
+                 const json& popups = 0) {
+  json j{{"seed", seed},          {"uavs", uavs},
+         {"threats", threats},    {"popups", popups}, {"scenario", "/nonexistent/scenario.yaml"},
+         {"generator_exit_code", generator_exit_code}, {"exit_code", exit_code}};
+  if (popups.is_null()) {
+    j.erase("popups"); // a campaign made before --popups
+  }
+  return j.dump();
 }
 
 std::size_t count(const std::string& text, const std::string& what) {
@@ -129,6 +133,7 @@ TEST_CASE("two successes and a run without a report: rate 2/3, exit 1", "[campai
   CHECK(j["runs"][0]["min_separation"] == 7.5);
   CHECK(j["runs"][1]["min_separation"] == 6.125);
   CHECK(j["runs"][1]["seed"] == 2);
+  CHECK(j["runs"][1]["popups"] == 0);
   CHECK(j["runs"][2]["success"] == false);
   CHECK(j["runs"][2]["reason"] == "no report (exit 2)");
   CHECK(j["runs"][2]["exit_code"] == 2);
@@ -138,8 +143,9 @@ TEST_CASE("two successes and a run without a report: rate 2/3, exit 1", "[campai
 
   const std::string md = read(out / "campaign.md");
   CHECK(count(md, "\n| ") == 4); // the header and three rows
-  CHECK_THAT(md, Contains("| 5 | 1 | 10 | 5/5 | 0 | 0 | 7.50 | 30.2 | 1.5 | ok |"));
-  CHECK_THAT(md, Contains("| 10 | 1 | 10 | - | - | - | - | - | - | FAILED: no report (exit 2) |"));
+  CHECK_THAT(md, Contains("| UAVs | seed | threats | pop-ups | arrived |"));
+  CHECK_THAT(md, Contains("| 5 | 1 | 10 | 0 | 5/5 | 0 | 0 | 7.50 | 30.2 | 1.5 | ok |"));
+  CHECK_THAT(md, Contains("| 10 | 1 | 10 | 0 | - | - | - | - | - | - | FAILED: no report (exit 2) |"));
   CHECK_THAT(md, Contains("Success rate: 2/3 (66.7 %)"));
 
   const std::string svg = read(out / "campaign.svg");
@@ -214,7 +220,9 @@ TEST_CASE("failure verdicts and their reasons", "[campaign]") {
     CHECK_FALSE(e.seed.has_value());
     CHECK_FALSE(e.exit_code.has_value());
     CHECK_FALSE(e.min_separation.has_value());
-    CHECK_THAT(tools::campaignMarkdown(c), Contains("| 1 | - | - | 1/1 | 0 | 0 | - | 20.0 | 1.0 | ok |"));
+    CHECK_THAT(tools::campaignMarkdown(c), Contains("| 1 | - | - | - | 1/1 | 0 | 0 | - | 20.0 | 1.0 | ok |"));
+    CHECK_FALSE(e.popups.has_value());
+    CHECK(json::parse(tools::campaignJson(c))["runs"][0]["popups"].is_null());
     CHECK(count(tools::campaignSvg(c), "class=\"dot success no-value\"") == 1);
     CHECK(json::parse(tools::campaignJson(c))["runs"][0]["seed"].is_null());
   }
@@ -223,4 +231,42 @@ TEST_CASE("failure verdicts and their reasons", "[campaign]") {
     CHECK_FALSE(e.success);
     CHECK(e.reason == "no report");
   }
+}
+
+TEST_CASE("pop-ups: from campaign-run.json, else counted in the run's scenario file", "[campaign]") {
+  TempDir tmp("popups");
+  // Recorded by campaign.sh.
+  write(tmp.path / "a/report.json", report(5, 5, 7, 0, 4.0, 30.0, 1.0, false, "all arrived").dump());
+  write(tmp.path / "a" / tools::kRunMetaFile, meta(1, 5, 8, 1, 0, 2));
+  // Not recorded (campaign.sh before --popups): the scenario file's add_threat events.
+  const fs::path scenario = tmp.path / "b/scenario.yaml";
+  write(scenario, R"(
+world: {dt: 0.05, duration: 60, collision_radius: 1, target_radius: 15}
+threats: [[50, 50, 10]]
+target: [200, 200]
+uavs: [[0, 0], [12, 0]]
+events:
+  - {t: 3, add_threat: [100, 100, 9]}
+  - {t: 4, move_threat: {id: 2, velocity: [1, 0]}}
+  - {t: 5, add_threat: [150, 150, 8]}
+  - {t: 6, remove_threat: 1}
+)");
+  json rb = report(2, 2, 0, 0, 5.0, 30.0, 1.0, true);
+  rb["scenario_source"] = scenario.string();
+  write(tmp.path / "b/report.json", rb.dump());
+  json mb = json::parse(meta(2, 2, 1, 0, 0, nullptr));
+  mb["scenario"] = scenario.string();
+  write(tmp.path / "b" / tools::kRunMetaFile, mb.dump());
+
+  const auto c = tools::aggregate({(tmp.path / "a").string(), (tmp.path / "b").string()});
+  REQUIRE(c.entries.size() == 2);
+  CHECK(c.entries[0].popups == 2);
+  CHECK(c.entries[1].popups == 2);
+  const json j = json::parse(tools::campaignJson(c));
+  CHECK(j["runs"][0]["popups"] == 2);
+  CHECK(j["runs"][1]["popups"] == 2);
+  const std::string md = tools::campaignMarkdown(c);
+  CHECK_THAT(md, Contains("| 5 | 1 | 8 | 2 | 5/5 | 7 | 0 | 4.00 | 30.0 | 1.0 | FAILED: mission failed: all arrived (exit 1) |"));
+  CHECK_THAT(md, Contains("| 2 | 2 | 1 | 2 | 2/2 | 0 | 0 | 5.00 | 30.0 | 1.0 | ok |"));
+  CHECK_THAT(tools::campaignSvg(c), Contains(", 2 pop-ups, "));
 }

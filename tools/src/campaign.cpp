@@ -150,6 +150,7 @@ CampaignEntry readRun(const std::string& dir) {
         e.seed = optUnsigned(meta, "seed");
         e.uavs = optInt(meta, "uavs");
         e.threats = optInt(meta, "threats");
+        e.popups = optInt(meta, "popups");
         e.exit_code = optInt(meta, "exit_code");
         e.generator_exit_code = optInt(meta, "generator_exit_code");
         scenario_file = optString(meta, "scenario");
@@ -198,10 +199,16 @@ CampaignEntry readRun(const std::string& dir) {
     e.uavs = static_cast<int>(*e.uav_count);
   }
 
-  // The collision radius of the run's scenario, for the picture.
+  // The collision radius of the run's scenario, for the picture, and its pop-ups when not recorded.
   if (!scenario_file.empty()) {
     try {
-      e.collision_radius = loadScenarioFile(scenario_file).world.collision_radius;
+      const Scenario s = loadScenarioFile(scenario_file);
+      e.collision_radius = s.world.collision_radius;
+      if (!e.popups) {
+        e.popups = static_cast<int>(std::count_if(s.events.begin(), s.events.end(), [](const ThreatEvent& ev) {
+          return ev.kind == ThreatEvent::Kind::Add;
+        }));
+      }
     } catch (const std::exception&) {
       // Not needed for the verdict.
     }
@@ -258,6 +265,7 @@ std::string campaignJson(const Campaign& c) {
     j["seed"] = orNull(e.seed);
     j["uavs"] = orNull(e.uavs);
     j["threats"] = orNull(e.threats);
+    j["popups"] = orNull(e.popups);
     j["uav_count"] = orNull(e.uav_count);
     j["arrived"] = orNull(e.arrived);
     j["entries"] = orNull(e.entries);
@@ -292,14 +300,15 @@ std::string successLine(const Campaign& c) {
 std::string campaignMarkdown(const Campaign& c) {
   std::ostringstream md;
   md << "# Campaign\n\n";
-  md << "| UAVs | seed | threats | arrived | entries | collisions | min separation [m] | mission time [s] | wall time [s] | result |\n";
-  md << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---|\n";
+  md << "| UAVs | seed | threats | pop-ups | arrived | entries | collisions | min separation [m] | mission time [s] | wall time [s] | result |\n";
+  md << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---|\n";
   for (const auto& e : c.entries) {
     std::string arrived = intText(e.arrived);
     if (e.arrived && e.uav_count) {
       arrived += "/" + std::to_string(*e.uav_count);
     }
-    md << "| " << intText(e.uavs) << " | " << intText(e.seed) << " | " << intText(e.threats) << " | " << arrived
+    md << "| " << intText(e.uavs) << " | " << intText(e.seed) << " | " << intText(e.threats) << " | "
+       << intText(e.popups) << " | " << arrived
        << " | " << intText(e.entries) << " | " << intText(e.collisions) << " | " << fx(e.min_separation, 2) << " | "
        << fx(e.mission_time_s, 1) << " | " << fx(e.wall_time_s, 1) << " | "
        << (e.success ? std::string("ok") : "FAILED: " + mdCell(e.reason)) << " |\n";
@@ -416,7 +425,9 @@ std::string campaignSvg(const Campaign& c) {
     const char* colour = e.success ? kOk : kFail;
     const std::string fill = have ? std::string("fill=\"") + colour + "\"" : std::string("fill=\"#ffffff\"");
     const std::string cls = std::string("dot ") + (e.success ? "success" : "failure") + (have ? "" : " no-value");
-    std::string tip = e.run + ": N=" + intText(e.uavs) + ", seed " + intText(e.seed) + ", min separation " +
+    std::string tip = e.run + ": N=" + intText(e.uavs) + ", seed " + intText(e.seed) +
+                      (e.popups && *e.popups > 0 ? ", " + std::to_string(*e.popups) + " pop-ups" : std::string()) +
+                      ", min separation " +
                       fx(e.min_separation, 2) + " m, " + (e.success ? "success" : "FAILED: " + e.reason);
     if (e.success) {
       s << "<circle class=\"" << cls << "\" cx=\"" << fx(x, 2) << "\" cy=\"" << fx(y, 2) << "\" r=\"5\" " << fill

@@ -4,8 +4,9 @@
 //
 // A run folder holds what scripts/run_swarm.sh leaves (report.json, ...) and, when made by
 // scripts/campaign.sh, campaign-run.json:
-//   {"seed": S, "uavs": N, "threats": M, "scenario": "<file>", "generator_exit_code": G,
-//    "exit_code": E}          (exit_code: run_swarm.sh's, null when it did not run)
+//   {"seed": S, "uavs": N, "threats": M, "popups": P, "scenario": "<file>", "generator_exit_code": G,
+//    "exit_code": E}          (exit_code: run_swarm.sh's, null when it did not run; popups:
+//                              swarm-scenario --popups, absent in campaigns made before it)
 // Either may be missing: a run without report.json is a failure ("no report").
 #include <cstdint>
 #include <optional>
@@ -24,6 +25,8 @@ struct CampaignEntry {
   std::optional<std::uint64_t> seed;
   std::optional<int> uavs;               ///< campaign-run.json's, else the report's uav_count
   std::optional<int> threats;
+  /// Pop-up threats (add_threat events): campaign-run.json's, else counted in the run's scenario file.
+  std::optional<int> popups;
   std::optional<int> exit_code;          ///< run_swarm.sh's exit code
   std::optional<int> generator_exit_code;
   bool have_report = false;
@@ -56,7 +59,7 @@ CampaignEntry readRun(const std::string& dir);
 /// entry's that is known, else 1 m.
 Campaign aggregate(const std::vector<std::string>& dirs, std::optional<double> collision_radius = std::nullopt);
 
-/// {"runs": [{run, scenario, seed, uavs, threats, uav_count, arrived, entries, collisions,
+/// {"runs": [{run, scenario, seed, uavs, threats, popups, uav_count, arrived, entries, collisions,
 ///  min_separation, min_threat_clearance, mission_time_s, wall_time_s, success, exit_code,
 ///  generator_exit_code, report, reason}],
 ///  "totals": {scenarios, successes, success_rate}, "collision_radius"}
@@ -64,7 +67,7 @@ Campaign aggregate(const std::vector<std::string>& dirs, std::optional<double> c
 /// was read; reason null on success). Pretty (indent 2), ends with a newline; unknown values null.
 std::string campaignJson(const Campaign& campaign);
 
-/// Markdown: a title, one table row per entry (UAVs, seed, threats, arrived, entries, collisions,
+/// Markdown: a title, one table row per entry (UAVs, seed, threats, pop-ups, arrived, entries, collisions,
 /// min separation, mission time, wall time, result), then "Success rate: k/n (p %)".
 std::string campaignMarkdown(const Campaign& campaign);
 
