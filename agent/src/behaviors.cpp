@@ -357,14 +357,20 @@ Vec2 pathFollowTerm(const Kinematics& self, const Polyline& route, const Behavio
 }
 
 // ---------------------------------------------------------------------------------------------
-void combineTerms(BehaviorTerms& t, const Vec2& velocity, const BehaviorParams& p) {
+void combineTerms(BehaviorTerms& t, const Vec2& velocity, const BehaviorParams& p, const Vec2* self,
+                  const std::vector<Threat>* threats) {
   // Prioritised allocation (Reynolds 1987): separation takes the speed budget first, the other
   // terms share what is left, so no sum of pulls can cancel a push away from a close neighbour.
   const double max_speed = nonNeg(p.max_speed);
   const Vec2 first = clampNormSafe(nonNeg(p.w_separation) * t.separation, max_speed);
-  const Vec2 rest = nonNeg(p.w_neighbour) * t.neighbour + nonNeg(p.w_threat) * t.threat +
-                    nonNeg(p.w_migration) * t.migration + nonNeg(p.w_path) * t.path +
-                    nonNeg(p.w_settle) * t.settle;
+  Vec2 pulls = nonNeg(p.w_neighbour) * t.neighbour + nonNeg(p.w_migration) * t.migration +
+               nonNeg(p.w_path) * t.path + nonNeg(p.w_settle) * t.settle;
+  if (self != nullptr && threats != nullptr) {
+    // Within a threat's margin the pulls (neighbours, migration, path, settling) keep only their
+    // sideways part: the threat's push is never cancelled by a pull toward its centre.
+    pulls = yieldToThreats(pulls, *self, *threats, p);
+  }
+  const Vec2 rest = pulls + nonNeg(p.w_threat) * t.threat;
   t.desired_velocity = first + clampNormSafe(rest, std::max(0.0, max_speed - safeNorm(first)));
   // response_time is validated > 0; guard anyway so 0 cannot divide (1 ms floor).
   const double tau = std::max(nonNeg(p.response_time), 1e-3); // [s]
@@ -469,7 +475,7 @@ BehaviorTerms SwarmBehavior::update(std::uint32_t self_id, const Kinematics& sel
     // Arrived: no more migration or path following; settle in the region around the target.
     t.settle = settleTerm(q, target_, settleInner(), settleOuter(), params_);
     goal_ = target_;
-    combineTerms(t, self.velocity, params_);
+    combineTerms(t, self.velocity, params_, &q, &threats_);
     return t;
   }
 
@@ -495,7 +501,7 @@ BehaviorTerms SwarmBehavior::update(std::uint32_t self_id, const Kinematics& sel
   }
   t.migration = migrationTerm(q, goal_, params_);
 
-  combineTerms(t, self.velocity, params_);
+  combineTerms(t, self.velocity, params_, &q, &threats_);
   return t;
 }
 

@@ -410,7 +410,10 @@ Graph buildGraph(const std::vector<Threat>& threats, const Vec2& start, const Ve
 
   VoronoiPart vp = voronoiPart(sites, start, target, threats, options.box_margin, &g);
   const bool have_voronoi = !vp.edges.empty();
-  if (have_voronoi && options.box_edges) {
+  // The box sides also round a lone threat (one site: no Voronoi edge), which the paper's graph
+  // can only cross (start to target).
+  const bool box_ring = options.box_edges && (have_voronoi || !sites.empty());
+  if (box_ring) {
     const Vec2 lo = g.box_min, hi = g.box_max;
     for (const Vec2& corner : {lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())}) {
       vp.raw.push_back(RawPoint{corner, NodeKind::Corner});
@@ -434,7 +437,7 @@ Graph buildGraph(const std::vector<Threat>& threats, const Vec2& start, const Ve
       g.edges.push_back(Graph::Edge{a, b, re.site_a, re.site_b, EdgeKind::Voronoi});
     }
   }
-  if (have_voronoi && options.box_edges) {
+  if (box_ring) {
     addBoxEdges(nodes, &g);
   }
 

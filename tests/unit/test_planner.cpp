@@ -1131,6 +1131,33 @@ TEST_CASE("toJson: one line, parses, round-trips, names the constraint", "[plann
   CHECK(j["found"] == true);
 }
 
+TEST_CASE("Safe mode rounds a lone threat on the way by the box sides (no Voronoi edge to follow)", "[planner][graph]") {
+  // One threat (a pop-up with no other threat near) across the straight line: the paper's graph is
+  // start-target only and crosses it; the extended graph's box ring goes round it.
+  const std::vector<Threat> one{{Vec2(50, 50), 8.0}};
+  const PlannerConfig c; // safe, clearance 10 m
+  const Route r = plan(one, Vec2(0, 0), Vec2(100, 100), c);
+  REQUIRE(r.found);
+  CHECK(r.extras);
+  CHECK(r.violation == 0.0);
+  CHECK(r.min_clearance >= c.clearance - 1e-9);
+  CHECK(r.waypoints.size() > 2);
+  // The box is the discs, start and target grown by box_margin (20 m): [-20, 120]^2. The route
+  // leaves the start for a corner or a side point, never through the disc grown by the clearance.
+  for (const Vec2& w : r.waypoints) {
+    CHECK(w.x() >= -20.0 - 1e-9);
+    CHECK(w.x() <= 120.0 + 1e-9);
+  }
+  // Paper mode (no constraint) still crosses it: the extras are Safe mode's.
+  PlannerConfig paper = c;
+  paper.mode = CostMode::Paper;
+  const Route q = plan(one, Vec2(0, 0), Vec2(100, 100), paper);
+  REQUIRE(q.found);
+  CHECK(q.waypoints.size() == 2);
+  // Without threats nothing changes: the straight line.
+  CHECK(plan({}, Vec2(0, 0), Vec2(100, 100), c).waypoints.size() == 2);
+}
+
 TEST_CASE("routeVersion: stable, never 0, changes with every input that can change the route", "[planner]") {
   const Paper p = loadPaper();
   const PlannerConfig c;

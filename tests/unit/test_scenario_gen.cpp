@@ -405,13 +405,27 @@ TEST_CASE("pop-ups: add_threat events on the route ahead of the swarm, clear of 
       CHECK(r <= o.radius_max);
       CHECK(e.t >= 0.2 * first_arrival - 0.05);
       CHECK(e.t <= 0.6 * first_arrival + 0.05);
-      // On the route (the centre is rounded to 0.01 m).
-      const auto [centre_arc, off_route] = projectOnto(route.waypoints, e.threat.center);
+      // The reference flight: with the pop-ups before this one (it replans around them); the first
+      // one's is the flight without pop-ups, and its route the one planned above.
+      Scenario earlier = plain;
+      earlier.events.assign(s.events.begin(), s.events.begin() + static_cast<std::ptrdiff_t>(k));
+      const auto ref = k == 0 ? flight : tools::flyOffline(earlier);
+      std::vector<Vec2> flown = ref.report.routes.front().waypoints;
+      for (const auto& v : ref.report.routes) {
+        if (v.t <= e.t + 1e-9) {
+          flown = v.waypoints;
+        }
+      }
+      if (k == 0) {
+        CHECK(flown == route.waypoints);
+      }
+      // On the route the swarm flies then (the centre is rounded to 0.01 m).
+      const auto [centre_arc, off_route] = projectOnto(flown, e.threat.center);
       CHECK(off_route < 1.0);
       CHECK((s.target - e.threat.center).norm() >= r + rt);
       // The UAVs of the flight at the first tick at or after t.
       double tick = -1.0;
-      for (const auto& smp : flight.samples) {
+      for (const auto& smp : ref.samples) {
         if (smp.t >= e.t - 1e-9) {
           tick = smp.t;
           break;
@@ -422,36 +436,35 @@ TEST_CASE("pop-ups: add_threat events on the route ahead of the swarm, clear of 
       Vec2 centroid = Vec2::Zero();
       int count = 0;
       double front_arc = -std::numeric_limits<double>::infinity();
-      for (const auto& smp : flight.samples) {
+      for (const auto& smp : ref.samples) {
         if (smp.t != tick) {
           continue;
         }
         centroid += smp.position;
         ++count;
-        CHECK((smp.position - e.threat.center).norm() >= r + l); // not on top of (or next to) a UAV
-        front_arc = std::max(front_arc, projectOnto(route.waypoints, smp.position).first);
+        // Not on top of a UAV: every one a second of flight beyond the safety margin.
+        CHECK((smp.position - e.threat.center).norm() >= r + l + tools::kPopupClear * v);
+        front_arc = std::max(front_arc, projectOnto(flown, smp.position).first);
       }
       REQUIRE(count > 0);
       centroid /= count;
-      const double centroid_arc = projectOnto(route.waypoints, centroid).first;
+      const double centroid_arc = projectOnto(flown, centroid).first;
       CHECK(centroid_arc == Approx(info.popups[k].centroid_arc).margin(1e-6));
       // Ahead of the centroid and of the whole swarm along the route: r + l + 2 s x v beyond its front.
       CHECK(centre_arc > centroid_arc);
       CHECK(centre_arc - front_arc >= r + l + tools::kPopupLead * v - 0.05);
-    }
-    // At least min(3 s, window / 4) apart.
-    CHECK(s.events[1].t - s.events[0].t >= info.popup_separation - 1e-9);
-    CHECK(info.popup_separation ==
-          Approx(std::min(tools::kPopupSeparation, (info.popup_window_end - 0.2 * first_arrival) / 4.0)));
-    // In the way: a UAV of the flight without pop-ups (a swarm that does not replan) is inside each
-    // disc after it appeared.
-    for (const auto& e : s.events) {
+      // In the way: a UAV of that flight (a swarm that does not react to this pop-up) is inside
+      // the disc after it appeared.
       bool entered = false;
-      for (const auto& smp : flight.samples) {
+      for (const auto& smp : ref.samples) {
         entered = entered || (smp.t >= e.t && (smp.position - e.threat.center).norm() < e.threat.radius);
       }
       CHECK(entered);
     }
+    // At least min(3 s, window / 4) apart, in time order.
+    CHECK(s.events[1].t - s.events[0].t >= info.popup_separation - 1e-9);
+    CHECK(info.popup_separation ==
+          Approx(std::min(tools::kPopupSeparation, (info.popup_window_end - 0.2 * first_arrival) / 4.0)));
   }
 }
 

@@ -236,40 +236,74 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
   info.popup_window_end = t_hi;
   info.popup_separation = separation;
 
-  struct Placed {
-    Threat threat;
-    PopupInfo info;
-  };
-  std::vector<Placed> placed;
+  // Pop-up by pop-up, in time order: the n-th in the n-th of P equal slots of [t_lo, t_hi], placed
+  // against the flight with the earlier ones (which replans around them): its UAVs at the tick and
+  // the route the swarm flies then. The first is placed against the flight without pop-ups.
+  auto id = static_cast<std::uint32_t>(s.threats.size());
+  const double slot = (t_hi - t_lo) / static_cast<double>(p);
+  OfflineRun flight = run;
   for (int n = 0; n < p; ++n) {
+    if (n > 0) {
+      flight = flyOffline(s);
+    }
+    const auto& fs = flight.samples;
+    // The first tick at or after t (the event is in effect from there, within 1e-9 s): its samples.
+    auto tickAt = [&](double t, std::size_t& begin, std::size_t& end) {
+      begin = static_cast<std::size_t>(
+          std::lower_bound(fs.begin(), fs.end(), t - 1e-9, [](const world::TrajectorySample& a, double x) { return a.t < x; }) -
+          fs.begin());
+      end = begin;
+      while (end < fs.size() && fs[end].t == fs[begin].t) {
+        ++end;
+      }
+      return begin < fs.size();
+    };
+    // The route the swarm flies at time t: the newest version the flight had by then.
+    auto routeAt = [&](double t) -> const std::vector<Vec2>& {
+      const std::vector<Vec2>* w = &flight.report.routes.front().waypoints;
+      for (const auto& v : flight.report.routes) {
+        if (v.t <= t + 1e-9) {
+          w = &v.waypoints;
+        }
+      }
+      return *w;
+    };
+    const double a = t_lo + slot * n;
+    const double b = n + 1 == p ? t_hi : t_lo + slot * (n + 1);
+    const double earliest = info.popups.empty() ? a : std::max(a, info.popups.back().t + separation);
     bool done = false;
     for (int pass = 0; pass < 3 && !done; ++pass) {
       for (int draw = 0; draw < kPopupDraws && !done; ++draw) {
-        const double t = round1(rng.uniform(t_lo, t_hi));
+        const double t = round1(rng.uniform(a, b));
         const double r = std::clamp(round1(rng.uniform(o.radius_min, o.radius_max)), o.radius_min, o.radius_max);
-        bool apart_in_time = true;
-        for (const Placed& q : placed) {
-          apart_in_time = apart_in_time && std::abs(q.info.t - t) >= separation;
-        }
-        // The first tick at or after t: the event is in effect from there (within 1e-9 s).
-        const auto it = std::lower_bound(ticks.begin(), ticks.end(), t - 1e-9,
-                                         [](const Tick& k, double x) { return k.t < x; });
-        if (!apart_in_time || it == ticks.end()) {
+        std::size_t begin = 0, end = 0;
+        if (t < earliest - 1e-9 || !tickAt(t, begin, end)) {
           continue;
         }
-        const double ahead = r + l + kPopupLead * v + it->front;
-        if (it->s_c + ahead > route.length()) {
+        const Polyline here(routeAt(fs[begin].t));
+        Vec2 c = Vec2::Zero();
+        for (std::size_t k = begin; k < end; ++k) {
+          c += fs[k].position;
+        }
+        c /= static_cast<double>(end - begin);
+        const double s_c = here.project(c);
+        double front = 0.0;
+        for (std::size_t k = begin; k < end; ++k) {
+          front = std::max(front, here.project(fs[k].position) - s_c);
+        }
+        const double ahead = r + l + kPopupLead * v + front;
+        if (s_c + ahead > here.length()) {
           continue;
         }
         Threat th;
-        const Vec2 on_route = route.at(it->s_c + ahead);
+        const Vec2 on_route = here.at(s_c + ahead);
         th.center = Vec2(round2(on_route.x()), round2(on_route.y()));
         th.radius = r;
         double nearest_uav = std::numeric_limits<double>::infinity();
-        for (std::size_t k = it->begin; k < it->end; ++k) {
-          nearest_uav = std::min(nearest_uav, (samples[k].position - th.center).norm());
+        for (std::size_t k = begin; k < end; ++k) {
+          nearest_uav = std::min(nearest_uav, (fs[k].position - th.center).norm());
         }
-        if (nearest_uav < r + l) {
+        if (nearest_uav < r + l + kPopupClear * v) {
           continue;
         }
         if ((s.target - th.center).norm() < r + (pass < 2 ? l : 0.0) + rt) {
@@ -281,7 +315,7 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
         for (const Threat& other : s.threats) {
           apart = apart && (th.center - other.center).norm() - r - other.radius >= keep;
         }
-        for (const Placed& q : placed) {
+        for (const ThreatEvent& q : s.events) {
           apart = apart && (th.center - q.threat.center).norm() - r - q.threat.radius >= keep;
         }
         if (!apart && pass < 2) {
@@ -289,35 +323,29 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
         }
         PopupInfo pi;
         pi.t = t;
-        pi.tick_time = it->t;
-        pi.centroid_arc = it->s_c;
-        pi.front = it->front;
-        pi.centre_arc = it->s_c + ahead;
+        pi.tick_time = fs[begin].t;
+        pi.centroid_arc = s_c;
+        pi.front = front;
+        pi.centre_arc = s_c + ahead;
         pi.min_uav_distance = nearest_uav;
         pi.pass = pass;
-        placed.push_back(Placed{th, pi});
+        pi.id = ++id;
+        ThreatEvent ev;
+        ev.t = t;
+        ev.kind = ThreatEvent::Kind::Add;
+        ev.id = pi.id;
+        ev.threat = th;
+        s.events.push_back(ev);
+        info.popups.push_back(pi);
         done = true;
       }
     }
     if (!done) {
       throw GeneratorError("pop-up " + std::to_string(n + 1) + " of " + std::to_string(p) +
                            ": no place on the route ahead of the swarm in " + std::to_string(3 * kPopupDraws) +
-                           " draws (pop-up window " + fixed(t_lo, 1) + ".." + fixed(t_hi, 1) + " s, >= " +
-                           fixed(separation, 2) + " s apart, route " + fixed(route.length(), 1) +
-                           " m; try fewer --popups)");
+                           " draws (its slot " + fixed(a, 1) + ".." + fixed(b, 1) + " s, >= " + fixed(separation, 2) +
+                           " s after the one before; try fewer --popups)");
     }
-  }
-  std::stable_sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.info.t < b.info.t; });
-  auto id = static_cast<std::uint32_t>(s.threats.size());
-  for (Placed& q : placed) {
-    ThreatEvent ev;
-    ev.t = q.info.t;
-    ev.kind = ThreatEvent::Kind::Add;
-    ev.id = ++id;
-    ev.threat = q.threat;
-    s.events.push_back(ev);
-    q.info.id = ev.id;
-    info.popups.push_back(q.info);
   }
 }
 
@@ -626,7 +654,7 @@ std::string generatorHeader(const GeneratorOptions& o, const std::string& base_p
       (pass == 0 ? kept_gap : pass == 1 ? no_overlap : relaxed) += 1;
     }
     h << " s: on the route, r + l + " << num(kPopupLead) << " s x v ahead of the swarm's front\n";
-    h << "and >= r + l from its UAVs in the flight without them (first arrival " << fixed1(info.popup_free_time)
+    h << "and >= r + l + " << num(kPopupClear) << " s x v from its UAVs (each against the flight with the earlier ones; first arrival without them " << fixed1(info.popup_free_time)
       << " s; " << info.popup_free_end << " at " << fixed1(info.popup_free_mission_time) << " s);\n";
     h << kept_gap << " keep the gap to the other threats, " << no_overlap << " only no overlap, " << relaxed
       << " relaxed.\n";

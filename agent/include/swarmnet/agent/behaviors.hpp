@@ -127,9 +127,13 @@ Vec2 settleTerm(const Vec2& self, const Vec2& target, double inner, double outer
 /// Prioritised sum (Reynolds 1987, "prioritized acceleration allocation"): the weighted separation
 /// term, clamped to max_speed, takes the speed budget first; the weighted sum of the others
 /// (neighbour, threat, migration, path, settle) is clamped to what is left, max_speed -
-/// |separation|. Then the acceleration toward it, (desired - velocity) / response_time clamped to
+/// |separation|. Given the UAV's position `self` and the threats, the pulls (the weighted sum of
+/// neighbour, migration, path and settle) first yield to the threats (yieldToThreats: within a
+/// threat's radius + l, their part toward its centre is dropped), so that no pull cancels a
+/// threat's push. Then the acceleration toward it, (desired - velocity) / response_time clamped to
 /// max_accel. Fills desired_velocity and acceleration of `terms` from its term fields.
-void combineTerms(BehaviorTerms& terms, const Vec2& velocity, const BehaviorParams& p);
+void combineTerms(BehaviorTerms& terms, const Vec2& velocity, const BehaviorParams& p, const Vec2* self = nullptr,
+                  const std::vector<Threat>* threats = nullptr);
 
 /// The behaviour core of one UAV.
 ///

@@ -38,24 +38,29 @@
 //    (the arc length of the point of R nearest the UAV) - s_c, at least 0. The window
 //    [0.2 T, t_hi] ends at the last such tick with
 //      s_c + radius_min + l + kPopupLead v + f <= length(R) - radius_min - target_radius
-//    (no such tick: GeneratorError). Then pop-up by pop-up, from the same random stream right
-//    after the field's draws, each draw takes
-//      * t uniform in [0.2 T, t_hi], rounded to 0.1 s; refused when closer than
-//        min(kPopupSeparation = 3 s, (t_hi - 0.2 T) / (2 P)) to an earlier pop-up's t;
+//    (no such tick: GeneratorError). Then pop-up by pop-up n = 0..P-1, in time order, from the
+//    same random stream right after the field's draws, against the reference flight F_n: the
+//    scenario with pop-ups 0..n-1 flown by flyOffline() (which replans around them; F_0 is the
+//    flight above) and the route R_n(t) the swarm flies at t in it (the newest route version of
+//    F_n by then; R_0 = R). Each draw takes
+//      * t uniform in the n-th of P equal slots of [0.2 T, t_hi], rounded to 0.1 s; refused when
+//        earlier than the previous pop-up's t + min(kPopupSeparation = 3 s, (t_hi - 0.2 T) / (2 P));
 //      * r uniform in [radius_min, radius_max], 0.1 m steps (as the threats');
-//    and, at the first tick at or after t (when the event is in effect), puts the centre at the
-//    point of R at arc length s_c + A, A = r + l + kPopupLead x v + f (kPopupLead = 2 s,
-//    v = behavior.v), rounded to 0.01 m: on R (within 0.01 m), 2 s of flight beyond r + l ahead
-//    of the swarm's front. The draw is refused when s_c + A is beyond R's end or the centre is
-//    closer than
-//      * r + l to any UAV flying at that tick (in the flight without pop-ups),
+//    and, at the first tick of F_n at or after t (when the event is in effect), with c, s_c and f
+//    as above but along R_n(t), puts the centre at the point of R_n(t) at arc length s_c + A,
+//    A = r + l + kPopupLead x v + f (kPopupLead = 2 s, v = behavior.v), rounded to 0.01 m: on the
+//    route the swarm flies, 2 s of flight beyond r + l ahead of its front. The draw is refused
+//    when s_c + A is beyond the route's end or the centre is closer than
+//      * r + l + kPopupClear x v to any UAV flying at that tick of F_n (kPopupClear = 1 s: no UAV
+//        is within a second of the safety margin as it appears, also where the route bends back
+//        towards the swarm),
 //      * r + l + target_radius to the target,
 //      * gap, edge to edge, to any threat or earlier pop-up.
 //    After kPopupDraws = 2000 refused draws the last condition becomes "no overlap" (edge to edge
 //    >= 0) for 2000 more draws; then for 2000 more it is dropped and the target's becomes
 //    r + target_radius (the disc stays off the arrival region); PopupInfo::pass says which
-//    (0, 1, 2). None accepted: GeneratorError. The events are sorted by t (ties in draw order);
-//    world.duration is not changed.
+//    (0, 1, 2). None accepted: GeneratorError. So each pop-up is in the way of the swarm as it
+//    flies then (with the earlier pop-ups, replanned around); world.duration is not changed.
 // Random numbers: std::mt19937_64(seed), u = (x >> 11) * 2^-53 (the same on every platform).
 #include "swarmnet/scenario.hpp"
 
@@ -87,6 +92,8 @@ inline constexpr int kMaxThreats = 1000;
 inline constexpr int kMaxPopups = 10;
 /// [s] of flight at the migration speed v: how far beyond r + l ahead of the swarm's front a pop-up appears.
 inline constexpr double kPopupLead = 2.0;
+/// [s] of flight at v: every UAV is at least this far beyond r + l from a pop-up as it appears.
+inline constexpr double kPopupClear = 1.0;
 /// [s] wanted spacing of the pop-ups' times (less when the window is short for P of them).
 inline constexpr double kPopupSeparation = 3.0;
 /// Draws per pop-up and pass (gap, no overlap, relaxed) before the next pass or giving up.
