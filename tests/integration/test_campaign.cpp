@@ -135,6 +135,44 @@ TEST_CASE("campaign.sh: 2 seeds x 2 swarm sizes, entries equal the reports", "[c
   CHECK(count(svg, "class=\"dot success") == static_cast<std::size_t>(successes));
 }
 
+TEST_CASE("campaign.sh --popups: pop-ups on the route, replanned around, every run succeeds", "[campaign][replan]") {
+  // In one process (swarm-sim, byte-identical to the processes' lock-step flight). Each run has
+  // two pop-ups that the same swarm without replanning flies into; with replanning none is entered.
+  const std::string out = freshDir("campaign-popups");
+  const auto r = run("timeout -k 10 600 scripts/campaign.sh --seeds 1..3 --uavs 10,30 --popups 2 --engine sim --out '" +
+                     out + "' --no-build --build-dir '" SWARMNET_BUILD_DIR "'");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  const json c = readJson(out + "/campaign.json");
+  REQUIRE(c["runs"].size() == 6);
+  for (const json& e : c["runs"]) {
+    INFO(e.dump());
+    CHECK(e["popups"] == 2);
+    CHECK(e["success"] == true);
+    const std::string dir = e["run"].get<std::string>();
+    const json rep = readJson(dir + "/report.json");
+    CHECK(rep["threat_entries_total"] == 0);
+    CHECK(rep["collisions"] == 0);
+    // Both pop-ups replanned, each flown by every UAV at its tick.
+    REQUIRE(rep["replans"].size() == 2);
+    for (const json& p : rep["replans"]) {
+      CHECK(p["latency_ticks"] == 0);
+      CHECK(p["route_version"].is_number());
+    }
+    // Without replanning the pop-ups are entered.
+    const auto n = run(kBin + "swarm-sim --no-replan --scenario '" + dir + "/scenario.yaml' --out '" + dir + "/no-replan'");
+    CHECK(n.exit_code == 1);
+    const json nr = readJson(dir + "/no-replan/report.json");
+    CHECK(nr["threat_entries_total"].get<int>() > 0);
+    const int threats = e["threats"].get<int>(); // the scenario's own: 1..threats; pop-ups after
+    for (const json& h : nr["hits"]) {
+      if (h["kind"] == "threat_entry") {
+        CHECK(h["other_id"].get<int>() > threats); // only into the pop-ups
+      }
+    }
+  }
+}
+
 TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options with exit 2", "[campaign]") {
   const std::string script = "scripts/campaign.sh ";
   const std::vector<std::pair<std::string, std::string>> bad_script = {

@@ -114,6 +114,7 @@ Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::ve
 /// part of `separation` that points toward the threat's centre is removed (the sideways part
 /// stays). A crowd's pressure, which separation passes on with priority, then cannot shove a UAV
 /// into a threat disc; the neighbour that pushes feels the same repulsion and gives way instead.
+/// combineTerms() does the same to the sum of the pulls (neighbour, migration, path, settle).
 Vec2 yieldToThreats(const Vec2& separation, const Vec2& self, const std::vector<Threat>& threats,
                     const BehaviorParams& p);
 
