@@ -106,59 +106,30 @@ void writeBehavior(std::ostream& os, const BehaviorParams& b, const std::string&
   }
 }
 
-/// A route as a polyline parameterised by arc length.
-class Polyline {
- public:
-  explicit Polyline(std::vector<Vec2> points) : points_(std::move(points)) {
-    arc_.push_back(0.0);
-    for (std::size_t i = 1; i < points_.size(); ++i) {
-      arc_.push_back(arc_.back() + (points_[i] - points_[i - 1]).norm());
-    }
-  }
-  double length() const { return arc_.back(); }
-  /// Arc length of the point of the polyline nearest p (the first such point).
-  double project(const Vec2& p) const {
-    if (points_.size() < 2) {
-      return 0.0;
-    }
-    double best = std::numeric_limits<double>::infinity();
-    double best_arc = 0.0;
-    for (std::size_t i = 1; i < points_.size(); ++i) {
-      double u = 0.0;
-      const Vec2 q = closestPointOnSegment(p, points_[i - 1], points_[i], &u);
-      const double dist = (q - p).norm();
-      if (dist < best) {
-        best = dist;
-        best_arc = arc_[i - 1] + u * (arc_[i] - arc_[i - 1]);
-      }
-    }
-    return best_arc;
-  }
-  /// The point at arc length s (clamped to the ends).
-  Vec2 at(double s) const {
-    if (points_.size() < 2 || s <= 0.0) {
-      return points_.front();
-    }
-    for (std::size_t i = 1; i < points_.size(); ++i) {
-      if (s <= arc_[i]) {
-        const double seg = arc_[i] - arc_[i - 1];
-        const double u = seg > 0.0 ? (s - arc_[i - 1]) / seg : 0.0;
-        return points_[i - 1] + u * (points_[i] - points_[i - 1]);
-      }
-    }
-    return points_.back();
-  }
-
- private:
-  std::vector<Vec2> points_;
-  std::vector<double> arc_;
-};
 
 double effectiveSpacing(const GeneratorOptions& o, const Scenario& base) {
   return o.spacing > 0.0 ? o.spacing : base.behavior.desired_distance;
 }
 double effectiveClearance(const GeneratorOptions& o, const Scenario& base) {
   return o.clearance >= 0.0 ? o.clearance : base.planner.clearance;
+}
+
+/// The samples [begin, end) of one tick along `route`: s_c, the arc length of the point of the
+/// route nearest the UAVs' centroid, and the front f, how far (>= 0) the furthest UAV's nearest
+/// route point is ahead of it.
+std::pair<double, double> centroidAndFront(const Polyline& route, const std::vector<world::TrajectorySample>& samples,
+                                           std::size_t begin, std::size_t end) {
+  Vec2 c = Vec2::Zero();
+  for (std::size_t k = begin; k < end; ++k) {
+    c += samples[k].position;
+  }
+  c /= static_cast<double>(end - begin);
+  const double s_c = route.project(c).s;
+  double front = 0.0;
+  for (std::size_t k = begin; k < end; ++k) {
+    front = std::max(front, route.project(samples[k].position).s - s_c);
+  }
+  return {s_c, front};
 }
 
 /// Adds o.popups add_threat events to `s` (its field drawn and accepted, no events yet), drawing
@@ -202,16 +173,7 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
       ++j;
     }
     if (samples[i].t >= t_lo - 1e-9 && samples[i].t <= t_hi + 1e-9) {
-      Vec2 c = Vec2::Zero();
-      for (std::size_t k = i; k < j; ++k) {
-        c += samples[k].position;
-      }
-      c /= static_cast<double>(j - i);
-      const double s_c = route.project(c);
-      double front = 0.0;
-      for (std::size_t k = i; k < j; ++k) {
-        front = std::max(front, route.project(samples[k].position) - s_c);
-      }
+      const auto [s_c, front] = centroidAndFront(route, samples, i, j);
       ticks.push_back(Tick{samples[i].t, i, j, s_c, front});
     }
     i = j;
@@ -281,22 +243,13 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
           continue;
         }
         const Polyline here(routeAt(fs[begin].t));
-        Vec2 c = Vec2::Zero();
-        for (std::size_t k = begin; k < end; ++k) {
-          c += fs[k].position;
-        }
-        c /= static_cast<double>(end - begin);
-        const double s_c = here.project(c);
-        double front = 0.0;
-        for (std::size_t k = begin; k < end; ++k) {
-          front = std::max(front, here.project(fs[k].position) - s_c);
-        }
+        const auto [s_c, front] = centroidAndFront(here, fs, begin, end);
         const double ahead = r + l + kPopupLead * v + front;
         if (s_c + ahead > here.length()) {
           continue;
         }
         Threat th;
-        const Vec2 on_route = here.at(s_c + ahead);
+        const Vec2 on_route = here.pointAt(s_c + ahead);
         th.center = Vec2(round2(on_route.x()), round2(on_route.y()));
         th.radius = r;
         double nearest_uav = std::numeric_limits<double>::infinity();
