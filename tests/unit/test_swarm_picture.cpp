@@ -3,6 +3,8 @@
 #include "swarmnet/swarm_picture.hpp"
 #include "swarmnet/world/sim_world.hpp"
 
+#include "threat_events.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -13,22 +15,8 @@ using swarmnet::Vec2;
 using swarmnet::world::SimWorld;
 
 namespace {
-ThreatEvent addAt(double t, std::uint32_t id, Vec2 c, double r) {
-  ThreatEvent e;
-  e.t = t;
-  e.kind = ThreatEvent::Kind::Add;
-  e.id = id;
-  e.threat = {c, r};
-  return e;
-}
-ThreatEvent moveAt(double t, std::uint32_t id, Vec2 v) {
-  ThreatEvent e;
-  e.t = t;
-  e.kind = ThreatEvent::Kind::Move;
-  e.id = id;
-  e.velocity = v;
-  return e;
-}
+constexpr auto addAt = swarmnet::test::addThreat;
+constexpr auto moveAt = swarmnet::test::moveThreat;
 
 /// Two UAVs from (0, 0) and (0, 4) east at 2 m a step (dt 0.05); threat 1 far away, radius 4.
 Scenario twoEastbound(std::vector<ThreatEvent> events) {

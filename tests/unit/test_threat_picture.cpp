@@ -1,6 +1,8 @@
 // The live threat picture: events applied at their times, threats moving in closed form.
 #include "swarmnet/world/threat_picture.hpp"
 
+#include "threat_events.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <limits>
@@ -12,33 +14,13 @@ using swarmnet::Vec2;
 using swarmnet::world::ThreatPicture;
 
 namespace {
-ThreatEvent add(double t, std::uint32_t id, Vec2 c, double r) {
-  ThreatEvent e;
-  e.t = t;
-  e.kind = ThreatEvent::Kind::Add;
-  e.id = id;
-  e.threat = {c, r};
-  return e;
-}
-ThreatEvent remove(double t, std::uint32_t id) {
-  ThreatEvent e;
-  e.t = t;
-  e.kind = ThreatEvent::Kind::Remove;
-  e.id = id;
-  return e;
-}
-ThreatEvent move(double t, std::uint32_t id, Vec2 v) {
-  ThreatEvent e;
-  e.t = t;
-  e.kind = ThreatEvent::Kind::Move;
-  e.id = id;
-  e.velocity = v;
-  return e;
-}
+constexpr auto add = swarmnet::test::addThreat;
+constexpr auto removeAt = swarmnet::test::removeThreat;
+constexpr auto move = swarmnet::test::moveThreat;
 } // namespace
 
 TEST_CASE("threat picture: events take effect at their time, versions count them", "[threat_picture]") {
-  ThreatPicture f({{Vec2(0, 0), 10}, {Vec2(50, 0), 5}}, {add(5.0, 3, Vec2(20, 20), 4), remove(9.0, 1)});
+  ThreatPicture f({{Vec2(0, 0), 10}, {Vec2(50, 0), 5}}, {add(5.0, 3, Vec2(20, 20), 4), removeAt(9.0, 1)});
   REQUIRE(f.threats().size() == 2);
   CHECK(f.version() == 1);
   CHECK(f.pendingEvents() == 2);
@@ -114,9 +96,9 @@ TEST_CASE("threat picture: the picture does not depend on the steps it is asked 
 }
 
 TEST_CASE("threat picture: events that name no threat are refused", "[threat_picture]") {
-  CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {remove(1.0, 2)}), std::invalid_argument);
+  CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {removeAt(1.0, 2)}), std::invalid_argument);
   CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {add(1.0, 3, Vec2(5, 5), 1)}), std::invalid_argument);
-  CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {remove(2.0, 1), move(1.0, 1, Vec2(1, 0))}), std::invalid_argument);
+  CHECK_THROWS_AS(ThreatPicture({{Vec2(0, 0), 1}}, {removeAt(2.0, 1), move(1.0, 1, Vec2(1, 0))}), std::invalid_argument);
 }
 
 // ---- threatHistory: what the pictures draw ---------------------------------------------------------
@@ -139,7 +121,7 @@ TEST_CASE("threatHistory: added, removed and moving threats with their tracks", 
   // east at 1 m/s and is removed at 7 s; T4 appears at 4 s and moves west at 1 m/s from 8 s.
   const std::vector<ThreatEvent> events = {
       add(2.0, 3, Vec2(0, 0), 3),       move(2.0, 3, Vec2(1, 0)), move(3.0, 2, Vec2(0, 2)),
-      add(4.0, 4, Vec2(20, 20), 2),     move(5.0, 2, Vec2::Zero()), remove(7.0, 3),
+      add(4.0, 4, Vec2(20, 20), 2),     move(5.0, 2, Vec2::Zero()), removeAt(7.0, 3),
       move(8.0, 4, Vec2(-1, 0))};
   const auto h = threatHistory({{Vec2(100, 100), 5}, {Vec2(-10, 0), 4}}, events, 10.0);
   REQUIRE(h.size() == 3);
@@ -178,7 +160,7 @@ TEST_CASE("threatHistory: a threat that never moves is one point; later events d
   const std::vector<Threat> initial = {{Vec2(0, 0), 10}, {Vec2(50, 0), 5}, {Vec2(-50, 0), 5}};
   // T1 removed at 3 s; T4 added at 6 s; T2 starts moving at the end (10 s): no motion before it;
   // T3 moves and T5 appears after the end.
-  const std::vector<ThreatEvent> events = {remove(3.0, 1), add(6.0, 4, Vec2(5, 5), 1),
+  const std::vector<ThreatEvent> events = {removeAt(3.0, 1), add(6.0, 4, Vec2(5, 5), 1),
                                            move(10.0, 2, Vec2(3, 0)), move(11.0, 3, Vec2(1, 1)),
                                            add(12.0, 5, Vec2(9, 9), 1)};
   const auto h = threatHistory(initial, events, 10.0);
@@ -202,7 +184,7 @@ TEST_CASE("threatHistory: a threat that never moves is one point; later events d
 }
 
 TEST_CASE("threatHistory: ids skip a threat added and removed at the same time", "[threat_picture]") {
-  const auto h = threatHistory({{Vec2(0, 0), 1}}, {add(1.0, 2, Vec2(5, 0), 1), remove(1.0, 2), add(2.0, 3, Vec2(9, 0), 2)}, 5.0);
+  const auto h = threatHistory({{Vec2(0, 0), 1}}, {add(1.0, 2, Vec2(5, 0), 1), removeAt(1.0, 2), add(2.0, 3, Vec2(9, 0), 2)}, 5.0);
   REQUIRE(h.size() == 1); // T2 was never in a picture
   CHECK(h[0].id == 3);
   CHECK(h[0].t_appeared == 2.0);
@@ -302,7 +284,7 @@ TEST_CASE("SimWorld: a threat removed before the UAV gets there is not entered",
     Scenario s = eastbound({});
     s.threats.push_back({Vec2(30, 0), 2.0}); // threat 2, on the way
     if (removal >= 0) {
-      s.events = {remove(removal, 2)};
+      s.events = {removeAt(removal, 2)};
     }
     SimWorld w(s);
     return fly(w, 20).size();
