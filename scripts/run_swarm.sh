@@ -17,6 +17,9 @@ usage: scripts/run_swarm.sh SCENARIO [options]
   --cost MODE            planner cost mode: safe or paper (default: the scenario's)
   --start-order ORDER    normal (world, planner, agents 1..N) or reverse (agents N..1, planner, world)
   --no-planner           start no planner (agents fly on migration alone until one appears)
+  --secure [DIR]         DDS Security: every process authenticates with its own identity and may
+                         publish and subscribe only what its role does (scripts/make_security.sh;
+                         DIR: the material to use, default: made afresh in OUT/security)
   --no-replan            never replan when the threat picture changes (the scenario's events):
                          the swarm keeps the start's route, the agents still see the live threats
   --kill WHO@T           kill -9 WHO at simulated time T; WHO is a UAV id, 'planner' or 'world' (repeatable)
@@ -41,7 +44,7 @@ source "$root/scripts/lib.sh"
 
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
 scenario="" out="" mode="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
-order=normal planner=1 replan=1 loss="" grace="" faults=() per_process=1 cells=0 time_limit=
+order=normal planner=1 replan=1 secure=0 secure_dir="" loss="" grace="" faults=() per_process=1 cells=0 time_limit=
 # need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
 need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -56,6 +59,9 @@ while [ $# -gt 0 ]; do
     --start-order) need "$1" "normal or reverse" $# "${2-}"; order=$2; shift 2 ;;
     --no-planner) planner=0; shift ;;
     --no-replan) replan=0; shift ;;
+    --secure)
+      secure=1
+      if [ $# -ge 2 ] && [[ "$2" != --* ]] && [ -d "$2" ]; then secure_dir=$2; shift 2; else shift; fi ;;
     --kill|--restart|--pause|--resume) need "$1" "WHO@T" $# "${2-}"; faults+=("${1#--} $2"); shift 2 ;;
     --loss) need "$1" "packets per 1000" $# "${2-}"; loss=$2; shift 2 ;;
     --grace) need "$1" "seconds" $# "${2-}"; grace=$2; shift 2 ;;
@@ -128,6 +134,23 @@ else
   export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$root/config/cyclonedds-loopback.xml}
 fi
 
+# --secure: each process gets the base configuration and its role's security fragment.
+base_uri=$CYCLONEDDS_URI
+if [ "$secure" -eq 1 ]; then
+  if [ -z "$secure_dir" ]; then
+    secure_dir="$out/security"
+    rm -rf "$secure_dir"
+    bash "$root/scripts/make_security.sh" "$secure_dir" --uavs "$uavs" >"$out/logs/security.log" 2>&1 || {
+      cat "$out/logs/security.log" >&2; die "could not make the security material (see above)"; }
+  fi
+  secure_dir=$(cd "$secure_dir" && pwd)
+  [ -f "$secure_dir/world.xml" ] || die "--secure $secure_dir: no world.xml there (make it with scripts/make_security.sh)"
+fi
+# uri ROLE: the CYCLONEDDS_URI of a process of that role.
+uri() {
+  if [ "$secure" -eq 1 ]; then echo "$base_uri,file://$secure_dir/$1.xml"; else echo "$base_uri"; fi
+}
+
 jobs_pids=()   # fault injectors and restart jobs of this shell
 # Every process started writes its PID into $out/pids, so that restarted ones are stopped too.
 cleanup() {
@@ -172,18 +195,19 @@ agent_nice=0
 planner_args=()
 [ -n "$cost" ] && planner_args+=(--cost "$cost")
 start_world() {
-  "$bin/swarm-world" "${world_args[@]}" "${common[@]}" 2> >(tee "$out/logs/world.log" >&2) &
+  CYCLONEDDS_URI=$(uri world) "$bin/swarm-world" "${world_args[@]}" "${common[@]}" 2> >(tee "$out/logs/world.log" >&2) &
   world=$!
   echo "$world" >"$out/pids/world.pid"
 }
 # <name>.pid: the newest process of that name (what a fault acts on); <name>.<pid>.pid: every one.
 start_planner() {
-  "$bin/swarm-planner" "${planner_args[@]}" "${common[@]}" 2>>"$out/logs/planner.log" &
+  CYCLONEDDS_URI=$(uri planner) "$bin/swarm-planner" "${planner_args[@]}" "${common[@]}" 2>>"$out/logs/planner.log" &
   echo $! >"$out/pids/planner.$!.pid"
   echo $! >"$out/pids/planner.pid"
 }
 start_agent() {
-  nice -n "$agent_nice" "$bin/swarm-agent" --id "$1" "${agent_args[@]}" "${common[@]}" 2>>"$out/logs/agent-$1.log" &
+  CYCLONEDDS_URI=$(uri "agent-$1") nice -n "$agent_nice" "$bin/swarm-agent" --id "$1" "${agent_args[@]}" "${common[@]}" \
+    2>>"$out/logs/agent-$1.log" &
   echo $! >"$out/pids/agent-$1.$!.pid"
   echo $! >"$out/pids/agent-$1.pid"
 }
@@ -192,7 +216,8 @@ start_agent() {
 start_agents() {
   local a=$1 b=$2 id
   if [ "$a" -eq "$b" ] && [ "$per_process" -eq 1 ]; then start_agent "$a"; return; fi
-  nice -n "$agent_nice" "$bin/swarm-agent" --ids "$a-$b" "${agent_args[@]}" "${common[@]}" 2>>"$out/logs/agent-$a-$b.log" &
+  CYCLONEDDS_URI=$(uri "agent-$a") nice -n "$agent_nice" "$bin/swarm-agent" --ids "$a-$b" "${agent_args[@]}" "${common[@]}" \
+    2>>"$out/logs/agent-$a-$b.log" &
   echo $! >"$out/pids/agent-$a-$b.$!.pid"
   for ((id = a; id <= b; id++)); do echo $! >"$out/pids/agent-$id.pid"; done
 }
@@ -233,12 +258,12 @@ for f in "${faults[@]}"; do
   fi
   if [ "$what" = kill ] || [ "$what" = pause ] || [ "$what" = resume ]; then
     case "$what" in kill) sig=9 ;; pause) sig=19 ;; resume) sig=18 ;; esac
-    "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" --pid-file "$pidfile" --signal "$sig" "${common[@]}" \
+    CYCLONEDDS_URI=$(uri fault) "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" --pid-file "$pidfile" --signal "$sig" "${common[@]}" \
       2>>"$out/logs/faults.log" &
     jobs_pids+=($!)
   else
     (
-      "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" "${common[@]}" 2>>"$out/logs/faults.log" || exit 0
+      CYCLONEDDS_URI=$(uri fault) "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" "${common[@]}" 2>>"$out/logs/faults.log" || exit 0
       if [ "$who" = planner ]; then start_planner; else start_agent "$who"; fi
       wait
     ) &

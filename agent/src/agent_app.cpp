@@ -100,8 +100,8 @@ struct Shared {
         batched(opt.ids.size() > 1 && !opt.cells),
         pp(batched ? dds::withWriteBatch(opt.dds) : opt.dds),
         topics(pp, lease),
-        w_cmd(pp, topics.command, qos::commandWriter(lease)),
-        w_req(pp, topics.slot_request, qos::claimWriter(lease)),
+        w_cmd(pp, topics.command(), qos::commandWriter(lease)),
+        w_req(pp, topics.slot_request(), qos::claimWriter(lease)),
         g_stop(pp),
         ws(pp),
         cells(opt.cells),
@@ -165,9 +165,9 @@ struct Shared {
   struct SharedIo {
     explicit SharedIo(Shared& s)
         : pub(s.pp, dds::Qos().partition({interest::kOnePartition})),
-          w(pub, s.topics.uav_state, qos::neighbourState()),
+          w(pub, s.topics.uav_state(), qos::neighbourState()),
           sub(s.pp, dds::Qos().partition({interest::kOnePartition})),
-          r(sub, s.topics.uav_state, qos::neighbourState()),
+          r(sub, s.topics.uav_state(), qos::neighbourState()),
           c(r.get()) {}
     dds::Publisher pub;
     dds::Writer<swarmnet_msg_UavState> w;
@@ -205,7 +205,7 @@ struct Pilot {
     CellIo(Shared& s, const std::string& write_in, const std::vector<std::string>& read_in, NearFilter* near)
         : pub(s.pp, dds::Qos().partition({write_in})),
           // No dispose when this writer goes for the next cell's: the UAV is not gone.
-          w(pub, s.topics.uav_state, qos::neighbourState()),
+          w(pub, s.topics.uav_state(), qos::neighbourState()),
           sub(s.pp, dds::Qos().partition(read_in)),
           topic(filtered(s, near)),
           r(sub, topic, qos::neighbourState()),
@@ -725,11 +725,11 @@ struct AgentApp::Impl {
   Impl(AgentOptions o, std::shared_ptr<spdlog::logger> l)
       : opt(std::move(o)),
         sh(opt, std::move(l)),
-        r_mission(sh.pp, sh.topics.mission, qos::mission()),
-        r_route(sh.pp, sh.topics.route, qos::route()),
-        r_status(sh.pp, sh.topics.status, qos::status()),
-        r_grant(sh.pp, sh.topics.slot_grant, qos::grant()),
-        r_picture(sh.pp, sh.topics.picture, qos::picture()),
+        r_mission(sh.pp, sh.topics.mission(), qos::mission()),
+        r_route(sh.pp, sh.topics.route(), qos::route()),
+        r_status(sh.pp, sh.topics.status(), qos::status()),
+        r_grant(sh.pp, sh.topics.slot_grant(), qos::grant()),
+        r_picture(sh.pp, sh.topics.picture(), qos::picture()),
         c_mission(r_mission.get()),
         c_route(r_route.get()),
         c_status(r_status.get()),

@@ -29,17 +29,16 @@ dds::Qos grant() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keep
 
 namespace swarmnet::dds {
 
-SwarmTopics::SwarmTopics(const Participant& pp, dds_duration_t lease)
-    : mission(pp, qos::mission()),
-      route(pp, qos::route()),
-      uav_state(pp, qos::state(lease)),
-      command(pp, qos::command(lease)),
-      world_state(pp, qos::state(lease)),
-      hit(pp, qos::event()),
-      status(pp, qos::status()),
-      slot_request(pp, qos::claim(lease)),
-      slot_grant(pp, qos::grant()),
-      fault(pp, qos::event()),
-      picture(pp, qos::picture()) {}
+const Topic<swarmnet_msg_Mission>& SwarmTopics::mission() { return get(mission_, qos::mission()); }
+const Topic<swarmnet_msg_Route>& SwarmTopics::route() { return get(route_, qos::route()); }
+const Topic<swarmnet_msg_UavState>& SwarmTopics::uav_state() { return get(uav_state_, qos::state(lease_)); }
+const Topic<swarmnet_msg_SteeringCommand>& SwarmTopics::command() { return get(command_, qos::command(lease_)); }
+const Topic<swarmnet_msg_WorldUavState>& SwarmTopics::world_state() { return get(world_state_, qos::state(lease_)); }
+const Topic<swarmnet_msg_HitEvent>& SwarmTopics::hit() { return get(hit_, qos::event()); }
+const Topic<swarmnet_msg_SwarmStatus>& SwarmTopics::status() { return get(status_, qos::status()); }
+const Topic<swarmnet_msg_SlotRequest>& SwarmTopics::slot_request() { return get(slot_request_, qos::claim(lease_)); }
+const Topic<swarmnet_msg_SlotGrant>& SwarmTopics::slot_grant() { return get(slot_grant_, qos::grant()); }
+const Topic<swarmnet_msg_FaultEvent>& SwarmTopics::fault() { return get(fault_, qos::event()); }
+const Topic<swarmnet_msg_ThreatPicture>& SwarmTopics::picture() { return get(picture_, qos::picture()); }
 
 } // namespace swarmnet::dds

@@ -37,8 +37,8 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
   using namespace swarmnet;
   dds::Participant pp(dds);
   dds::SwarmTopics topics(pp, qos::kDefaultLease);
-  dds::Reader<swarmnet_msg_SwarmStatus> r_status(pp, topics.status, qos::status());
-  dds::Writer<swarmnet_msg_FaultEvent> w_fault(pp, topics.fault, qos::event());
+  dds::Reader<swarmnet_msg_SwarmStatus> r_status(pp, topics.status(), qos::status());
+  dds::Writer<swarmnet_msg_FaultEvent> w_fault(pp, topics.fault(), qos::event());
   dds::ReadCondition c_status(r_status.get());
   dds::GuardCondition g_stop(pp);
   dds::WaitSet ws(pp);

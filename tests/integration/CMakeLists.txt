@@ -43,3 +43,10 @@ add_executable(integration_campaign test_campaign.cpp)
 target_link_libraries(integration_campaign PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_campaign swarm-world swarm-planner swarm-agent swarm-fault swarm-scenario swarm-campaign)
 swarmnet_integration_tests(integration_campaign "integration" 900)
+
+# DDS Security (scripts/make_security.sh, run_swarm.sh --secure): what a participant without
+# credentials, or with another role's, can and cannot do; the wire (tcpdump, when root).
+add_executable(integration_security test_security.cpp)
+target_link_libraries(integration_security PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
+add_dependencies(integration_security swarm-world swarm-planner swarm-agent swarm-fault)
+swarmnet_integration_tests(integration_security "integration;security" 300)

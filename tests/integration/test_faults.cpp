@@ -352,7 +352,7 @@ TEST_CASE("the status topic tells a monitor of the loss as it happens", "[fault]
   // A monitor on the bus, as a user's would be: the swarm status, read while the run goes on.
   dds::Participant pp(dds::DomainOptions{static_cast<std::uint32_t>(domain.id()), ""});
   dds::SwarmTopics topics(pp, qos::kDefaultLease);
-  dds::Reader<swarmnet_msg_SwarmStatus> status(pp, topics.status, qos::status());
+  dds::Reader<swarmnet_msg_SwarmStatus> status(pp, topics.status(), qos::status());
   dds::ReadCondition cond(status.get());
   dds::WaitSet ws(pp);
   ws.attach(cond.get(), 1);

@@ -2,6 +2,8 @@
 // The system's topics: generated C type <-> descriptor and topic name. See docs/architecture.md.
 #include "swarmnet/dds.hpp"
 
+#include <optional>
+
 #include "FaultEvent.h"
 #include "HitEvent.h"
 #include "Mission.h"
@@ -33,20 +35,45 @@ SWARMNET_TOPIC(swarmnet_msg_SlotGrant, "swarmnet_slot_grant")
 SWARMNET_TOPIC(swarmnet_msg_FaultEvent, "swarmnet_fault_event")
 SWARMNET_TOPIC(swarmnet_msg_ThreatPicture, "swarmnet_threat_picture")
 
-/// Every topic of the system, created once per participant with its named QoS (qos.hpp).
-struct SwarmTopics {
-  SwarmTopics(const Participant& pp, dds_duration_t lease);
-  Topic<swarmnet_msg_Mission> mission;
-  Topic<swarmnet_msg_Route> route;
-  Topic<swarmnet_msg_UavState> uav_state;
-  Topic<swarmnet_msg_SteeringCommand> command;
-  Topic<swarmnet_msg_WorldUavState> world_state;
-  Topic<swarmnet_msg_HitEvent> hit;
-  Topic<swarmnet_msg_SwarmStatus> status;
-  Topic<swarmnet_msg_SlotRequest> slot_request;
-  Topic<swarmnet_msg_SlotGrant> slot_grant;
-  Topic<swarmnet_msg_FaultEvent> fault;
-  Topic<swarmnet_msg_ThreatPicture> picture;
+/// Every topic of the system, each created on first use, once per participant, with its named QoS
+/// (qos.hpp). On first use only: under DDS Security a participant may create only the topics its
+/// permissions let it publish or subscribe (scripts/make_security.sh).
+class SwarmTopics {
+ public:
+  SwarmTopics(const Participant& pp, dds_duration_t lease) : pp_(&pp), lease_(lease) {}
+  const Topic<swarmnet_msg_Mission>& mission();
+  const Topic<swarmnet_msg_Route>& route();
+  const Topic<swarmnet_msg_UavState>& uav_state();
+  const Topic<swarmnet_msg_SteeringCommand>& command();
+  const Topic<swarmnet_msg_WorldUavState>& world_state();
+  const Topic<swarmnet_msg_HitEvent>& hit();
+  const Topic<swarmnet_msg_SwarmStatus>& status();
+  const Topic<swarmnet_msg_SlotRequest>& slot_request();
+  const Topic<swarmnet_msg_SlotGrant>& slot_grant();
+  const Topic<swarmnet_msg_FaultEvent>& fault();
+  const Topic<swarmnet_msg_ThreatPicture>& picture();
+
+ private:
+  template <typename T>
+  const Topic<T>& get(std::optional<Topic<T>>& t, const Qos& qos) {
+    if (!t) {
+      t.emplace(*pp_, qos);
+    }
+    return *t;
+  }
+  const Participant* pp_;
+  dds_duration_t lease_;
+  std::optional<Topic<swarmnet_msg_Mission>> mission_;
+  std::optional<Topic<swarmnet_msg_Route>> route_;
+  std::optional<Topic<swarmnet_msg_UavState>> uav_state_;
+  std::optional<Topic<swarmnet_msg_SteeringCommand>> command_;
+  std::optional<Topic<swarmnet_msg_WorldUavState>> world_state_;
+  std::optional<Topic<swarmnet_msg_HitEvent>> hit_;
+  std::optional<Topic<swarmnet_msg_SwarmStatus>> status_;
+  std::optional<Topic<swarmnet_msg_SlotRequest>> slot_request_;
+  std::optional<Topic<swarmnet_msg_SlotGrant>> slot_grant_;
+  std::optional<Topic<swarmnet_msg_FaultEvent>> fault_;
+  std::optional<Topic<swarmnet_msg_ThreatPicture>> picture_;
 };
 
 /// [s] -> the DDS duration of a liveliness lease.
