@@ -420,7 +420,7 @@ struct Pilot {
       return;
     }
     const std::string reason = g.reason != nullptr ? g.reason : "refused";
-    const bool held = reason.find("held by a live agent") != std::string::npos;
+    const bool held = g.refusal == swarmnet_msg_SLOT_HELD; // the code decides, not the text
     if (held && requested_id != 0) {
       // The holder may be a killed agent whose lease has not run out yet: ask again for a while.
       const auto now = Clock::now();

@@ -26,9 +26,10 @@ bool SlotAuthority::available(std::uint32_t id) const {
   return st == UavStatus::Waiting || st == UavStatus::Absent || sim_.reclaimable(id);
 }
 
-SlotAuthority::Decision SlotAuthority::refuse(std::uint64_t nonce, std::string reason) const {
+SlotAuthority::Decision SlotAuthority::refuse(std::uint64_t nonce, Refusal why, std::string reason) const {
   Decision d;
   d.nonce = nonce;
+  d.refusal = why;
   d.reason = std::move(reason);
   return d;
 }
@@ -48,14 +49,14 @@ SlotAuthority::Decision SlotAuthority::request(const Request& r) {
   if (r.requested_id != 0) {
     const std::uint32_t want = r.requested_id;
     if (want > n) {
-      return refuse(r.nonce, "UAV id " + std::to_string(want) + " is not in the mission (it has UAVs 1.." +
+      return refuse(r.nonce, Refusal::UnknownId, "UAV id " + std::to_string(want) + " is not in the mission (it has UAVs 1.." +
                                  std::to_string(n) + ")");
     }
     if (holder_[want - 1] != 0) {
-      return refuse(r.nonce, "UAV id " + std::to_string(want) + " is held by a live agent");
+      return refuse(r.nonce, Refusal::Held, "UAV id " + std::to_string(want) + " is held by a live agent");
     }
     if (!available(want)) {
-      return refuse(r.nonce, "UAV id " + std::to_string(want) + " is out of the mission (lost at t = " +
+      return refuse(r.nonce, Refusal::OutOfMission, "UAV id " + std::to_string(want) + " is out of the mission (lost at t = " +
                                  fmt::format("{:.2f}", sim_.lostTime(want)) + " s, grace period over)");
     }
     id = want;
@@ -71,7 +72,7 @@ SlotAuthority::Decision SlotAuthority::request(const Request& r) {
       }
     }
     if (id == 0) {
-      return refuse(r.nonce, "no free slot: all " + std::to_string(n) + " UAV slots are held or out of the mission");
+      return refuse(r.nonce, Refusal::NoneFree, "no free slot: all " + std::to_string(n) + " UAV slots are held or out of the mission");
     }
   }
   holder_[id - 1] = r.nonce;

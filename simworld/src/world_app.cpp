@@ -42,6 +42,17 @@ swarmnet_msg_UavStatus toMsg(UavStatus s) {
   return swarmnet_msg_UAV_LOST;
 }
 
+swarmnet_msg_SlotRefusal toMsg(SlotAuthority::Refusal r) {
+  switch (r) {
+    case SlotAuthority::Refusal::None: return swarmnet_msg_SLOT_GRANTED;
+    case SlotAuthority::Refusal::UnknownId: return swarmnet_msg_SLOT_UNKNOWN_ID;
+    case SlotAuthority::Refusal::Held: return swarmnet_msg_SLOT_HELD;
+    case SlotAuthority::Refusal::OutOfMission: return swarmnet_msg_SLOT_OUT_OF_MISSION;
+    case SlotAuthority::Refusal::NoneFree: return swarmnet_msg_SLOT_NONE_FREE;
+  }
+  return swarmnet_msg_SLOT_NONE_FREE;
+}
+
 } // namespace
 
 struct WorldApp::Impl {
@@ -195,6 +206,7 @@ struct WorldApp::Impl {
     g.run_id = run_id;
     g.id = d.granted ? d.id : 0;
     g.granted = d.granted;
+    g.refusal = toMsg(d.refusal);
     std::string text = d.reason;
     g.reason = const_cast<char*>(text.c_str());
     w_grant.write(g);

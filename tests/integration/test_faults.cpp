@@ -220,12 +220,14 @@ TEST_CASE("a pop-up while the planner is down: the replan comes when it is back"
 TEST_CASE("an agent restarted after a pop-up gets the newest threat picture and route", "[fault][restart][replan]") {
   DomainLease domain;
   const auto out = freshDir("fault-restart-replan");
-  const auto res = runSwarm("scenarios/paper2012-popup.yaml", out, domain.id(), "--kill 4@4 --restart 4@4.5 --grace 100");
+  // Killed after the replan (at t = 3 s the swarm turns back south): its airframe, held at a hover
+  // and invisible to the others while its agent is gone, is then behind the swarm, not in its way.
+  const auto res = runSwarm("scenarios/paper2012-popup.yaml", out, domain.id(), "--kill 4@6 --restart 4@6.5 --grace 100");
   INFO(res.output);
   REQUIRE(res.exit_code == 0);
   const auto r = readJson(out + "/report.json");
   checkAllArrivedSafely(r);
-  CHECK(uav(r, 4)["lost_time_s"].get<double>() >= 4.0);
+  CHECK(uav(r, 4)["lost_time_s"].get<double>() >= 6.0);
   REQUIRE(r["routes"].size() == 2);
   char hex[16];
   std::snprintf(hex, sizeof hex, "%#010x", r["routes"][1]["version"].get<std::uint32_t>());

@@ -74,6 +74,29 @@ TEST_CASE("secure paper mission: every process with its own identity, the same f
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
+TEST_CASE("secure mission with an agent killed: lost within the lease, the rest arrive", "[security][fault]") {
+  DomainLease domain;
+  const auto dir = freshDir("security-kill");
+  makeSecurity(dir + "/sec");
+  const auto res = runSwarm(kPaper, dir + "/run", domain.id(), "--secure " + dir + "/sec --kill 4@4");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto r = readJson(dir + "/run/report.json");
+  CHECK(r["arrived_count"] == 9);
+  CHECK(r["threat_entries_total"] == 0);
+  CHECK(r["collisions"] == 0);
+  CHECK(r["uavs"][3]["status"] == "lost");
+  CHECK(r["uavs"][3]["lost_time_s"].get<double>() >= 4.0);
+  bool detected = false;
+  for (const auto& f : r["faults"]) {
+    if (f["kind"] == "kill" && f["uav_id"] == 4) {
+      detected = f["detection_delay_s"].is_number() && f["detection_delay_s"].get<double>() <= 1.5;
+    }
+  }
+  CHECK(detected); // the fault injector (role "fault") told the world, over the secure domain
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
 TEST_CASE("a participant without credentials gets nothing of a secure run and changes nothing", "[security]") {
   DomainLease domain;
   const auto dir = freshDir("security-intruder");

@@ -62,12 +62,15 @@ void checkGranted(const SlotAuthority::Decision& d, std::uint64_t nonce, std::ui
   CHECK(d.granted);
   CHECK(d.id == id);
   CHECK(d.reason.empty());
+  CHECK(d.refusal == SlotAuthority::Refusal::None);
 }
 
-void checkRefused(const SlotAuthority::Decision& d, std::uint64_t nonce, const std::string& reason) {
+void checkRefused(const SlotAuthority::Decision& d, std::uint64_t nonce, SlotAuthority::Refusal why,
+                  const std::string& reason) {
   CHECK(d.nonce == nonce);
   CHECK_FALSE(d.granted);
   CHECK(d.id == 0);
+  CHECK(d.refusal == why); // what the agent decides by
   CHECK(d.reason == reason);
 }
 
@@ -98,14 +101,14 @@ TEST_CASE("slot authority: id 0 gets the lowest free slot", "[slot_authority]") 
 TEST_CASE("slot authority: a second agent asking for a held id is refused", "[slot_authority]") {
   Fixture f;
   checkGranted(f.slots.request(Request{0x11, 3, 0}), 0x11, 3);
-  checkRefused(f.slots.request(Request{0x22, 3, 0}), 0x22, "UAV id 3 is held by a live agent");
+  checkRefused(f.slots.request(Request{0x22, 3, 0}), 0x22, SlotAuthority::Refusal::Held, "UAV id 3 is held by a live agent");
   // Asking again (a higher attempt) changes nothing while the holder lives; the holder keeps it.
-  checkRefused(f.slots.request(Request{0x22, 3, 5}), 0x22, "UAV id 3 is held by a live agent");
+  checkRefused(f.slots.request(Request{0x22, 3, 5}), 0x22, SlotAuthority::Refusal::Held, "UAV id 3 is held by a live agent");
   CHECK(f.slots.holder(3) == 0x11);
   CHECK_FALSE(f.slots.slotOf(0x22));
   // Also once the run is on.
   f.start();
-  checkRefused(f.slots.request(Request{0x22, 3, 6}), 0x22, "UAV id 3 is held by a live agent");
+  checkRefused(f.slots.request(Request{0x22, 3, 6}), 0x22, SlotAuthority::Refusal::Held, "UAV id 3 is held by a live agent");
 }
 
 TEST_CASE("slot authority: the same agent asking again gets the same grant", "[slot_authority]") {
@@ -126,8 +129,8 @@ TEST_CASE("slot authority: the same agent asking again gets the same grant", "[s
 
 TEST_CASE("slot authority: ids out of range are refused", "[slot_authority]") {
   Fixture f;
-  checkRefused(f.slots.request(Request{0x11, 4, 0}), 0x11, "UAV id 4 is not in the mission (it has UAVs 1..3)");
-  checkRefused(f.slots.request(Request{0x11, 4000000000u, 0}), 0x11,
+  checkRefused(f.slots.request(Request{0x11, 4, 0}), 0x11, SlotAuthority::Refusal::UnknownId, "UAV id 4 is not in the mission (it has UAVs 1..3)");
+  checkRefused(f.slots.request(Request{0x11, 4000000000u, 0}), 0x11, SlotAuthority::Refusal::UnknownId,
                "UAV id 4000000000 is not in the mission (it has UAVs 1..3)");
   CHECK_FALSE(f.slots.slotOf(0x11));
 }
@@ -137,9 +140,9 @@ TEST_CASE("slot authority: no free slot when all are taken", "[slot_authority]")
   for (std::uint64_t nonce : {0x11u, 0x22u, 0x33u}) {
     REQUIRE(f.slots.request(Request{nonce, 0, 0}).granted);
   }
-  checkRefused(f.slots.request(Request{0x44, 0, 0}), 0x44, "no free slot: all 3 UAV slots are held or out of the mission");
+  checkRefused(f.slots.request(Request{0x44, 0, 0}), 0x44, SlotAuthority::Refusal::NoneFree, "no free slot: all 3 UAV slots are held or out of the mission");
   f.start();
-  checkRefused(f.slots.request(Request{0x44, 0, 1}), 0x44, "no free slot: all 3 UAV slots are held or out of the mission");
+  checkRefused(f.slots.request(Request{0x44, 0, 1}), 0x44, SlotAuthority::Refusal::NoneFree, "no free slot: all 3 UAV slots are held or out of the mission");
 }
 
 TEST_CASE("slot authority: a holder that leaves before the start frees its slot", "[slot_authority]") {
@@ -187,9 +190,9 @@ TEST_CASE("slot authority: a lost UAV is reclaimed within the grace period, refu
     REQUIRE(f.lose(0x22));
     f.steps(11); // 1.1 s
     REQUIRE_FALSE(f.sim.reclaimable(2));
-    checkRefused(f.slots.request(Request{0x44, 2, 0}), 0x44,
+    checkRefused(f.slots.request(Request{0x44, 2, 0}), 0x44, SlotAuthority::Refusal::OutOfMission,
                  "UAV id 2 is out of the mission (lost at t = 0.30 s, grace period over)");
-    checkRefused(f.slots.request(Request{0x44, 0, 0}), 0x44,
+    checkRefused(f.slots.request(Request{0x44, 0, 0}), 0x44, SlotAuthority::Refusal::NoneFree,
                  "no free slot: all 3 UAV slots are held or out of the mission");
     CHECK(f.slots.takeJoins().empty());
   }

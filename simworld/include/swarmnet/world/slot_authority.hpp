@@ -33,12 +33,16 @@ class SlotAuthority {
     std::uint32_t attempt = 0;      ///< how often it asked again after a refusal (not used to decide)
   };
 
+  /// Why a request was refused (idl/Slot.idl SlotRefusal).
+  enum class Refusal { None, UnknownId, Held, OutOfMission, NoneFree };
+
   /// The answer to a request (the SlotGrant sample to write).
   struct Decision {
     std::uint64_t nonce = 0;
     bool granted = false;
     std::uint32_t id = 0;     ///< the UAV granted (0 when refused)
     std::string reason;       ///< why refused (empty when granted)
+    Refusal refusal = Refusal::None;
     bool repeat = false;      ///< granted: the agent held it already (the same answer again, nothing new)
     bool automatic = false;   ///< granted: the agent asked for any free slot (id 0)
   };
@@ -75,7 +79,7 @@ class SlotAuthority {
  private:
   /// Unheld and, once the run is on, never flown or reclaimable.
   bool available(std::uint32_t id) const;
-  Decision refuse(std::uint64_t nonce, std::string reason) const;
+  Decision refuse(std::uint64_t nonce, Refusal why, std::string reason) const;
 
   const SimWorld& sim_;
   bool running_ = false;
