@@ -122,6 +122,10 @@ struct Shared {
   bool filter; ///< neighbour states through a content filter around the UAV
   DroppedSamples dropped{log};
   std::uint64_t peer_samples = 0;  ///< neighbour states taken (all UAVs of the process)
+  /// Neighbour states that did not come: a gap of one or two ticks in a neighbour's states heard
+  /// on (a longer one is a neighbour out of range, whom the content filter keeps out).
+  std::uint64_t peer_missed = 0;
+  std::uint64_t peer_heard = 0;
   std::uint64_t world_samples = 0; ///< world states taken
   std::uint64_t status_samples = 0;
   /// The world's states of this process's UAVs: one reader, a content filter on the id range
@@ -263,6 +267,7 @@ struct Pilot {
   double t = 0.0;
   std::int64_t last_commanded = -1;
   std::uint64_t state_tick = 0; ///< tick of the newest own world state
+  std::vector<std::uint64_t> peer_tick; ///< [id - 1] newest tick heard of each neighbour (0: none)
   std::uint64_t waiting_tick = UINT64_MAX;
   Clock::time_point waiting_since{};
   swarmnet_msg_SteeringCommand last_cmd{};
@@ -459,6 +464,7 @@ struct Pilot {
     finished = false;
     barrier.start(run_id, id, mission->clock); // no own state, no neighbours' states (the status is kept)
     state_tick = 0;
+    peer_tick.assign(mission->uavs.size(), 0);
     last_commanded = -1;
     position = mission->uavs[id - 1];
     velocity = Vec2::Zero();
@@ -600,6 +606,16 @@ struct Pilot {
     }
     if (m.run_id != run_id || m.phase != swarmnet_msg_AGENT_FLYING) {
       return;
+    }
+    if (m.id >= 1 && m.id <= peer_tick.size()) {
+      std::uint64_t& last = peer_tick[m.id - 1];
+      if (m.tick > last) {
+        if (last != 0 && m.tick - last - 1 <= 2) {
+          s.peer_missed += m.tick - last - 1;
+        }
+        last = m.tick;
+        ++s.peer_heard;
+      }
     }
     if (const auto older = barrier.onPeerState(m.id, {m.tick, {m.x, m.y}, {m.vx, m.vy}})) {
       dropSample("neighbour state: " + *older);
@@ -1011,6 +1027,8 @@ struct AgentApp::Impl {
     sh.log->info("samples taken: peers {}, world {}, status {} over {} ticks ({} UAVs, {:.2f} s)", sh.peer_samples,
                  sh.world_samples, sh.status_samples, ticks, pilots.size(),
                  std::chrono::duration<double>(Clock::now() - since).count());
+    sh.log->info("neighbour states missed: {} of {} (gaps of one or two ticks)", sh.peer_missed,
+                 sh.peer_missed + sh.peer_heard);
   }
 };
 

@@ -1,5 +1,7 @@
 #include "swarmnet/dds.hpp"
 
+#include <dds/ddsc/dds_statistics.h>
+
 #include <cstdlib>
 
 namespace swarmnet::dds {
@@ -144,6 +146,21 @@ std::vector<dds_attach_t> WaitSet::wait(dds_duration_t timeout) {
   const dds_return_t n = check(dds_waitset_wait(entity_.get(), tokens.data(), tokens.size(), timeout), "dds_waitset_wait");
   tokens.resize(std::min(static_cast<std::size_t>(n), tokens.size()));
   return tokens;
+}
+
+std::uint64_t u64Statistic(dds_entity_t entity, const char* name) {
+  struct dds_statistics* stat = dds_create_statistics(entity);
+  if (stat == nullptr) {
+    return 0;
+  }
+  std::uint64_t v = 0;
+  if (dds_refresh_statistics(stat) == DDS_RETCODE_OK) {
+    if (const struct dds_stat_keyvalue* kv = dds_lookup_statistic(stat, name)) {
+      v = kv->kind == DDS_STAT_KIND_UINT64 ? kv->u.u64 : kv->kind == DDS_STAT_KIND_UINT32 ? kv->u.u32 : 0;
+    }
+  }
+  dds_delete_statistics(stat);
+  return v;
 }
 
 } // namespace swarmnet::dds

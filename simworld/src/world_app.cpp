@@ -790,6 +790,10 @@ struct WorldApp::Impl {
     }
     publishStatus(swarmnet_msg_RUN_FINISHED, report.success);
     flush();
+    // What the reliable writers sent again because a reader missed it: a lossy network shows here.
+    log->info("retransmitted: world states {} bytes, swarm status {} bytes, slot grants {} bytes, mission {} bytes",
+              w_world.retransmittedBytes(), w_status.retransmittedBytes(), w_grant.retransmittedBytes(),
+              w_mission.retransmittedBytes());
     log->info("mission {} ({}): {}/{} arrived, {} lost, {} threat entries, {} collisions, {:.2f} s simulated in {:.2f} s wall "
               "({:.2f} s in all)",
               report.success ? "SUCCEEDED" : "FAILED", end_reason, report.arrived_count, report.uav_count, sim.lostCount(),

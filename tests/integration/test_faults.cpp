@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <regex>
 
 using namespace swarmnet;
 using namespace swarmnet::test;
@@ -323,6 +324,20 @@ TEST_CASE("10% transmit loss: the realtime mission still completes without threa
   const auto r = readJson(out + "/report.json");
   checkAllArrivedSafely(r);
   CHECK(readFile(out + "/cyclonedds-lossy.xml").find("<XmitLossiness>100</XmitLossiness>") != std::string::npos);
+  // Packets were lost: the agents missed neighbour states (best-effort: not sent again), one or
+  // two ticks at a time. Each agent logs how many; on a plain loopback run it is about 0.5 %.
+  std::uint64_t missed = 0, all = 0;
+  const std::regex line(R"(neighbour states missed: ([0-9]+) of ([0-9]+))");
+  for (int id = 1; id <= 10; ++id) {
+    const auto log = readFile(out + "/logs/agent-" + std::to_string(id) + ".log");
+    std::smatch m;
+    REQUIRE(std::regex_search(log, m, line));
+    missed += std::stoull(m[1]);
+    all += std::stoull(m[2]);
+  }
+  INFO("missed " << missed << " of " << all);
+  REQUIRE(all > 1000);
+  CHECK(static_cast<double>(missed) / static_cast<double>(all) > 0.05); // 10 % of packets dropped
   CHECK(processesOnDomain(domain.id()).empty());
 }
 

@@ -157,6 +157,9 @@ class Topic {
   Entity entity_;
 };
 
+/// A 64-bit value of an entity's Cyclone statistics (dds_create_statistics), 0 when it has none of that name.
+std::uint64_t u64Statistic(dds_entity_t entity, const char* name);
+
 template <typename T>
 class Writer {
  public:
@@ -166,6 +169,9 @@ class Writer {
   void write(const T& sample) { check(dds_write(entity_.get(), &sample), "dds_write"); }
   /// Sends what write batching holds (dds::withWriteBatch); a no-op without it.
   void flush() { (void)dds_write_flush(entity_.get()); }
+  /// [bytes] what this writer has queued for retransmission so far (Cyclone's statistics,
+  /// "rexmit_bytes"): samples that a reader asked for again because it missed them.
+  std::uint64_t retransmittedBytes() const { return u64Statistic(entity_.get(), "rexmit_bytes"); }
   void dispose(const T& key_sample) { check(dds_dispose(entity_.get(), &key_sample), "dds_dispose"); }
   /// Asserts this writer's liveliness (MANUAL_BY_TOPIC: a heartbeat to its matched readers only).
   void assertLiveliness() { check(dds_assert_liveliness(entity_.get()), "dds_assert_liveliness"); }
