@@ -4,8 +4,8 @@
 # the governance document and one permissions document per role, both signed (S/MIME) by the
 # permissions CA, and one Cyclone configuration fragment per role that points at its own files.
 #   scripts/make_security.sh DIR [--uavs N] [--days D]
-# Roles: world, planner, agent-1..agent-N (each agent its own identity), fault (the fault
-# injector), monitor (read-only). What each role may publish and subscribe is the table of
+# Roles: world, planner, agent-1..agent-N (each agent its own identity), agent (for agents that
+# take any free slot, e.g. the scaled compose service), fault (the fault injector), monitor (read-only). What each role may publish and subscribe is the table of
 # docs/architecture.md; docs/security.md says why and how to rotate. Exit 0, or 2 on bad input.
 # DIR/<role>.xml is the role's fragment: give it to the process after the loopback config, e.g.
 #   CYCLONEDDS_URI="file://config/cyclonedds-loopback.xml,file://DIR/world.xml" swarm-world ...
@@ -167,8 +167,12 @@ identity world;   permissions world "$world_pub" "$world_sub"
 identity planner; permissions planner "$planner_pub" "$planner_sub"
 identity fault;   permissions fault "$fault_pub" "$fault_sub"
 identity monitor; permissions monitor "" "$all"
+# "agent": one identity for agents that take any free slot (swarm-agent --id auto: the scaled agent
+# service of docker/compose.secure.yaml, whose containers are all alike); agent-i: the agent of UAV i.
+identity agent;   permissions agent "$agent_pub" "$agent_sub"
 for ((i = 1; i <= uavs; i++)); do
   identity "agent-$i"; permissions "agent-$i" "$agent_pub" "$agent_sub"
 done
 rm -f identity_ca.srl
-echo "security material for world, planner, fault, monitor and agent-1..agent-$uavs in $dir"
+chmod 755 "$dir"; chmod 644 "$dir"/*.pem "$dir"/*.p7s "$dir"/*.xml # the keys stay 600
+echo "security material for world, planner, fault, monitor, agent and agent-1..agent-$uavs in $dir"
