@@ -13,6 +13,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <unistd.h>
 
 using namespace swarmnet;
@@ -110,6 +111,9 @@ TEST_CASE("a participant without credentials gets nothing of a secure run and ch
   dds::SwarmTopics topics(pp, qos::kDefaultLease);
   dds::Reader<swarmnet_msg_SwarmStatus> r_status(pp, topics.status(), qos::status());
   dds::Reader<swarmnet_msg_Mission> r_mission(pp, topics.mission(), qos::mission());
+  // Discovery as a plain participant sees it: the swarm's writers (DCPSPublication).
+  const dds_entity_t r_pubs = dds_create_reader(pp.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  REQUIRE(r_pubs > 0);
   // Realtime: the run lasts its 17 s of mission, time for the intruder to try.
   const auto res = runSwarm(kPaper, dir + "/run", domain.id(), "--mode realtime --secure " + dir + "/sec");
   INFO(res.output);
@@ -119,6 +123,26 @@ TEST_CASE("a participant without credentials gets nothing of a secure run and ch
   missions += r_mission.take([](const swarmnet_msg_Mission&, const dds_sample_info_t&) {});
   CHECK(statuses == 0);
   CHECK(missions == 0);
+  // Not even the swarm's topics: endpoint discovery is for authenticated participants only.
+  // The participants with swarmnet writers that a plain participant discovers: the plain intruder
+  // agent alone (this participant has readers only); a plain swarm would add its twelve.
+  std::set<std::string> writers_of;
+  for (;;) {
+    void* buf[16] = {};
+    dds_sample_info_t info[16];
+    const dds_return_t n = dds_take(r_pubs, buf, info, 16, 16);
+    if (n <= 0) {
+      break;
+    }
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(buf[i]);
+      if (info[i].valid_data && e->topic_name != nullptr && std::string(e->topic_name).rfind("swarmnet_", 0) == 0) {
+        writers_of.insert(std::string(reinterpret_cast<const char*>(e->participant_key.v), sizeof e->participant_key.v));
+      }
+    }
+    dds_return_loan(r_pubs, buf, n);
+  }
+  CHECK(writers_of.size() == 1);
   intruder.signal(SIGTERM);
   CHECK(intruder.wait(10.0) == 0);
   const auto log = readFile(dir + "/intruder.log");
