@@ -107,6 +107,10 @@ TEST_CASE("a participant without credentials gets nothing of a secure run and ch
   Process intruder({SWARMNET_BUILD_DIR "/bin/swarm-agent", "--id", "auto", "--domain", std::to_string(domain.id())},
                    dir + "/intruder.log", {"CYCLONEDDS_URI=" + kLoopback});
   REQUIRE(waitForText(dir + "/intruder.log", "agent up on domain", 10.0));
+  // And Cyclone's ddsperf without credentials, pinging and ponging on the same domain for the run
+  // (it matches only its own topics, so it can only show that it changes nothing: the checks below).
+  Process ddsperf({"ddsperf", "-i", std::to_string(domain.id()), "-D", "30", "ping", "20Hz", "pong"}, dir + "/ddsperf.log",
+                  {"CYCLONEDDS_URI=" + kLoopback});
   dds::Participant pp(as(dir + "/sec", "", domain.id()));
   dds::SwarmTopics topics(pp, qos::kDefaultLease);
   dds::Reader<swarmnet_msg_SwarmStatus> r_status(pp, topics.status(), qos::status());
@@ -145,6 +149,9 @@ TEST_CASE("a participant without credentials gets nothing of a secure run and ch
   CHECK(writers_of.size() == 1);
   intruder.signal(SIGTERM);
   CHECK(intruder.wait(10.0) == 0);
+  ddsperf.signal(SIGTERM);
+  ddsperf.wait(10.0);
+  CHECK(readFile(dir + "/ddsperf.log").find("participant") != std::string::npos); // it was up
   const auto log = readFile(dir + "/intruder.log");
   INFO(log);
   CHECK(log.find("granted") == std::string::npos);
