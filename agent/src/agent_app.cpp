@@ -25,8 +25,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr dds_attach_t kStop = 1;
 constexpr dds_attach_t kData = 2;
-/// The most threats a picture on the wire may hold (a bound on what a rogue sample can make an agent do).
-constexpr std::size_t kMaxPictureThreats = 1000000;
 
 std::uint64_t newNonce() {
   std::random_device rd;
@@ -255,7 +253,6 @@ struct Pilot {
   /// to fly each tick (a replan: every UAV switches at the same tick).
   std::vector<RouteData> routes;
   std::optional<SwarmPicture> picture;   ///< the newest threat picture (of any run: only this run's is used)
-  std::uint32_t flown_picture = 0;       ///< the picture the behaviour's threats come from (0: the mission's)
   std::uint32_t named_picture = 0;       ///< what the pending own state names (WorldState)
   std::uint32_t named_route = 0;
   // Flight state
@@ -310,10 +307,10 @@ struct Pilot {
     if (route_version == r.version) {
       return; // the same route again (a restarted planner): keep the progress along it
     }
-    behavior.setRoute(r.waypoints);
     if (flying) {
-      // A route that arrives mid-flight (no planner at the start, or a replan): start from where the UAV is.
-      behavior.setProgress(Polyline(r.waypoints).project(position).s);
+      behavior.switchRoute(r.waypoints, position); // mid-flight (no planner at the start, or a replan)
+    } else {
+      behavior.setRoute(r.waypoints);
     }
     s.log->info("route {:#010x}: {} waypoints, {:.1f} m", r.version, r.waypoints.size(), r.length);
     route_version = r.version;
@@ -358,7 +355,7 @@ struct Pilot {
   }
 
   void onPicture(const SwarmPicture& p) {
-    if (!picture || p.run_id != picture->run_id || p.version > picture->version) {
+    if (replaces(p, picture)) {
       picture = p;
     }
   }
@@ -381,13 +378,9 @@ struct Pilot {
   /// The behaviour's threats and route for the command of time `at`: the newest picture of this run
   /// (its threats where they are at `at`), and in lock-step the route the world named.
   void syncInputs(double at) {
-    if (picture && picture->run_id == run_id && (picture->version != flown_picture || picture->moving())) {
-      behavior.setThreats(picture->discsAt(at));
-      if (picture->version != flown_picture) {
-        s.log->info("UAV {}: threat picture {} ({}), {} threats", id, picture->version, picture->reason,
-                    picture->threats.size());
-      }
-      flown_picture = picture->version;
+    if (picture && picture->run_id == run_id && behavior.setPicture(*picture, at)) {
+      s.log->info("UAV {}: threat picture {} ({}), {} threats", id, picture->version, picture->reason,
+                  picture->threats.size());
     }
     if (mission->clock == ClockMode::Lockstep && named_route != 0 && named_route != route_version) {
       if (const RouteData* r = heldRoute(named_route)) {
@@ -457,7 +450,6 @@ struct Pilot {
     behavior.setArrival(mission->world.target_radius, mission->uavs.size());
     route_version = 0;
     routes.clear();
-    flown_picture = 0;
     named_picture = 0;
     named_route = 0;
     flying = false;
@@ -669,7 +661,7 @@ struct Pilot {
     c.tick = k;
     c.ax = terms.acceleration.x();
     c.ay = terms.acceleration.y();
-    c.picture_version = flown_picture;
+    c.picture_version = behavior.pictureVersion();
     c.route_version = route_version;
     s.w_cmd.write(c);
     ++commands;

@@ -450,6 +450,26 @@ void SwarmBehavior::setProgress(double s) {
   }
 }
 
+void SwarmBehavior::switchRoute(std::vector<Vec2> waypoints, const Vec2& position) {
+  setRoute(std::move(waypoints));
+  if (!route_.empty() && isFinite(position)) {
+    setProgress(route_.project(position).s);
+  }
+}
+
+bool SwarmBehavior::setPicture(const SwarmPicture& p, double t) {
+  const bool fresh = p.version != picture_version_ || p.run_id != picture_run_;
+  if (fresh) {
+    picture_moves_ = p.moving(); // once per picture, not once a tick: a picture may hold many threats
+  }
+  if (fresh || picture_moves_) {
+    setThreats(p.discsAt(t));
+    picture_version_ = p.version;
+    picture_run_ = p.run_id;
+  }
+  return fresh;
+}
+
 BehaviorTerms SwarmBehavior::update(std::uint32_t self_id, const Kinematics& self,
                                     const std::vector<Neighbour>& others) {
   BehaviorTerms t;

@@ -15,8 +15,6 @@ namespace swarmnet::planner {
 namespace {
 constexpr dds_attach_t kStop = 1;
 constexpr dds_attach_t kData = 2;
-/// The most threats a picture on the wire may hold (a bound on what a rogue sample can make the planner do).
-constexpr std::size_t kMaxPictureThreats = 1000000;
 } // namespace
 
 struct PlannerApp::Impl {
@@ -65,8 +63,7 @@ struct PlannerApp::Impl {
   void plan(const SwarmPicture* on) {
     const Scenario& s = *mission;
     if (on != nullptr) {
-      planner.setThreats(on->discsAt(on->t));
-      planner.setStart(on->replan_from);
+      planner.setPicture(*on);
       planner.setTarget(s.target);
     } else {
       planner.setMission(s);
@@ -166,7 +163,7 @@ struct PlannerApp::Impl {
           warnBad("threat picture: " + why);
           return;
         }
-        if (!picture || p->run_id != picture->run_id || p->version > picture->version) {
+        if (replaces(*p, picture)) {
           picture = std::move(*p);
         }
       });

@@ -115,6 +115,11 @@ void RoutePlanner::setMission(const Scenario& s) {
   setConfig(PlannerConfig::from(s.planner));
 }
 
+void RoutePlanner::setPicture(const SwarmPicture& p) {
+  setThreats(p.discsAt(p.t));
+  setStart(p.replan_from);
+}
+
 bool RoutePlanner::update() {
   if (planned_ && sameThreats(threats_, planned_threats_) && sameBits(start_, planned_start_) &&
       sameBits(target_, planned_target_) && sameConfig(config_, planned_config_)) {

@@ -1301,3 +1301,41 @@ TEST_CASE("separation yields to threats: no push toward a threat whose margin ho
   p.safety_margin = 0.0;
   CHECK(yieldToThreats(Vec2(3, 4), Vec2(0, 0), threats, p) == Vec2(3, 4));
 }
+
+TEST_CASE("setPicture: the picture's threats where they are at t, again each call only while one moves",
+          "[behaviors][picture]") {
+  swarmnet::SwarmPicture p;
+  p.run_id = 7;
+  p.version = 2;
+  p.threats = {{1, Vec2(10, 0), 0.0, 3.0, Vec2::Zero()}, {4, Vec2(0, 0), 1.0, 2.0, Vec2(2, 0)}};
+  SwarmBehavior b;
+  CHECK(b.pictureVersion() == 0);
+  CHECK(b.setPicture(p, 3.0)); // new
+  CHECK(b.pictureVersion() == 2);
+  REQUIRE(b.threats().size() == 2);
+  CHECK(b.threats()[1].center == Vec2(4, 0)); // (0, 0) + (2, 0) (3 - 1)
+  CHECK_FALSE(b.setPicture(p, 4.0));           // the same picture: not new, but T4 moves
+  CHECK(b.threats()[1].center == Vec2(6, 0));
+  // Without a moving threat the same picture changes nothing.
+  p.version = 3;
+  p.threats.pop_back();
+  CHECK(b.setPicture(p, 5.0));
+  b.setThreats({}); // as if set otherwise: the picture of version 3 is not applied again
+  CHECK_FALSE(b.setPicture(p, 6.0));
+  CHECK(b.threats().empty());
+  // Another run with the same version number is new.
+  p.run_id = 8;
+  CHECK(b.setPicture(p, 6.0));
+  CHECK(b.threats().size() == 1);
+}
+
+TEST_CASE("switchRoute: a replanned route, progress from the UAV's nearest point on it", "[behaviors][picture]") {
+  SwarmBehavior b;
+  b.setRoute({Vec2(0, 0), Vec2(100, 0)});
+  b.setProgress(50.0);
+  b.switchRoute({Vec2(0, 10), Vec2(0, 30), Vec2(40, 30)}, Vec2(12, 33));
+  CHECK(b.route().points().size() == 3);
+  CHECK(b.progress() == Approx(20.0 + 12.0)); // nearest point (12, 30): 20 m up, then 12 m along
+  b.setRoute({Vec2(0, 10), Vec2(0, 30), Vec2(40, 30)}); // the same again: progress kept
+  CHECK(b.progress() == Approx(32.0));
+}

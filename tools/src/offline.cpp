@@ -33,8 +33,7 @@ OfflineRun flyOffline(const Scenario& scenario) {
   std::uint32_t route_picture = 0;
   auto plan = [&](const SwarmPicture* on) {
     if (on != nullptr) {
-      planner.setThreats(on->discsAt(on->t));
-      planner.setStart(on->replan_from);
+      planner.setPicture(*on);
     }
     planner.update();
     if (!planner.route().found) {
@@ -62,7 +61,6 @@ OfflineRun flyOffline(const Scenario& scenario) {
   // tick's command on the newest picture (threats where they are at the tick) and the route the
   // world names (a replanned route from the tick it comes, progress projected from where the UAV is).
   std::vector<agent::SwarmBehavior> behaviors(n);
-  std::vector<std::uint32_t> flown_picture(n, 0);
   std::vector<std::uint32_t> flown_route(n, planner.version());
   for (auto& b : behaviors) {
     b.setParams(s.behavior);
@@ -103,13 +101,9 @@ OfflineRun flyOffline(const Scenario& scenario) {
     for (std::uint32_t id : ids) {
       const auto& b = sim.body(id);
       agent::SwarmBehavior& beh = behaviors[id - 1];
-      if (picture.version != flown_picture[id - 1] || picture.moving()) {
-        beh.setThreats(picture.discsAt(sim.time()));
-        flown_picture[id - 1] = picture.version;
-      }
+      beh.setPicture(picture, sim.time());
       if (flown_route[id - 1] != planner.version()) {
-        beh.setRoute(planner.route().waypoints);
-        beh.setProgress(Polyline(planner.route().waypoints).project(b.position).s);
+        beh.switchRoute(planner.route().waypoints, b.position);
         flown_route[id - 1] = planner.version();
       }
       commands[id - 1] = beh.update(id, agent::Kinematics{b.position, b.velocity}, others).acceleration;

@@ -6,7 +6,9 @@
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,5 +37,14 @@ struct SwarmPicture {
   /// True when a threat moves (its discs then change with t).
   bool moving() const;
 };
+
+/// The most threats a picture on the wire may hold (a bound on what a rogue sample can make a
+/// reader do; pictureFromMsg).
+constexpr std::size_t kMaxPictureThreats = 1000000;
+
+/// Whether `p` replaces the picture held: none held, another run's, or an older version.
+inline bool replaces(const SwarmPicture& p, const std::optional<SwarmPicture>& held) {
+  return !held || p.run_id != held->run_id || p.version > held->version;
+}
 
 } // namespace swarmnet

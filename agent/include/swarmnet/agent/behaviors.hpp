@@ -9,6 +9,7 @@
 // route, one-point route, non-finite or astronomically large neighbour data, NaN parameters).
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
+#include "swarmnet/swarm_picture.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -195,6 +196,18 @@ class SwarmBehavior {
 
   /// Sets progress [m] (e.g. after a replan, from a global projection), clamped to [0, length].
   void setProgress(double s);
+
+  /// A route that replaces the one flown mid-flight (a replan, or a first route after the start):
+  /// setRoute(), then the progress of the UAV's nearest point on it (at `position` [m]).
+  void switchRoute(std::vector<Vec2> waypoints, const Vec2& position);
+
+  /// The threats of a threat picture (issue 10), where they are at time t [s]. Sets them when the
+  /// picture's version is not the one the threats came from, and at every call while a threat of
+  /// it moves. Returns true when the version is new. swarm-agent and swarm-sim both call this, so
+  /// their threats are the same bit for bit.
+  bool setPicture(const SwarmPicture& p, double t);
+  /// The version of the picture the threats came from (0: setThreats() alone, or none yet).
+  std::uint32_t pictureVersion() const { return picture_version_; }
   double progress() const { return progress_; } ///< [m]
 
   /// Migration goal of the last update() [m].
@@ -209,6 +222,9 @@ class SwarmBehavior {
  private:
   BehaviorParams params_;
   std::vector<Threat> threats_;
+  std::uint32_t picture_version_ = 0;
+  std::uint64_t picture_run_ = 0;
+  bool picture_moves_ = false; ///< the picture of picture_version_ holds a moving threat
   Vec2 target_ = Vec2::Zero();
   Polyline route_;
   double window_ = kDefaultProgressWindow;

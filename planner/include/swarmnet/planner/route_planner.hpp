@@ -18,6 +18,7 @@
 #include "swarmnet/planner/route_io.hpp"
 #include "swarmnet/planner/search.hpp"
 #include "swarmnet/scenario.hpp"
+#include "swarmnet/swarm_picture.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -53,6 +54,9 @@ class RoutePlanner {
   /// All four from a scenario: its threats, the swarm's start (swarmStart: the centroid of the
   /// UAVs' start positions), its target and PlannerConfig::from(its planner parameters).
   void setMission(const Scenario& s);
+  /// Threats and start from a threat picture (issue 10): its threats where they are at its time,
+  /// from its replan point. swarm-planner and swarm-sim both call this.
+  void setPicture(const SwarmPicture& p);
 
   /// Replans when nothing has been planned yet or any input differs (bitwise) from the last plan's.
   /// Returns true when it replanned (check route().found), false when nothing changed.
