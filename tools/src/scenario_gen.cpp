@@ -156,17 +156,14 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
   const double v = s.behavior.migration_speed;
   const double rt = s.world.target_radius;
 
-  // The flight's ticks in [0.2 T, 0.6 T] (the samples of one tick are consecutive, SimWorld::record):
-  // the UAVs' positions, their centroid's arc length s_c and the swarm's front f.
-  struct Tick {
-    double t;
-    std::size_t begin, end; // samples
-    double s_c, front;
-  };
+  // The window ends at the last tick in [0.2 T, 0.6 T] of that flight that leaves room on the route
+  // for the smallest pop-up ahead of the swarm's front (s_c + f, from the UAVs' positions then) and
+  // clear of the target region, measured along the route. (The samples of one tick are
+  // consecutive: SimWorld::record.)
   const auto& samples = run.samples;
-  std::vector<Tick> ticks;
   const double t_lo = 0.2 * total;
   double t_hi = 0.6 * total;
+  double last_room = -1.0; // [s] < 0: no tick has room
   for (std::size_t i = 0; i < samples.size();) {
     std::size_t j = i;
     while (j < samples.size() && samples[j].t == samples[i].t) {
@@ -174,26 +171,20 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
     }
     if (samples[i].t >= t_lo - 1e-9 && samples[i].t <= t_hi + 1e-9) {
       const auto [s_c, front] = centroidAndFront(route, samples, i, j);
-      ticks.push_back(Tick{samples[i].t, i, j, s_c, front});
+      if (s_c + o.radius_min + l + kPopupLead * v + front <= route.length() - (o.radius_min + rt)) {
+        last_room = samples[i].t;
+      }
     }
     i = j;
   }
-  // The window ends at the last tick that leaves room on the route for the smallest pop-up ahead of
-  // the front and clear of the target region (measured along the route).
-  auto room = [&](const Tick& k) {
-    return k.s_c + o.radius_min + l + kPopupLead * v + k.front <= route.length() - (o.radius_min + rt);
-  };
-  while (!ticks.empty() && !room(ticks.back())) {
-    ticks.pop_back();
-  }
-  if (ticks.empty()) {
+  if (last_room < 0.0) {
     throw GeneratorError("no room for pop-ups: in the flight without them (first arrival T = " + fixed(total, 1) +
                          " s) no tick in [0.2 T, 0.6 T] leaves room on the route for a pop-up " +
                          fixed(o.radius_min + l, 1) + " m + " + num(kPopupLead) +
                          " s x v ahead of the swarm's front and clear of the target region (route " +
                          fixed(route.length(), 1) + " m; try --popups 0 or fewer UAVs)");
   }
-  t_hi = std::min(t_hi, ticks.back().t);
+  t_hi = std::min(t_hi, last_room);
   const double separation = std::min(kPopupSeparation, (t_hi - t_lo) / (2.0 * p));
   info.popup_window_end = t_hi;
   info.popup_separation = separation;
