@@ -481,11 +481,7 @@ struct WorldApp::Impl {
       log->info("route version {:#010x} ({}): {} waypoints, length {:.1f} m, cost {:.6g} ({})", r.version, r.reason,
                 r.waypoints.size(), r.length, r.cost, r.mode);
     }
-    bool seen = false;
-    for (const auto& v : routes) {
-      seen = seen || v.version == r.version;
-    }
-    if (!seen) {
+    if (knownRoute(r.version) == nullptr) {
       RouteVersionRecord v;
       v.version = r.version;
       v.picture_version = r.picture_version;
@@ -554,12 +550,18 @@ struct WorldApp::Impl {
 
   /// The picture of the route `version` was planned on (0: unknown).
   std::uint32_t routePicture(std::uint32_t version) const {
+    const RouteVersionRecord* v = knownRoute(version);
+    return v != nullptr ? v->picture_version : 0;
+  }
+
+  /// The record of route `version`, or nullptr when the world never had it.
+  const RouteVersionRecord* knownRoute(std::uint32_t version) const {
     for (const auto& v : routes) {
       if (v.version == version) {
-        return v.picture_version;
+        return &v;
       }
     }
-    return 0;
+    return nullptr;
   }
 
   /// After a tick's commands: a replan is flown once every flying UAV's command was computed on its

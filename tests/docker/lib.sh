@@ -214,3 +214,14 @@ dk_expect() {
   [ "$2" = "$3" ] || dk_fail "$1 is '$2', expected '$3'"
   dk_log "ok: $1 = $2"
 }
+
+# dk_fly WHAT: compose up with ten agents in the foreground until the world ends (240 s at most);
+# sets world (its container) and world_rc (its exit code).
+dk_fly() {
+  dk_log "compose up --scale agent=10 ($1)"
+  dk_timeout 240 up --scale agent=10 --no-color >"$dk_out/compose-up.log" 2>&1
+  [ $? -ne 124 ] || dk_fail "compose up did not end within 240 s"
+  world=$(dk_container world 1)
+  [ -n "$world" ] || dk_fail "no world container"
+  world_rc=$(docker inspect -f '{{.State.ExitCode}}' "$world")
+}

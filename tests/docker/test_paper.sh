@@ -7,13 +7,7 @@ set -uo pipefail
 source "$(dirname "$0")/lib.sh"
 dk_init paper "${1:?usage: test_paper.sh BUILD_DIR}"
 
-dk_log "compose up --scale agent=10 (lock-step)"
-dk_timeout 240 up --scale agent=10 --no-color >"$dk_out/compose-up.log" 2>&1
-rc=$?
-[ "$rc" -ne 124 ] || dk_fail "compose up did not end within 240 s"
-world=$(dk_container world 1)
-[ -n "$world" ] || dk_fail "no world container"
-world_rc=$(docker inspect -f '{{.State.ExitCode}}' "$world")
+dk_fly lock-step
 [ -f "$dk_out/out/report.json" ] || dk_fail "no report.json in the mounted output folder (world exit code $world_rc)"
 [ -r "$dk_out/out/report.json" ] && [ -O "$dk_out/out/report.json" ] ||
   dk_fail "report.json is not owned by the user who ran the test"

@@ -12,13 +12,7 @@ dk_init secure "${1:?usage: test_secure.sh BUILD_DIR}"
 bash "$dk_root/scripts/make_security.sh" "$dk_out/security" --uavs 10 >"$dk_out/security.log" 2>&1 ||
   dk_fail "scripts/make_security.sh failed: $(cat "$dk_out/security.log")"
 export SWARM_SECURITY=$dk_out/security
-dk_log "compose up --scale agent=10 (lock-step, secure)"
-dk_timeout 240 up --scale agent=10 --no-color >"$dk_out/compose-up.log" 2>&1
-rc=$?
-[ "$rc" -ne 124 ] || dk_fail "compose up did not end within 240 s"
-world=$(dk_container world 1)
-[ -n "$world" ] || dk_fail "no world container"
-world_rc=$(docker inspect -f '{{.State.ExitCode}}' "$world")
+dk_fly "lock-step, secure"
 [ -f "$dk_out/out/report.json" ] || dk_fail "no report.json (world exit code $world_rc): $(docker logs "$world" 2>&1 | tail -5)"
 dk_log "world exit code $world_rc; UAVs: $(report_statuses)"
 dk_expect "world exit code" "$world_rc" 0
