@@ -32,6 +32,8 @@ usage: scripts/run_swarm.sh SCENARIO [options]
   --agents-per-process K fly K UAVs in each swarm-agent process (swarm-agent --ids; default 1);
                          --kill/--pause/--resume of a UAV then act on its whole process
   --cells                UAV states in per-cell DDS partitions (swarm-agent --cells)
+  --view [PORT]          start swarm-view beside the run: the live page on http://127.0.0.1:PORT/
+                         (default 8080; 0: any free port), printed once it serves; it stops with the run
   --time-limit S         end the run after S wall seconds: the world stops and writes its report
                          (end reason 'wall time limit'); everything is killed S + 60 s in
 DDS stays on loopback unless CYCLONEDDS_URI points elsewhere.
@@ -44,7 +46,7 @@ source "$root/scripts/lib.sh"
 
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
 scenario="" out="" mode="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
-order=normal planner=1 replan=1 secure=0 secure_dir="" loss="" grace="" faults=() per_process=1 cells=0 time_limit=
+order=normal planner=1 replan=1 secure=0 secure_dir="" loss="" grace="" faults=() per_process=1 cells=0 time_limit= view=""
 # need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
 need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -59,6 +61,10 @@ while [ $# -gt 0 ]; do
     --start-order) need "$1" "normal or reverse" $# "${2-}"; order=$2; shift 2 ;;
     --no-planner) planner=0; shift ;;
     --no-replan) replan=0; shift ;;
+    --view)
+      view=8080
+      if [ $# -ge 2 ] && [[ "$2" =~ ^[0-9]+$ ]]; then view=$2; shift 2; else shift; fi
+      [ "$view" -le 65535 ] || die "--view: PORT must be 0..65535, got '$view'" ;;
     --secure)
       secure=1
       if [ $# -ge 2 ] && [[ "$2" != --* ]] && [ -d "$2" ]; then secure_dir=$2; shift 2; else shift; fi ;;
@@ -105,7 +111,7 @@ if [ "$no_build" -eq 0 ]; then
   swarmnet_build "$build" || die "the build failed"
 fi
 bin="$build/bin"
-for b in swarm-world swarm-planner swarm-agent swarm-fault; do
+for b in swarm-world swarm-planner swarm-agent swarm-fault ${view:+swarm-view}; do
   [ -x "$bin/$b" ] || die "$bin/$b is missing (build first, or drop --no-build)"
 done
 [ -n "$domain" ] || swarmnet_lease_domain domain || exit 2
@@ -238,6 +244,20 @@ start_all_agents() {
 }
 
 echo "swarm: $scenario, $uavs UAVs, domain $domain, output $out${loss:+, transmit loss $loss/1000}"
+# --view: the monitor first, so that it sees the run from its start; the page's URL once it serves.
+if [ -n "$view" ]; then
+  CYCLONEDDS_URI=$(uri monitor) "$bin/swarm-view" --port "$view" "${common[@]}" >"$out/logs/view.out" 2>>"$out/logs/view.log" &
+  view_pid=$!
+  echo "$view_pid" >"$out/pids/view.pid"
+  for _ in $(seq 100); do
+    grep -q "serving http" "$out/logs/view.out" 2>/dev/null && break
+    kill -0 "$view_pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  url=$(grep -o "http://[^ ]*" "$out/logs/view.out" 2>/dev/null | head -n 1)
+  [ -n "$url" ] || { cat "$out/logs/view.log" >&2; die "--view: swarm-view did not start (see above)"; }
+  echo "swarm: live view at $url"
+fi
 if [ "$order" = normal ]; then
   start_world
   [ "$planner" -eq 1 ] && start_planner

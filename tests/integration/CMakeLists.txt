@@ -50,3 +50,9 @@ add_executable(integration_security test_security.cpp)
 target_link_libraries(integration_security PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
 add_dependencies(integration_security swarm-world swarm-planner swarm-agent swarm-fault)
 swarmnet_integration_tests(integration_security "integration;security" 300)
+
+# swarm-view in headless Chromium (tests skip without it): the live page, the replay, bad clients.
+add_executable(integration_view test_view.cpp browser.cpp)
+target_link_libraries(integration_view PRIVATE swarmnet_harness swarmnet_catch_main)
+add_dependencies(integration_view swarm-world swarm-planner swarm-agent swarm-view)
+swarmnet_integration_tests(integration_view "integration;view" 300)

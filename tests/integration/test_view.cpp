@@ -1,0 +1,271 @@
+// swarm-view in a real browser (headless Chromium): the live page of a realtime paper run, the
+// replay of finished runs with the time slider, and requests that must not harm the view or the run.
+// The tests skip with a message where Chromium is absent (scripts/setup.sh installs it).
+#include "browser.hpp"
+#include "harness.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <sstream>
+
+using namespace swarmnet::test;
+
+namespace {
+
+const std::string kBin = SWARMNET_BUILD_DIR "/bin/";
+
+/// Positions of the UAVs drawn on the page: id -> (x, y) from their data-x / data-y marks.
+std::map<int, std::pair<double, double>> drawnUavs(Browser& b) {
+  const auto list = b.eval(
+      "[...document.querySelectorAll('#uavs [data-uav]')].filter(e => e.getAttribute('display') !== 'none')"
+      ".map(e => [+e.dataset.uav, +e.dataset.x, +e.dataset.y])");
+  std::map<int, std::pair<double, double>> out;
+  for (const auto& u : list) {
+    out[u[0].get<int>()] = {u[1].get<double>(), u[2].get<double>()};
+  }
+  return out;
+}
+
+/// trajectories.csv: time (rounded to 1 ms) -> id -> (x, y).
+std::map<long, std::map<int, std::pair<double, double>>> trajectories(const std::string& path) {
+  std::map<long, std::map<int, std::pair<double, double>>> out;
+  std::istringstream in(readFile(path));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    double t, id, x, y;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &id, &x, &y) == 4) {
+      out[std::lround(t * 1000.0)][static_cast<int>(id)] = {x, y};
+    }
+  }
+  return out;
+}
+
+/// The page's positions at its clock equal the run's trajectories at that time (the page writes
+/// 2 decimals: 0.005 m).
+void checkAgainstTrajectories(const std::map<int, std::pair<double, double>>& drawn, double t,
+                              const std::map<long, std::map<int, std::pair<double, double>>>& traj) {
+  const auto it = traj.find(std::lround(t * 1000.0));
+  REQUIRE(it != traj.end());
+  REQUIRE(drawn.size() == it->second.size());
+  for (const auto& [id, p] : drawn) {
+    INFO("UAV " << id << " at t = " << t);
+    REQUIRE(it->second.count(id) == 1);
+    CHECK(std::abs(p.first - it->second.at(id).first) <= 0.0051);
+    CHECK(std::abs(p.second - it->second.at(id).second) <= 0.0051);
+  }
+}
+
+int portOf(const std::string& url) {
+  std::smatch m;
+  REQUIRE(std::regex_search(url, m, std::regex(":([0-9]+)/")));
+  return std::stoi(m[1]);
+}
+
+std::string urlIn(const std::string& log) {
+  std::smatch m;
+  const std::string text = readFile(log);
+  REQUIRE(std::regex_search(text, m, std::regex("http://127\\.0\\.0\\.1:[0-9]+/")));
+  return m[0];
+}
+
+/// A TCP connection to the view on loopback.
+struct Client {
+  int fd = -1;
+  explicit Client(int port) {
+    fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  }
+  ~Client() { ::close(fd); }
+  void send(const std::string& s) const { REQUIRE(::send(fd, s.data(), s.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(s.size())); }
+  /// What arrives until the server closes or `timeout_s` passes.
+  std::string receive(double timeout_s) const {
+    std::string out;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+      pollfd p{fd, POLLIN, 0};
+      if (left <= 0 || ::poll(&p, 1, static_cast<int>(left)) <= 0) {
+        return out;
+      }
+      char buf[4096];
+      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+      if (n <= 0) {
+        return out;
+      }
+      out.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+};
+
+std::string statusLine(int port, const std::string& request) {
+  Client c(port);
+  c.send(request);
+  const std::string r = c.receive(5.0);
+  return r.substr(0, r.find("\r\n"));
+}
+
+} // namespace
+
+TEST_CASE("the live view draws the realtime paper run as it flies, and bad clients do not harm it", "[view]") {
+  const std::string chromium = Browser::find();
+  if (chromium.empty()) {
+    WARN("skipped: no Chromium (scripts/setup.sh installs the chromium package; or set SWARMNET_CHROMIUM)");
+    return;
+  }
+  DomainLease domain;
+  const std::string out = freshDir("view_live");
+  const std::string log = out + "/run_swarm.log";
+  Process run({SWARMNET_SOURCE_DIR "/scripts/run_swarm.sh", SWARMNET_SOURCE_DIR "/scenarios/paper2012.yaml", "--mode", "realtime", "--view", "0", "--out", out,
+               "--build-dir", SWARMNET_BUILD_DIR, "--no-build", "--domain", std::to_string(domain.id())},
+              log);
+  REQUIRE(waitForText(log, "swarm: live view at http://", 60.0));
+  const std::string url = urlIn(log);
+  const int port = portOf(url);
+
+  // Bad requests first, while the swarm flies: each refused, none harms what follows.
+  CHECK(statusLine(port, "GET /no/such/page HTTP/1.1\r\nHost: x\r\n\r\n") == "HTTP/1.1 404 Not Found");
+  CHECK(statusLine(port, "GET / HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(64 * 1024, 'a') + "\r\n\r\n") ==
+        "HTTP/1.1 431 Request Header Fields Too Large");
+  CHECK(statusLine(port, "POST /api/run HTTP/1.1\r\nHost: x\r\nContent-Length: 3\r\n\r\nabc") == "HTTP/1.1 405 Method Not Allowed");
+  CHECK(statusLine(port, "BREW / HTCPCP/1.0\r\n\r\n").rfind("HTTP/1.1 400", 0) == 0);
+  // Clients that never read: on the stream (it fills their socket buffer) and one that never
+  // finishes its request. They stay connected through the whole check below.
+  std::vector<std::unique_ptr<Client>> stalled;
+  for (int i = 0; i < 3; ++i) {
+    stalled.push_back(std::make_unique<Client>(port));
+    stalled.back()->send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
+  }
+  stalled.push_back(std::make_unique<Client>(port));
+  stalled.back()->send("GET / HTTP/1.1\r\nHost: x\r\n");
+
+  Browser browser(chromium, out + "/chromium-profile");
+  browser.open(url);
+  REQUIRE(browser.waitFor("document.querySelectorAll('#uavs [data-uav]').length === 10 && document.body.dataset.mode === 'live'", 60.0));
+  const double t1 = std::stod(browser.eval("document.getElementById('clock').textContent").get<std::string>());
+  const auto p1 = drawnUavs(browser);
+  REQUIRE(p1.size() == 10);
+  // One simulated second later (the page's own clock), every UAV has moved.
+  REQUIRE(browser.waitFor("+document.getElementById('clock').textContent >= " + std::to_string(t1 + 1.0), 30.0));
+  const auto p2 = drawnUavs(browser);
+  REQUIRE(p2.size() == 10);
+  int moved = 0;
+  for (const auto& [id, p] : p1) {
+    moved += std::hypot(p2.at(id).first - p.first, p2.at(id).second - p.second) > 1.0 ? 1 : 0;
+  }
+  CHECK(moved == 10);
+  CHECK(browser.eval("document.querySelectorAll('#threats [data-threat]').length").get<int>() == 10);
+  CHECK(browser.eval("document.querySelectorAll('#routes polyline.route').length").get<int>() >= 1);
+  CHECK(browser.eval("document.querySelectorAll('#voronoi line').length").get<int>() > 10);
+  browser.screenshot(out + "/live.png");
+
+  // The same positions as the run's own record, at the tick the page showed: freeze a frame in the
+  // page and read it with its clock.
+  const auto snap = browser.eval(
+      "(() => { const c = +document.getElementById('clock').textContent;"
+      " const u = [...document.querySelectorAll('#uavs [data-uav]')].map(e => [+e.dataset.uav, +e.dataset.x, +e.dataset.y]);"
+      " return [c, u]; })()");
+
+  // The run finishes as it would without the view and its bad clients.
+  REQUIRE(run.wait(120.0) == 0);
+  const auto report = readJson(out + "/report.json");
+  CHECK(report["success"] == true);
+  CHECK(report["arrived_count"] == 10);
+  std::map<int, std::pair<double, double>> frozen;
+  for (const auto& u : snap[1]) {
+    frozen[u[0].get<int>()] = {u[1].get<double>(), u[2].get<double>()};
+  }
+  checkAgainstTrajectories(frozen, snap[0].get<double>(), trajectories(out + "/trajectories.csv"));
+  // The page saw the run's end, and the whole arrivals curve.
+  REQUIRE(browser.waitFor("document.getElementById('phase').textContent.startsWith('finished')", 30.0));
+  CHECK(browser.eval("document.getElementById('arrived').textContent").get<std::string>() == "10 / 10");
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("the replay serves a finished run with a time slider, pop-up threat included", "[view]") {
+  const std::string chromium = Browser::find();
+  if (chromium.empty()) {
+    WARN("skipped: no Chromium (scripts/setup.sh installs the chromium package; or set SWARMNET_CHROMIUM)");
+    return;
+  }
+  DomainLease domain;
+  const std::string out = freshDir("view_replay");
+  const std::string dir = out + "/run";
+  const auto flown = runSwarm("scenarios/paper2012-popup.yaml", dir, domain.id(), "--mode lockstep");
+  INFO(flown.output);
+  REQUIRE(flown.exit_code == 0);
+  const auto traj = trajectories(dir + "/trajectories.csv");
+
+  Process view({kBin + "swarm-view", "--replay", dir, "--port", "0"}, out + "/view.log");
+  REQUIRE(waitForText(out + "/view.log", "swarm-view: serving http://", 30.0));
+  const std::string url = urlIn(out + "/view.log");
+  // A replay has no live stream.
+  CHECK(statusLine(portOf(url), "GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n") == "HTTP/1.1 404 Not Found");
+
+  Browser browser(chromium, out + "/chromium-profile");
+  browser.open(url);
+  REQUIRE(browser.waitFor("document.body.dataset.mode === 'replay' && document.querySelectorAll('#uavs [data-uav]').length === 10", 60.0));
+  // The slider starts at the run's end: the UAVs where the trajectories end.
+  const double t_end = std::stod(browser.eval("document.getElementById('clock').textContent").get<std::string>());
+  CHECK(t_end == Approx(traj.rbegin()->first / 1000.0).margin(0.006));
+  const auto at_end = drawnUavs(browser);
+  checkAgainstTrajectories(at_end, traj.rbegin()->first / 1000.0, traj);
+  CHECK(browser.eval("document.querySelector('[data-threat=\"11\"]').getAttribute('display')") == nullptr);
+  browser.screenshot(out + "/replay-end.png");
+
+  // To the start: everything at the start slots, the pop-up threat not there yet.
+  browser.eval("(() => { const s = document.getElementById('slider'); s.value = 0; s.dispatchEvent(new Event('input')); return 0; })()");
+  REQUIRE(browser.waitFor("document.getElementById('clock').textContent === '0.00'", 10.0));
+  const auto at_start = drawnUavs(browser);
+  checkAgainstTrajectories(at_start, 0.0, traj);
+  CHECK(browser.eval("document.querySelector('[data-threat=\"11\"]').getAttribute('display')") == "none");
+  for (const auto& [id, p] : at_start) {
+    CHECK(std::hypot(at_end.at(id).first - p.first, at_end.at(id).second - p.second) > 100.0);
+  }
+  // The route versions: the start's and the one planned round the pop-up.
+  browser.eval("(() => { const s = document.getElementById('slider'); s.value = s.max; s.dispatchEvent(new Event('input')); return 0; })()");
+  REQUIRE(browser.waitFor("document.getElementById('route-version').dataset.count === '2'", 10.0));
+
+  view.signal(SIGTERM);
+  CHECK(view.wait(10.0) == 0);
+}
+
+TEST_CASE("swarm-view refuses bad options and a folder that is not a run", "[view]") {
+  const std::string out = freshDir("view_bad");
+  auto r = run(kBin + "swarm-view --port 70000");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("option '--port' must be 0..65535, got 70000") != std::string::npos);
+  r = run(kBin + "swarm-view --replay '" + out + "/none'");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("is not a folder") != std::string::npos);
+  r = run(kBin + "swarm-view --replay '" + out + "' --port 0");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find(out + "/report.json: cannot read") != std::string::npos);
+  {
+    std::ofstream(out + "/report.json") << "{\"scene\": {\"target\": [1, 2]}}";
+    std::ofstream(out + "/trajectories.csv") << "t,id,x,y,vx,vy\n0,1,0,0,0,0\n0.05,1,zz,0,0,0\n";
+  }
+  r = run(kBin + "swarm-view --replay '" + out + "' --port 0");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find(out + "/trajectories.csv: line 3: expected 6 numbers") != std::string::npos);
+  r = run("scripts/run_swarm.sh scenarios/paper2012.yaml --no-build --view 99999");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("--view: PORT must be 0..65535") != std::string::npos);
+}
