@@ -35,3 +35,7 @@ target_compile_definitions(unit_tools PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOU
 # The agent's core beyond the behaviours: the lock-step tick barrier (no DDS).
 swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp unit/test_id_list.cpp)
 target_link_libraries(unit_agent PRIVATE swarmnet_agent_core)
+
+# swarm-view's core and web server (loopback sockets, no DDS).
+swarmnet_unit_test(unit_view unit/test_view.cpp)
+target_link_libraries(unit_view PRIVATE swarmnet_view_app)

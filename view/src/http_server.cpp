@@ -167,16 +167,23 @@ struct HttpServer::Impl {
   // ---- a live stream: server-sent events ----
   struct Stream : std::enable_shared_from_this<Stream> {
     Impl& srv;
-    beast::tcp_stream stream;
-    asio::steady_timer timer;
+    tcp::socket socket;
+    asio::steady_timer timer;       // the next send (rate limit, keep-alive)
+    asio::steady_timer write_timer; // a write that does not complete in io_timeout: the client is gone
     Cursor cursor;
     std::string out; // the message being written
     bool writing = false, closed = false;
     Clock::time_point last_send{};
     Clock::time_point last_write{Clock::now()};
     char sink[512];
+    std::string peer;
 
-    Stream(Impl& s, beast::tcp_stream&& st) : srv(s), stream(std::move(st)), timer(s.ioc) { ++srv.clients; }
+    Stream(Impl& s, tcp::socket&& so) : srv(s), socket(std::move(so)), timer(s.ioc), write_timer(s.ioc) {
+      ++srv.clients;
+      beast::error_code ec;
+      const auto ep = socket.remote_endpoint(ec);
+      peer = ec ? std::string("a client") : ep.address().to_string() + ":" + std::to_string(ep.port());
+    }
     ~Stream() { --srv.clients; }
 
     void start() {
@@ -188,9 +195,9 @@ struct HttpServer::Impl {
 
     /// Anything the client sends (it should send nothing) or its close ends the stream.
     void watchClient() {
-      stream.socket().async_read_some(asio::buffer(sink), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      socket.async_read_some(asio::buffer(sink), [self = shared_from_this()](beast::error_code ec, std::size_t) {
         if (ec) {
-          return self->close();
+          return self->close(false);
         }
         self->watchClient();
       });
@@ -229,29 +236,40 @@ struct HttpServer::Impl {
 
     void write() {
       writing = true;
-      stream.expires_after(srv.opt.io_timeout);
-      asio::async_write(stream, asio::buffer(out), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      write_timer.expires_after(srv.opt.io_timeout);
+      write_timer.async_wait([self = shared_from_this()](beast::error_code ec) {
+        if (!ec && self->writing) {
+          self->srv.log->warn("closed the stream of {}, which read nothing for {} ms", self->peer, self->srv.opt.io_timeout.count());
+          self->close(true);
+        }
+      });
+      asio::async_write(socket, asio::buffer(out), [self = shared_from_this()](beast::error_code ec, std::size_t) {
         self->writing = false;
+        self->write_timer.cancel();
         if (ec) {
-          if (ec == beast::error::timeout) {
-            self->srv.log->warn("closed a stream whose client read nothing for {} ms", self->srv.opt.io_timeout.count());
-          }
-          return self->close();
+          return self->close(false);
         }
         self->last_write = Clock::now();
         self->pump();
       });
     }
 
-    void close() {
+    /// abort: a reset, not a close: what the kernel still holds for a client that does not read
+    /// is dropped at once, not kept until it reads.
+    void close(bool abort) {
       if (closed) {
         return;
       }
       closed = true;
       timer.cancel();
+      write_timer.cancel();
       beast::error_code ignored;
-      stream.socket().shutdown(tcp::socket::shutdown_both, ignored);
-      stream.socket().close(ignored);
+      if (abort) {
+        socket.set_option(asio::socket_base::linger(true, 0), ignored);
+      } else {
+        socket.shutdown(tcp::socket::shutdown_both, ignored);
+      }
+      socket.close(ignored);
     }
   };
 
@@ -293,7 +311,7 @@ void HttpServer::Impl::Session::toStream(bool head_only) {
     return send(std::move(res), false);
   }
   stream.expires_never();
-  auto s = std::make_shared<Stream>(srv, std::move(stream));
+  auto s = std::make_shared<Stream>(srv, stream.release_socket());
   srv.streams.push_back(s);
   s->start();
 }
@@ -333,7 +351,7 @@ void HttpServer::stop() {
     impl_->acceptor.close(ignored);
     for (auto& w : impl_->streams) {
       if (auto s = w.lock()) {
-        s->close();
+        s->close(false);
       }
     }
     impl_->ioc.stop();

@@ -1,0 +1,429 @@
+// swarm-view's core (the model the page draws, the stream's deltas, the replay loader) and its
+// web server, without DDS: the server on a loopback port of its own, asked by raw sockets.
+#include "swarmnet/view/http_server.hpp"
+#include "swarmnet/view/replay.hpp"
+#include "swarmnet/view/run_view.hpp"
+
+#include <catch2/catch.hpp>
+#include <spdlog/spdlog.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+using namespace swarmnet;
+using namespace swarmnet::view;
+using Json = nlohmann::json;
+
+namespace {
+
+Scenario twoUavs() {
+  Scenario s;
+  s.name = "unit";
+  s.world.dt = 0.1;
+  s.world.duration = 10.0;
+  s.world.target_radius = 5.0;
+  s.world.collision_radius = 1.0;
+  s.target = Vec2(100.0, 0.0);
+  s.uavs = {Vec2(0.0, 0.0), Vec2(0.0, 10.0)};
+  s.threats = {Threat{Vec2(50.0, 5.0), 8.0}};
+  return s;
+}
+
+UavFix fix(std::uint32_t id, double x, double y) { return UavFix{id, x, y, 1.0, 0.0, UavMark::Active}; }
+
+} // namespace
+
+TEST_CASE("frames: a tick's fixes become one frame when the next tick starts or the tick is whole", "[view]") {
+  RunView v;
+  v.setMission(twoUavs(), 7);
+  v.addFix(0, 0.0, fix(2, 0.0, 10.0));
+  v.addFix(0, 0.0, fix(1, 0.0, 0.0));
+  CHECK(v.newestFrame() == nullptr);
+  CHECK_FALSE(v.flushFrame(false)); // no frame yet to say how many fly: wait for the next tick
+  v.addFix(1, 0.1, fix(1, 0.1, 0.0));
+  REQUIRE(v.newestFrame() != nullptr);
+  CHECK(v.newestFrame()->tick == 0);
+  REQUIRE(v.newestFrame()->uavs.size() == 2);
+  CHECK(v.newestFrame()->uavs[0].id == 1); // ascending ids
+  CHECK(v.newestFrame()->uavs[1].y == 10.0);
+  // Tick 1 is whole once both UAVs are in: no need to wait for tick 2.
+  CHECK_FALSE(v.flushFrame(false));
+  v.addFix(1, 0.1, fix(2, 0.1, 10.0));
+  CHECK(v.flushFrame(false));
+  CHECK(v.newestFrame()->tick == 1);
+  CHECK(v.newestFrame()->uavs[0].x == 0.1);
+  // An older tick's fix (a late word) does not move the frame back.
+  v.addFix(0, 0.0, fix(1, -5.0, 0.0));
+  CHECK_FALSE(v.flushFrame(true));
+  CHECK(v.newestFrame()->tick == 1);
+  // UAV 2 stops coming: forced, the frame shows it lost where it was last.
+  v.addFix(2, 0.2, fix(1, 0.2, 0.0));
+  CHECK_FALSE(v.flushFrame(false));
+  CHECK(v.flushFrame(true));
+  REQUIRE(v.newestFrame()->uavs.size() == 2);
+  CHECK(v.newestFrame()->uavs[1].status == UavMark::Lost);
+  CHECK(v.newestFrame()->uavs[1].x == 0.1);
+}
+
+TEST_CASE("threats over time: the page's corners give the picture's centres at every time", "[view]") {
+  // Property: for random tracks published in pictures at random times, the centre the page computes
+  // from the marks (last corner at or before t, moved on at its velocity) is the track's centerAt(t).
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    RunView v;
+    Scenario s = twoUavs();
+    s.threats.clear();
+    v.setMission(s, 1);
+    std::vector<std::pair<double, ThreatTrack>> published; // (from t, track)
+    double t = 0.0;
+    ThreatTrack tr{1, Vec2(u(rng), u(rng)), 0.0, 5.0, Vec2(u(rng) / 10, u(rng) / 10)};
+    for (std::uint32_t version = 1; version <= 5; ++version) {
+      SwarmPicture p;
+      p.run_id = 1;
+      p.version = version;
+      p.t = t;
+      if (version > 1) {
+        // the threat turns: a new track from where it is
+        tr = ThreatTrack{1, tr.centerAt(t), t, 5.0, Vec2(u(rng) / 10, u(rng) / 10)};
+      }
+      p.threats = {tr};
+      v.setPicture(p);
+      published.emplace_back(t, tr);
+      t += 1.0 + std::abs(u(rng)) / 10;
+    }
+    const Json d = v.document();
+    REQUIRE(d["threats"].size() == 1);
+    const Json& track = d["threats"][0]["track"];
+    REQUIRE(track.size() == 5);
+    for (double q = 0.0; q < t + 3.0; q += 0.37) {
+      std::size_t i = 0;
+      while (i + 1 < published.size() && published[i + 1].first <= q) {
+        ++i;
+      }
+      const Vec2 want = published[i].second.centerAt(q);
+      std::size_t k = 0;
+      while (k + 1 < track.size() && track[k + 1][0].get<double>() <= q) {
+        ++k;
+      }
+      const auto& c = track[k];
+      const double dt = q - c[0].get<double>();
+      CHECK(c[1].get<double>() + c[3].get<double>() * dt == Approx(want.x()).margin(1e-3));
+      CHECK(c[2].get<double>() + c[4].get<double>() * dt == Approx(want.y()).margin(1e-3));
+    }
+  }
+}
+
+TEST_CASE("threats that appear and vanish get their times; a picture never goes back", "[view]") {
+  RunView v;
+  v.setMission(twoUavs(), 3);
+  SwarmPicture p;
+  p.run_id = 3;
+  p.version = 2;
+  p.t = 3.0;
+  p.threats = {ThreatTrack{1, Vec2(50.0, 5.0), 0.0, 8.0, Vec2::Zero()}, ThreatTrack{2, Vec2(70.0, 0.0), 3.0, 4.0, Vec2::Zero()}};
+  v.setPicture(p);
+  p.version = 3;
+  p.t = 6.5;
+  p.threats.erase(p.threats.begin()); // T1 gone
+  v.setPicture(p);
+  SwarmPicture old = p;
+  old.version = 2;
+  old.threats.clear();
+  v.setPicture(old); // older: ignored
+  const Json d = v.document();
+  REQUIRE(d["threats"].size() == 2);
+  CHECK(d["threats"][0]["id"] == 1);
+  CHECK(d["threats"][0]["t_off"] == 6.5);
+  CHECK(d["threats"][0]["added"] == false);
+  CHECK(d["threats"][1]["id"] == 2);
+  CHECK(d["threats"][1]["t_on"] == 3.0);
+  CHECK(d["threats"][1]["t_off"].is_null());
+  CHECK(d["threats"][1]["added"] == true);
+}
+
+TEST_CASE("the stream: the whole document first, then only what a client lacks", "[view]") {
+  RunView v;
+  Cursor c;
+  CHECK(v.delta(c).is_null()); // nothing before a mission
+  v.setMission(twoUavs(), 5);
+  v.addStatus(StatusPoint{0.0}, "running", false);
+  Json m = v.delta(c);
+  REQUIRE(m.is_object());
+  CHECK(m["reset"] == true);
+  CHECK(m["scenario"] == "unit");
+  CHECK(m["uav_count"] == 2);
+  CHECK(m["timeline"]["t"].size() == 1);
+  CHECK(v.delta(c).is_null()); // up to date
+  v.addHit(HitMark{"collision", 1, 2, 0.5, 3.0, 4.0, 0.1});
+  v.addHit(HitMark{"threat_entry", 2, 1, 0.6, 3.0, 4.0, 0.2});
+  StatusPoint s;
+  s.t = 0.1;
+  s.arrived = 1;
+  v.addStatus(s, "running", false);
+  m = v.delta(c);
+  CHECK_FALSE(m.contains("reset"));
+  CHECK_FALSE(m.contains("threats")); // the scene did not change
+  REQUIRE(m["hits"].size() == 2);
+  CHECK(m["hits"][1]["kind"] == "threat_entry");
+  CHECK(m["timeline"]["arrived"] == Json::array({1}));
+  CHECK(v.delta(c).is_null());
+  // A new run: the client starts over.
+  v.setMission(twoUavs(), 6);
+  m = v.delta(c);
+  CHECK(m["reset"] == true);
+  CHECK(m["hits"].empty());
+  // Thinning: the timeline stays bounded and goes to the client whole.
+  for (std::size_t i = 1; i <= RunView::kMaxTimeline + 10; ++i) {
+    StatusPoint q;
+    q.t = 0.1 * static_cast<double>(i);
+    v.addStatus(q, "running", false);
+  }
+  CHECK(v.timelineSize() <= RunView::kMaxTimeline);
+  m = v.delta(c);
+  CHECK(m["timeline_reset"] == true);
+  CHECK(m["timeline"]["t"].size() == v.timelineSize());
+  CHECK(m["timeline"]["t"].back().get<double>() == Approx(0.1 * (RunView::kMaxTimeline + 10)));
+}
+
+TEST_CASE("no NaN on the page: a number that is not finite is null", "[view]") {
+  CHECK(rounded(std::nan("")).is_null());
+  CHECK(rounded(INFINITY).is_null());
+  CHECK(rounded(1.23456789, 4).get<double>() == 1.235);
+  RunView v;
+  v.setMission(twoUavs(), 1);
+  v.addStatus(StatusPoint{0.0}, "running", false); // metrics not sent: NaN
+  const Json d = v.document();
+  CHECK(d["timeline"]["order"][0].is_null());
+  CHECK(d.dump().find("NaN") == std::string::npos);
+}
+
+namespace {
+
+/// A run folder written by hand: 2 UAVs, 3 ticks; UAV 2 lost after t = 0.1, UAV 1 arrived at 0.2.
+std::string writeRun(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("swarmnet-view-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "report.json") << R"({"scenario": "hand", "mode": "lockstep", "mission_time_s": 0.2, "success": false,
+    "scene": {"target": [10, 0], "target_radius": 2, "threats": [{"id": 1, "center": [5, 5], "radius": 1}],
+              "starts": [[0, 0], [0, 2]], "voronoi_edges": [[[0, 1], [2, 3]]],
+              "threat_history": [{"id": 2, "radius": 1.5, "t_appeared": 0.1, "t_removed": null, "added": true,
+                                  "track": [[0.1, 8, 8], [0.2, 9, 8]]}]},
+    "routes": [{"version": 17, "picture_version": 1, "reason": "start", "t": 0, "tick": 0, "length": 10, "cost": 1,
+                "waypoints": [[0, 1], [10, 0]]}],
+    "uavs": [{"id": 1, "arrival_time_s": 0.2, "lost_time_s": null}, {"id": 2, "arrival_time_s": null, "lost_time_s": 0.15}],
+    "hits": [{"kind": "collision", "uav_id": 1, "other_id": 2, "t": 0.1, "position": [1, 1], "depth": 0.2}],
+    "faults": [{"kind": "kill", "uav_id": 2, "t_injected": 0.12}],
+    "timeline": {"t": [0, 0.1, 0.2], "order": [1, 0.9, null], "arrived": [0, 0, 1], "active": [2, 2, 1]}})";
+  std::ofstream(dir / "trajectories.csv") << "t,id,x,y,vx,vy\n0,1,0,0,1,0\n0,2,0,2,1,0\n0.1,1,0.1,0,1,0\n0.1,2,0.1,2,1,0\n0.2,1,0.2,0,1,0\n";
+  return dir.string();
+}
+
+} // namespace
+
+TEST_CASE("replay: a run folder read back into frames, threats, routes and the timeline", "[view]") {
+  const std::string dir = writeRun("good");
+  const RunView v = loadRun(dir);
+  const Json d = v.document();
+  CHECK(d["mode"] == "replay");
+  CHECK(d["scenario"] == "hand");
+  CHECK(d["dt"].get<double>() == Approx(0.1));
+  REQUIRE(d["frames"].size() == 3);
+  CHECK(d["frames"][0]["tick"] == 0);
+  CHECK(d["frames"][2]["tick"] == 2);
+  // t = 0.2: UAV 1 has arrived; UAV 2 is gone, drawn lost where it was last.
+  const Json& last = d["frames"][2]["uavs"];
+  REQUIRE(last.size() == 2);
+  CHECK(last[0][5] == static_cast<int>(UavMark::Arrived));
+  CHECK(last[1][0] == 2);
+  CHECK(last[1][1].get<double>() == 0.1);
+  CHECK(last[1][5] == static_cast<int>(UavMark::Lost));
+  CHECK(d["frames"][1]["uavs"][0][5] == static_cast<int>(UavMark::Active));
+  // The added threat moves between its corners: 1 m/s east from t = 0.1.
+  REQUIRE(d["threats"].size() == 2);
+  CHECK(d["threats"][1]["t_on"] == 0.1);
+  CHECK(d["threats"][1]["track"][0][3].get<double>() == Approx(10.0)); // (9 - 8) / 0.1
+  CHECK(d["routes"][0]["version"] == 17);
+  CHECK(d["voronoi"][0] == Json::array({0, 1, 2, 3}));
+  CHECK(d["hits"][0]["kind"] == "collision");
+  CHECK(d["faults"][0]["t"] == 0.12);
+  CHECK(d["timeline"]["order"][2].is_null());
+  CHECK(d["timeline"]["arrived"][2] == 1);
+  // At most max_frames frames, the last kept.
+  const Json thin = loadRun(dir, 2).document();
+  REQUIRE(thin["frames"].size() == 2);
+  CHECK(thin["frames"][1]["t"].get<double>() == Approx(0.2));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("replay: a bad run folder is named with what is wrong", "[view]") {
+  const std::string dir = writeRun("bad");
+  std::ofstream(dir + "/trajectories.csv") << "t,id,x,y,vx,vy\n0,1,0,0,1,0\n0.1,1,abc,0,1,0\n";
+  CHECK_THROWS_WITH(loadRun(dir), dir + "/trajectories.csv: line 3: expected 6 numbers t,id,x,y,vx,vy");
+  std::ofstream(dir + "/report.json") << "{\"scene\": {\"starts\": 3}}";
+  CHECK_THROWS_WITH(loadRun(dir), dir + "/report.json: key 'starts' must be an array");
+  std::ofstream(dir + "/report.json") << "{\"scenario\": \"old\"}";
+  CHECK_THROWS_WITH(loadRun(dir), Catch::Contains("key 'scene' is missing"));
+  std::filesystem::remove(dir + "/report.json");
+  CHECK_THROWS_WITH(loadRun(dir), dir + "/report.json: cannot read (is this a run folder?)");
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+struct Conn {
+  int fd = -1;
+  explicit Conn(std::uint16_t port) {
+    fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(port);
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  }
+  ~Conn() { ::close(fd); }
+  void send(const std::string& s) { REQUIRE(::send(fd, s.data(), s.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(s.size())); }
+  /// Reads until `until` appears, the peer closes, or timeout_s.
+  std::string read(const std::string& until, double timeout_s) {
+    std::string out;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (until.empty() || out.find(until) == std::string::npos) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+      pollfd p{fd, POLLIN, 0};
+      if (left <= 0 || ::poll(&p, 1, static_cast<int>(left)) <= 0) {
+        break;
+      }
+      char buf[8192];
+      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+      if (n <= 0) {
+        closed = true;
+        break;
+      }
+      out.append(buf, static_cast<std::size_t>(n));
+    }
+    return out;
+  }
+  bool closed = false;
+};
+
+struct Served {
+  ViewState state;
+  HttpServer server;
+  std::thread thread;
+  Served(RunView v, ServerOptions o)
+      : state(std::move(v)), server(o, state, spdlog::default_logger()), thread([this] { server.run(); }) {}
+  ~Served() {
+    server.stop();
+    thread.join();
+  }
+};
+
+ServerOptions quick() {
+  ServerOptions o;
+  o.port = 0;
+  o.io_timeout = std::chrono::milliseconds(400);
+  o.max_clients = 8;
+  return o;
+}
+
+} // namespace
+
+TEST_CASE("the server: page, files, run document; unknown paths, methods and huge headers refused", "[view][http]") {
+  RunView v;
+  v.setMission(twoUavs(), 9);
+  Served s(std::move(v), quick());
+  const auto port = s.server.port();
+  {
+    Conn c(port);
+    c.send("GET / HTTP/1.1\r\nHost: x\r\n\r\nGET /view.js HTTP/1.1\r\nHost: x\r\n\r\n"); // two on one connection
+    const std::string r = c.read("'use strict'", 5.0);
+    CHECK(r.rfind("HTTP/1.1 200 OK", 0) == 0);
+    CHECK(r.find("Content-Type: text/html") != std::string::npos);
+    CHECK(r.find("<script src=\"view.js\"></script>") != std::string::npos);
+    CHECK(r.find("Content-Type: text/javascript") != std::string::npos);
+    CHECK(r.find("Content-Security-Policy: default-src 'self'") != std::string::npos);
+  }
+  {
+    Conn c(port);
+    c.send("GET /api/run HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    const std::string r = c.read("", 5.0);
+    const Json d = Json::parse(r.substr(r.find("\r\n\r\n") + 4));
+    CHECK(d["scenario"] == "unit");
+    CHECK(d["run_id"] == "0000000000000009");
+  }
+  auto status = [&](const std::string& req) {
+    Conn c(port);
+    c.send(req);
+    const std::string r = c.read("\r\n", 5.0);
+    return r.substr(0, r.find("\r\n"));
+  };
+  CHECK(status("GET /etc/passwd HTTP/1.1\r\n\r\n") == "HTTP/1.1 404 Not Found");
+  CHECK(status("GET /../../view.js HTTP/1.1\r\n\r\n") == "HTTP/1.1 404 Not Found");
+  CHECK(status("DELETE / HTTP/1.1\r\n\r\n") == "HTTP/1.1 405 Method Not Allowed");
+  CHECK(status("GET / HTTP/1.1\r\nX: " + std::string(20000, 'x') + "\r\n\r\n") == "HTTP/1.1 431 Request Header Fields Too Large");
+  CHECK(status("POST / HTTP/1.1\r\nContent-Length: 100000\r\n\r\n") == "HTTP/1.1 413 Payload Too Large");
+  CHECK(status("\x01\x02garbage\r\n\r\n").rfind("HTTP/1.1 400 Bad Request", 0) == 0);
+  // A request never finished is closed after the timeout; the server still answers others.
+  Conn slow(port);
+  slow.send("GET / HTTP/1.1\r\n");
+  slow.read("", 2.0);
+  CHECK(slow.closed);
+  CHECK(status("GET / HTTP/1.1\r\n\r\n") == "HTTP/1.1 200 OK");
+}
+
+TEST_CASE("the stream: deltas as events; a client that does not read is closed, the others go on", "[view][http]") {
+  RunView v;
+  v.setMission(twoUavs(), 9);
+  Served s(std::move(v), quick());
+  const auto port = s.server.port();
+  Conn good(port);
+  good.send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
+  std::string got = good.read("\n\n{", 0.0) + good.read("\"reset\":true", 5.0);
+  CHECK(got.find("Content-Type: text/event-stream") != std::string::npos);
+  CHECK(got.find("data: {") != std::string::npos);
+  // A client that never reads, and a big stream of frames: its socket fills, and it is closed.
+  Conn stalled(port);
+  int rcv = 4096;
+  ::setsockopt(stalled.fd, SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
+  stalled.send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
+  std::string big_name(1 << 16, 'n');
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  std::uint64_t tick = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    s.state.update([&](RunView& rv) {
+      for (std::uint32_t k = 0; k < 20; ++k) {
+        rv.addHit(HitMark{big_name, 1, 2, 0.1 * static_cast<double>(tick), 0, 0, 0}); // 64 KiB each
+      }
+      rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{1, 0.1 * static_cast<double>(tick), 0, 1, 0, UavMark::Active});
+      rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{2, 0, 0, 1, 0, UavMark::Active});
+      return rv.flushFrame(true);
+    });
+    s.server.notify();
+    ++tick;
+    got = good.read("", 0.05); // the good client reads on
+  }
+  // The stalled one: the server gave up on it (reading now drains what was sent, then EOF).
+  std::string drained;
+  for (int i = 0; i < 2000 && !stalled.closed; ++i) {
+    drained += stalled.read("", 0.05);
+  }
+  CHECK(stalled.closed);
+  // The good one still gets the newest frame.
+  s.state.update([&](RunView& rv) {
+    rv.addFix(100000, 1e4, UavFix{1, 42.5, 0, 1, 0, UavMark::Active});
+    rv.addFix(100000, 1e4, UavFix{2, 0, 0, 1, 0, UavMark::Active});
+    return rv.flushFrame(true);
+  });
+  s.server.notify();
+  CHECK(good.read("\"tick\":100000", 10.0).find("\"tick\":100000") != std::string::npos);
+}
