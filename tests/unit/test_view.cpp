@@ -17,6 +17,8 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <atomic>
+#include <mutex>
 #include <thread>
 
 using namespace swarmnet;
@@ -384,25 +386,39 @@ TEST_CASE("the server: page, files, run document; unknown paths, methods and hug
 TEST_CASE("the stream: deltas as events; a client that does not read is closed, the others go on", "[view][http]") {
   RunView v;
   v.setMission(twoUavs(), 9);
-  Served s(std::move(v), quick());
+  ServerOptions o = quick();
+  o.io_timeout = std::chrono::milliseconds(1000);
+  Served s(std::move(v), o);
   const auto port = s.server.port();
   Conn good(port);
   good.send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
-  std::string got = good.read("\n\n{", 0.0) + good.read("\"reset\":true", 5.0);
-  CHECK(got.find("Content-Type: text/event-stream") != std::string::npos);
-  CHECK(got.find("data: {") != std::string::npos);
-  // A client that never reads, and a big stream of frames: its socket fills, and it is closed.
+  const std::string first = good.read("\"reset\":true", 5.0);
+  CHECK(first.find("Content-Type: text/event-stream") != std::string::npos);
+  CHECK(first.find("data: {") != std::string::npos);
+  // The good client reads all the time, on a thread of its own, looking for the last frame's tick.
+  std::atomic<bool> stop{false}, seen{false};
+  std::thread reader([&] {
+    std::string carry;
+    while (!stop && !good.closed) {
+      const std::string window = carry + good.read("", 0.05);
+      if (window.find("\"tick\":100000") != std::string::npos) {
+        seen = true;
+      }
+      carry = window.substr(window.size() > 32 ? window.size() - 32 : 0);
+    }
+  });
+  // A client that never reads, and a big stream of frames: its socket fills, and it is reset.
   Conn stalled(port);
   int rcv = 4096;
   ::setsockopt(stalled.fd, SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
   stalled.send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
-  std::string big_name(1 << 16, 'n');
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  const std::string big_name(1 << 14, 'n');
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
   std::uint64_t tick = 0;
-  while (std::chrono::steady_clock::now() < until) {
+  while (std::chrono::steady_clock::now() < until && !stalled.closed) {
     s.state.update([&](RunView& rv) {
       for (std::uint32_t k = 0; k < 20; ++k) {
-        rv.addHit(HitMark{big_name, 1, 2, 0.1 * static_cast<double>(tick), 0, 0, 0}); // 64 KiB each
+        rv.addHit(HitMark{big_name, 1, 2, 0.1 * static_cast<double>(tick), 0, 0, 0}); // 16 KiB each
       }
       rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{1, 0.1 * static_cast<double>(tick), 0, 1, 0, UavMark::Active});
       rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{2, 0, 0, 1, 0, UavMark::Active});
@@ -410,12 +426,11 @@ TEST_CASE("the stream: deltas as events; a client that does not read is closed, 
     });
     s.server.notify();
     ++tick;
-    got = good.read("", 0.05); // the good client reads on
+    std::this_thread::sleep_for(std::chrono::milliseconds(10)); // the pace of a fast run: 100 ticks a second
   }
-  // The stalled one: the server gave up on it (reading now drains what was sent, then EOF).
-  std::string drained;
-  for (int i = 0; i < 2000 && !stalled.closed; ++i) {
-    drained += stalled.read("", 0.05);
+  // The stalled one: the server gave up on it (reading now gets what was in flight, then the reset).
+  for (int i = 0; i < 200 && !stalled.closed; ++i) {
+    stalled.read("", 0.05);
   }
   CHECK(stalled.closed);
   // The good one still gets the newest frame.
@@ -425,5 +440,11 @@ TEST_CASE("the stream: deltas as events; a client that does not read is closed, 
     return rv.flushFrame(true);
   });
   s.server.notify();
-  CHECK(good.read("\"tick\":100000", 10.0).find("\"tick\":100000") != std::string::npos);
+  for (int i = 0; i < 400 && !seen; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  stop = true;
+  reader.join();
+  CHECK_FALSE(good.closed);
+  CHECK(seen);
 }
