@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds the swarmnet image from a built tree, without pulling anything: the three programs, exactly
-# the shared libraries they load (found with ldd, with the dynamic loader and the Cyclone DDS
+# Builds the swarmnet image from a built tree, without pulling anything: the programs (world, planner,
+# agent, view), exactly the shared libraries they load (found with ldd, with the dynamic loader and the Cyclone DDS
 # plug-ins), the scenarios and the container Cyclone configuration, copied onto an empty base
 # (FROM scratch). A user with a registry may pass --build-arg BASE=debian:12-slim (or any image);
 # the programs run through their own loader and libraries either way.
@@ -42,7 +42,7 @@ if [ "$no_build" -eq 0 ]; then
   swarmnet_build "$build" || { echo "build.sh: error: the build failed" >&2; exit 2; }
 fi
 bin="$build/bin"
-programs=(swarm-world swarm-planner swarm-agent)
+programs=(swarm-world swarm-planner swarm-agent swarm-view)
 for p in "${programs[@]}"; do
   [ -x "$bin/$p" ] || { echo "build.sh: error: $bin/$p is missing (build the tree first, or drop --no-build)" >&2; exit 2; }
 done

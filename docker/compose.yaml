@@ -15,6 +15,7 @@
 #   SWARM_UID/GID    user the containers run as (default 0, root; build.sh sets the building user)
 #   SWARM_LOG_LEVEL  log level of every process (default info)
 #   SWARM_IMAGE      image (default swarmnet:local)
+#   SWARM_VIEW_PORT  host port (on 127.0.0.1) of the live view, profile `view` (default 8080)
 # Agents take their UAV with --id auto (the world hands out free slots), so the agent service
 # scales; agents and planner exit by themselves when the world's run finishes.
 
@@ -49,6 +50,20 @@ services:
                  --domain, "${SWARM_DOMAIN:-0}", --log-level, "${SWARM_LOG_LEVEL:-info}"]
     command: [--id, auto]
     scale: 10             # the paper's ten UAVs; --scale agent=N overrides
+
+  # The live view (swarm-view), with the profile `view`:
+  #   docker-compose -f docker/compose.yaml --profile view up --scale agent=10
+  # then http://127.0.0.1:${SWARM_VIEW_PORT:-8080}/ on the host. It serves on the container's
+  # network; the port is published on the host's loopback only. It stays up after the run
+  # (`... down` stops it).
+  view:
+    <<: *swarm
+    profiles: [view]
+    entrypoint: [/opt/swarmnet/lib/ld.so, --library-path, /opt/swarmnet/lib, /opt/swarmnet/bin/swarm-view,
+                 --domain, "${SWARM_DOMAIN:-0}", --log-level, "${SWARM_LOG_LEVEL:-info}"]
+    command: [--bind, 0.0.0.0, --port, "8080"]
+    ports:
+      - "127.0.0.1:${SWARM_VIEW_PORT:-8080}:8080"
 
 networks:
   swarm:
