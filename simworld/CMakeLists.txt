@@ -6,8 +6,13 @@ add_library(swarmnet_world_core STATIC
   src/slot_authority.cpp
   src/threat_picture.cpp
   src/metrics.cpp
-  src/report.cpp)
-target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  src/report/json.cpp
+  src/report/csv.cpp
+  src/report/svg.cpp
+  src/report/figures.cpp
+  src/report/outputs.cpp)
+target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src) # src/report/*.hpp: the report writers' private headers
 target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core PRIVATE nlohmann_json::nlohmann_json)
 
 # Glue: scenario in, mission out; commands in, states, hits and status out.

@@ -1,102 +1,19 @@
+// The pictures in the manner of the paper's figures 3 (trajectories.svg: route and trajectories)
+// and 6 (snapshots.svg), drawn with the SVG toolkit of svg.hpp.
 #include "swarmnet/world/report.hpp"
 
-#include "swarmnet/output_util.hpp"
-
-#include <nlohmann/json.hpp>
+#include "report/svg.hpp"
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
-#include <stdexcept>
-#include <system_error>
 
 namespace swarmnet::world {
 namespace {
 
-using Json = nlohmann::ordered_json; // keeps the keys in the documented order
-
-constexpr double kPi = 3.14159265358979323846;
-
-// ---------------------------------------------------------------------------------------------
-// Numbers as text, independent of the C and C++ locales.
-
-/// Like printf("%.17g"): 17 significant digits, an exact round trip through strtod.
-std::string g17(double v) {
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v,
-                               std::chars_format::general, 17);
-  return std::string(buf.data(), r.ptr);
-}
-
-/// Fixed-point with `decimals` digits; non-finite gives "0" (callers skip such values anyway).
-std::string fx(double v, int decimals = 2) {
-  if (!std::isfinite(v)) {
-    return "0";
-  }
-  if (v == 0.0) {
-    v = 0.0; // no "-0"
-  }
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v,
-                               std::chars_format::fixed, decimals);
-  std::string s(buf.data(), r.ptr);
-  // "-0.00" -> "0.00"
-  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) {
-    s.erase(0, 1);
-  }
-  return s;
-}
-
-// ---------------------------------------------------------------------------------------------
-// JSON
-
-Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
-/// A time where < 0 means "never".
-Json timeOrNull(double t) { return (std::isfinite(t) && t >= 0.0) ? Json(t) : Json(nullptr); }
-
-/// A tick count where < 0 means "never".
-Json countOrNull(std::int64_t n) { return n >= 0 ? Json(n) : Json(nullptr); }
-
-Json point(const Vec2& p) { return Json::array({number(p.x()), number(p.y())}); }
-
-Json series(const MetricSeries& s) {
-  Json j = Json::object();
-  if (s.count() == 0) {
-    j["min"] = nullptr;
-    j["mean"] = nullptr;
-    j["final"] = nullptr;
-  } else {
-    j["min"] = number(s.min());
-    j["mean"] = number(s.mean());
-    j["final"] = number(s.last());
-  }
-  return j;
-}
-
-// ---------------------------------------------------------------------------------------------
-// SVG helpers
-
-/// One colour per UAV (id 1 -> first). Avoids the threat red and the route blue.
-const char* uavColour(std::uint32_t id) {
-  static constexpr std::array<const char*, 12> kPalette = {
-      "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf",
-      "#bcbd22", "#000000", "#1b9e77", "#e6ab02", "#7f7f7f", "#a6cee3"};
-  return kPalette[(id == 0 ? 0 : id - 1) % kPalette.size()];
-}
-
-constexpr const char* kThreatFill = "#e53935";
-constexpr const char* kThreatStroke = "#b71c1c";
-constexpr const char* kRouteColour = "#0d47a1";
-constexpr const char* kVoronoiColour = "#8a8a8a";
-constexpr const char* kAddedFill = "#8e24aa";   // threats that events added
-constexpr const char* kAddedStroke = "#4a148c";
+using namespace report_detail;
 
 /// [s] A threat event at t is in effect from t - this on (as kEventTimeTolerance of the threat
 /// picture): a sample time that rounds a hair below it still sees it.
@@ -129,39 +46,6 @@ Vec2 centreAt(const ThreatHistory& h, double t) {
 bool isScenarioThreat(const SceneGeometry& scene, const ThreatHistory& h) {
   return !h.added && h.id >= 1 && h.id <= scene.threats.size();
 }
-
-/// Axis-aligned box of world points [m].
-struct Bounds {
-  double xmin = std::numeric_limits<double>::infinity();
-  double xmax = -std::numeric_limits<double>::infinity();
-  double ymin = std::numeric_limits<double>::infinity();
-  double ymax = -std::numeric_limits<double>::infinity();
-
-  void add(const Vec2& p, double r = 0.0) {
-    if (!isFinite(p) || !std::isfinite(r)) {
-      return;
-    }
-    xmin = std::min(xmin, p.x() - r);
-    xmax = std::max(xmax, p.x() + r);
-    ymin = std::min(ymin, p.y() - r);
-    ymax = std::max(ymax, p.y() + r);
-  }
-  bool valid() const { return xmin <= xmax && ymin <= ymax; }
-};
-
-/// World [m] -> SVG pixels, same scale in x and y, y up on screen.
-struct Frame {
-  double xmin = 0.0, xmax = 1.0, ymin = 0.0, ymax = 1.0; ///< [m] the plot area
-  double step = 1.0;      ///< [m] tick spacing
-  double scale = 1.0;     ///< [px/m]
-  double left = 0.0;      ///< [px] plot area's left edge
-  double top = 0.0;       ///< [px] plot area's top edge
-
-  double X(double x) const { return left + (x - xmin) * scale; }
-  double Y(double y) const { return top + (ymax - y) * scale; }
-  double width() const { return (xmax - xmin) * scale; }   ///< [px]
-  double height() const { return (ymax - ymin) * scale; }  ///< [px]
-};
 
 /// Plot area covering the scene and the samples with a margin, snapped to ticks, whose longer side
 /// is `max_px` pixels.
@@ -211,143 +95,6 @@ Frame makeFrame(const SceneGeometry& scene, const std::vector<TrajectorySample>&
   f.ymax = std::ceil((cy + hy + pad) / f.step) * f.step;
   f.scale = max_px / std::max(f.xmax - f.xmin, f.ymax - f.ymin);
   return f;
-}
-
-/// Appends SVG elements to a string.
-class Svg {
- public:
-  std::string& str() { return out_; }
-  Svg& raw(const std::string& s) {
-    out_ += s;
-    return *this;
-  }
-
-  void text(double x, double y, const std::string& s, int size, const std::string& extra = "") {
-    out_ += "<text x=\"" + fx(x) + "\" y=\"" + fx(y) + "\" font-size=\"" + std::to_string(size) +
-            "\"" + (extra.empty() ? "" : " " + extra) + ">" + xmlEscape(s) + "</text>\n";
-  }
-  void line(double x1, double y1, double x2, double y2, const std::string& style) {
-    out_ += "<line x1=\"" + fx(x1) + "\" y1=\"" + fx(y1) + "\" x2=\"" + fx(x2) + "\" y2=\"" +
-            fx(y2) + "\" " + style + "/>\n";
-  }
-  void circle(double cx, double cy, double r, const std::string& style) {
-    out_ += "<circle cx=\"" + fx(cx) + "\" cy=\"" + fx(cy) + "\" r=\"" + fx(r) + "\" " + style +
-            "/>\n";
-  }
-  void rect(double x, double y, double w, double h, const std::string& style) {
-    out_ += "<rect x=\"" + fx(x) + "\" y=\"" + fx(y) + "\" width=\"" + fx(w) + "\" height=\"" +
-            fx(h) + "\" " + style + "/>\n";
-  }
-  /// Polyline of world points; non-finite points are skipped.
-  void polyline(const Frame& f, const std::vector<Vec2>& pts, const std::string& style) {
-    out_ += "<polyline points=\"";
-    bool first = true;
-    for (const Vec2& p : pts) {
-      if (!isFinite(p)) {
-        continue;
-      }
-      if (!first) {
-        out_ += ' ';
-      }
-      out_ += fx(f.X(p.x())) + "," + fx(f.Y(p.y()));
-      first = false;
-    }
-    out_ += "\" fill=\"none\" " + style + "/>\n";
-  }
-  /// Arrowhead centred at (cx, cy) px pointing along (dx, dy) px, `size` px long.
-  void arrow(double cx, double cy, double dx, double dy, double size, const std::string& style) {
-    const double n = std::hypot(dx, dy);
-    if (!(n > 0.0)) {
-      return;
-    }
-    const double ux = dx / n * 0.5 * size;
-    const double uy = dy / n * 0.5 * size;
-    out_ += "<polygon points=\"" + fx(cx + ux) + "," + fx(cy + uy) + " " + fx(cx - ux - 0.7 * uy) +
-            "," + fx(cy - uy + 0.7 * ux) + " " + fx(cx - ux + 0.7 * uy) + "," + fx(cy - uy - 0.7 * ux) +
-            "\" " + style + "/>\n";
-  }
-  /// Five-pointed star centred at (cx, cy) px.
-  void star(double cx, double cy, double r, const std::string& style) {
-    out_ += "<polygon points=\"";
-    for (int k = 0; k < 10; ++k) {
-      const double a = -kPi / 2.0 + k * kPi / 5.0;
-      const double rr = (k % 2 == 0) ? r : 0.45 * r;
-      if (k > 0) {
-        out_ += ' ';
-      }
-      out_ += fx(cx + rr * std::cos(a)) + "," + fx(cy + rr * std::sin(a));
-    }
-    out_ += "\" " + style + "/>\n";
-  }
-
- private:
-  std::string out_;
-};
-
-std::string svgOpen(double width, double height) {
-  const std::string w = fx(std::ceil(width), 0);
-  const std::string h = fx(std::ceil(height), 0);
-  return "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + w +
-         "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h +
-         "\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n";
-}
-
-/// Frame, grid, tick labels every `label_every` ticks, axis titles, and a clip path `clip_id`.
-void drawAxes(Svg& svg, const Frame& f, const std::string& clip_id, int label_every,
-              int font_size) {
-  svg.raw("<defs><clipPath id=\"" + clip_id + "\"><rect x=\"" + fx(f.left) + "\" y=\"" +
-          fx(f.top) + "\" width=\"" + fx(f.width()) + "\" height=\"" + fx(f.height()) +
-          "\"/></clipPath></defs>\n");
-  svg.rect(f.left, f.top, f.width(), f.height(), "fill=\"#ffffff\" stroke=\"none\"");
-  const int decimals = f.step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(f.step)));
-  const auto nx = static_cast<long>(std::llround((f.xmax - f.xmin) / f.step));
-  const auto ny = static_cast<long>(std::llround((f.ymax - f.ymin) / f.step));
-  svg.raw("<g stroke=\"#e6e6e6\" stroke-width=\"0.7\">\n");
-  for (long i = 1; i < nx; ++i) {
-    const double x = f.X(f.xmin + i * f.step);
-    svg.line(x, f.top, x, f.top + f.height(), "");
-  }
-  for (long i = 1; i < ny; ++i) {
-    const double y = f.Y(f.ymin + i * f.step);
-    svg.line(f.left, y, f.left + f.width(), y, "");
-  }
-  svg.raw("</g>\n");
-  // Zero lines, when inside the view.
-  if (f.xmin < 0.0 && f.xmax > 0.0) {
-    svg.line(f.X(0.0), f.top, f.X(0.0), f.top + f.height(), "stroke=\"#c8c8c8\" stroke-width=\"1\"");
-  }
-  if (f.ymin < 0.0 && f.ymax > 0.0) {
-    svg.line(f.left, f.Y(0.0), f.left + f.width(), f.Y(0.0), "stroke=\"#c8c8c8\" stroke-width=\"1\"");
-  }
-  svg.raw("<g stroke=\"#333333\" stroke-width=\"1\">\n");
-  const double bottom = f.top + f.height();
-  for (long i = 0; i <= nx; ++i) {
-    const double x = f.X(f.xmin + i * f.step);
-    svg.line(x, bottom, x, bottom + 4.0, "");
-  }
-  for (long i = 0; i <= ny; ++i) {
-    const double y = f.Y(f.ymin + i * f.step);
-    svg.line(f.left - 4.0, y, f.left, y, "");
-  }
-  svg.raw("</g>\n");
-  svg.raw("<g fill=\"#333333\">\n");
-  for (long i = 0; i <= nx; i += label_every) {
-    const double v = f.xmin + i * f.step;
-    svg.text(f.X(v), bottom + 6.0 + font_size, fx(v, decimals), font_size,
-             "text-anchor=\"middle\"");
-  }
-  for (long i = 0; i <= ny; i += label_every) {
-    const double v = f.ymin + i * f.step;
-    svg.text(f.left - 7.0, f.Y(v) + 0.35 * font_size, fx(v, decimals), font_size,
-             "text-anchor=\"end\"");
-  }
-  svg.text(f.left + 0.5 * f.width(), bottom + 2.0 * font_size + 14.0, "x [m]", font_size + 1,
-           "text-anchor=\"middle\"");
-  const double ylx = f.left - 3.2 * font_size - 8.0;
-  const double yly = f.top + 0.5 * f.height();
-  svg.text(ylx, yly, "y [m]", font_size + 1,
-           "text-anchor=\"middle\" transform=\"rotate(-90 " + fx(ylx) + " " + fx(yly) + ")\"");
-  svg.raw("</g>\n");
 }
 
 /// `hidden[i]`: threat i is not drawn (the snapshots draw it from its history instead).
@@ -615,159 +362,6 @@ std::vector<std::uint32_t> uavIds(const SceneGeometry& scene,
 }
 
 } // namespace
-
-// -----------------------------------------------------------------------------------------------
-// report.json
-
-std::string reportJson(const RunReport& r) {
-  Json j = Json::object();
-  j["scenario"] = r.scenario;
-  j["scenario_source"] = r.scenario_source;
-  j["mode"] = r.mode;
-  j["uav_count"] = r.uav_count;
-  j["arrived_count"] = r.arrived_count;
-  j["mission_time_s"] = number(r.mission_time_s);
-  j["wall_time_s"] = number(r.wall_time_s);
-  j["threat_entries_total"] = r.threat_entries_total;
-  j["collisions"] = r.collisions;
-  j["min_separation"] = number(r.min_separation);
-  j["min_threat_clearance"] = number(r.min_threat_clearance);
-
-  Json metrics = Json::object();
-  metrics["order"] = series(r.order);
-  metrics["safety"] = series(r.safety);
-  metrics["union"] = series(r.union_);
-  metrics["algebraic_connectivity"] = series(r.connectivity);
-  j["metrics"] = std::move(metrics);
-
-  if (r.route.present) {
-    Json route = Json::object();
-    Json wps = Json::array();
-    for (const Vec2& p : r.route.waypoints) {
-      wps.push_back(point(p));
-    }
-    route["waypoints"] = std::move(wps);
-    route["cost"] = number(r.route.cost);
-    route["length"] = number(r.route.length);
-    route["threat_cost"] = number(r.route.threat_cost);
-    route["k"] = number(r.route.k);
-    route["length_scale"] = number(r.route.length_scale);
-    route["mode"] = r.route.mode;
-    route["version"] = r.route.version;
-    j["route"] = std::move(route);
-  } else {
-    j["route"] = nullptr;
-  }
-
-  Json routes = Json::array();
-  for (const RouteVersionRecord& rv : r.routes) {
-    Json jr = Json::object();
-    jr["version"] = rv.version;
-    jr["picture_version"] = rv.picture_version;
-    jr["reason"] = rv.reason;
-    jr["t"] = number(rv.t);
-    jr["tick"] = rv.tick;
-    jr["length"] = number(rv.length);
-    jr["cost"] = number(rv.cost);
-    Json wps = Json::array();
-    for (const Vec2& p : rv.waypoints) {
-      wps.push_back(point(p));
-    }
-    jr["waypoints"] = std::move(wps);
-    routes.push_back(std::move(jr));
-  }
-  j["routes"] = std::move(routes);
-
-  Json replans = Json::array();
-  for (const ReplanRecord& rp : r.replans) {
-    Json jp = Json::object();
-    jp["picture_version"] = rp.picture_version;
-    jp["reason"] = rp.reason;
-    jp["t"] = number(rp.t);
-    jp["tick"] = rp.tick;
-    jp["route_version"] = rp.route_version != 0 ? Json(rp.route_version) : Json(nullptr);
-    jp["t_flown"] = timeOrNull(rp.t_flown);
-    jp["tick_flown"] = countOrNull(rp.tick_flown);
-    jp["latency_ticks"] = countOrNull(rp.latency_ticks);
-    jp["latency_wall_ms"] = timeOrNull(rp.latency_wall_ms);
-    replans.push_back(std::move(jp));
-  }
-  j["replans"] = std::move(replans);
-
-  Json uavs = Json::array();
-  for (const UavRecord& u : r.uavs) {
-    Json ju = Json::object();
-    ju["id"] = u.id;
-    ju["status"] = u.status;
-    ju["arrived"] = u.arrived;
-    ju["arrival_time_s"] = timeOrNull(u.arrival_time_s);
-    ju["path_length"] = number(u.path_length);
-    ju["threat_entries"] = u.threat_entries;
-    ju["lost_time_s"] = timeOrNull(u.lost_time_s);
-    uavs.push_back(std::move(ju));
-  }
-  j["uavs"] = std::move(uavs);
-
-  Json hits = Json::array();
-  for (const HitRecord& h : r.hits) {
-    Json jh = Json::object();
-    jh["kind"] = h.kind;
-    jh["uav_id"] = h.uav_id;
-    jh["other_id"] = h.other_id;
-    jh["t"] = number(h.t);
-    jh["position"] = point(h.position);
-    jh["depth"] = number(h.depth);
-    hits.push_back(std::move(jh));
-  }
-  j["hits"] = std::move(hits);
-
-  Json faults = Json::array();
-  for (const FaultRecord& fr : r.faults) {
-    Json jf = Json::object();
-    jf["kind"] = fr.kind;
-    jf["uav_id"] = fr.uav_id;
-    jf["t_injected"] = number(fr.t_injected);
-    jf["t_detected"] = timeOrNull(fr.t_detected);
-    jf["detection_delay_s"] = timeOrNull(fr.detection_delay_s);
-    jf["outcome"] = fr.outcome;
-    faults.push_back(std::move(jf));
-  }
-  j["faults"] = std::move(faults);
-  j["dropped_samples"] = r.dropped_samples;
-
-  j["success"] = r.success;
-  j["end_reason"] = r.end_reason;
-  j["warnings"] = r.warnings;
-  // Invalid UTF-8 in a string (e.g. a file name) is replaced rather than thrown on.
-  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
-}
-
-// -----------------------------------------------------------------------------------------------
-// trajectories.csv
-
-void writeTrajectoriesCsv(std::ostream& out, const std::vector<TrajectorySample>& samples) {
-  const auto field = [](double v) { return std::isfinite(v) ? g17(v) : std::string(); };
-  std::string buf = "t,id,x,y,vx,vy\n";
-  for (const TrajectorySample& s : samples) {
-    buf += field(s.t);
-    buf += ',';
-    buf += std::to_string(s.id);
-    buf += ',';
-    buf += field(s.position.x());
-    buf += ',';
-    buf += field(s.position.y());
-    buf += ',';
-    buf += field(s.velocity.x());
-    buf += ',';
-    buf += field(s.velocity.y());
-    buf += '\n';
-    if (buf.size() > (1u << 16)) {
-      out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-      buf.clear();
-    }
-  }
-  out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-}
 
 // -----------------------------------------------------------------------------------------------
 // trajectories.svg (figure 3 style)
@@ -1131,25 +725,6 @@ std::vector<double> defaultSnapshotTimes(double mission_time_s) {
     times = {0.25 * t_end, 0.5 * t_end, 0.75 * t_end, t_end};
   }
   return times;
-}
-
-void writeRunOutputs(const std::string& dir, const RunReport& report, const SceneGeometry& scene,
-                     const std::vector<TrajectorySample>& samples,
-                     const std::vector<double>& snapshot_times) {
-  namespace fs = std::filesystem;
-  const fs::path root(dir.empty() ? "." : dir);
-  ensureDirectory(root);
-  const std::string title = report.scenario.empty() ? std::string("run") : report.scenario;
-  writeFile(root / "report.json", reportJson(report));
-  {
-    std::ostringstream csv;
-    writeTrajectoriesCsv(csv, samples);
-    writeFile(root / "trajectories.csv", csv.str());
-  }
-  writeFile(root / "trajectories.svg",
-            trajectorySvg(scene, samples, title + ": route and trajectories"));
-  writeFile(root / "snapshots.svg", snapshotsSvg(scene, samples, snapshot_times,
-                                                 title + ": snapshots"));
 }
 
 } // namespace swarmnet::world

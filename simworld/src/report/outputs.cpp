@@ -1,0 +1,30 @@
+// writeRunOutputs: the run folder's files.
+#include "swarmnet/world/report.hpp"
+
+#include "swarmnet/output_util.hpp"
+
+#include <filesystem>
+#include <sstream>
+
+namespace swarmnet::world {
+
+void writeRunOutputs(const std::string& dir, const RunReport& report, const SceneGeometry& scene,
+                     const std::vector<TrajectorySample>& samples,
+                     const std::vector<double>& snapshot_times) {
+  namespace fs = std::filesystem;
+  const fs::path root(dir.empty() ? "." : dir);
+  ensureDirectory(root);
+  const std::string title = report.scenario.empty() ? std::string("run") : report.scenario;
+  writeFile(root / "report.json", reportJson(report));
+  {
+    std::ostringstream csv;
+    writeTrajectoriesCsv(csv, samples);
+    writeFile(root / "trajectories.csv", csv.str());
+  }
+  writeFile(root / "trajectories.svg",
+            trajectorySvg(scene, samples, title + ": route and trajectories"));
+  writeFile(root / "snapshots.svg", snapshotsSvg(scene, samples, snapshot_times,
+                                                 title + ": snapshots"));
+}
+
+} // namespace swarmnet::world
