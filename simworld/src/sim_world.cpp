@@ -1,8 +1,11 @@
 #include "swarmnet/world/sim_world.hpp"
 
+#include "swarmnet/world/hazards.hpp"
+
 #include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace swarmnet::world {
@@ -10,6 +13,23 @@ namespace swarmnet::world {
 namespace {
 /// Swarms up to this size get their algebraic connectivity computed every tick.
 constexpr std::size_t kConnectivityEveryTickUpTo = 100;
+
+/// [m] smallest distance between two of `pos` (+infinity for fewer than 2). The pairs closer than
+/// `near` come from the hazard monitor's uniform grid (O(N) for a spread swarm); only when no pair
+/// is that close does it fall back to all pairs. Either way the exact minimum.
+double instantMinSeparation(const std::vector<Vec2>& pos, double near) {
+  if (pos.size() < 2) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const std::vector<bool> present(pos.size(), true);
+  double best = std::numeric_limits<double>::infinity();
+  if (std::isfinite(near) && near > 0.0) {
+    for (const PairApproach& p : sweptPairsWithin(pos, pos, present, near)) {
+      best = std::min(best, (pos[p.i] - pos[p.j]).norm());
+    }
+  }
+  return std::isfinite(best) ? best : minSeparation(pos);
+}
 
 /// Every threat id a run can have: the scenario's threats and the added ones.
 std::uint32_t threatIdCount(const Scenario& s) {
@@ -231,10 +251,21 @@ void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpa
   if (connectivity) {
     connectivity_.add(m.connectivity);
   }
+  TimelineSample sample;
+  sample.t = time();
+  sample.order = m.order;
+  sample.safety = m.safety;
+  sample.union_ = m.union_;
+  if (connectivity) {
+    sample.connectivity = m.connectivity;
+  }
+  sample.min_separation = instantMinSeparation(pos, scenario_.behavior.sense_radius);
+  sample.arrived = arrivedCount();
+  sample.active = static_cast<std::uint32_t>(pos.size());
   if (tick_ == 0) {
     // The start, a zero-length step. After a step the hazard monitor's sweep has already lowered
     // min_separation_ to the step's closest approach (step()).
-    min_separation_ = std::min(min_separation_, minSeparation(pos));
+    min_separation_ = std::min(min_separation_, sample.min_separation);
   }
   // Clearance to every threat over the step's segment prev -> position (the closest approach of
   // the segment to the centre), except to a threat a UAV started inside, until it is out by the
@@ -257,13 +288,17 @@ void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpa
           if (end_clearance >= scenario_.behavior.safety_margin) {
             leaving = 0;
             min_clearance_ = std::min(min_clearance_, end_clearance);
+            sample.min_clearance = std::min(sample.min_clearance, end_clearance);
           }
           continue;
         }
       }
       min_clearance_ = std::min(min_clearance_, closestApproach(from, to, th.from, th.to).distance - th.radius);
+      // The instant's clearance: to where the threat is at the end of the step (this tick).
+      sample.min_clearance = std::min(sample.min_clearance, (to - th.to).norm() - th.radius);
     }
   }
+  timeline_.push_back(sample);
 }
 
 std::vector<Hazard> SimWorld::step() {
@@ -354,6 +389,7 @@ RunReport SimWorld::report() const {
   r.safety = safety_;
   r.union_ = union_;
   r.connectivity = connectivity_;
+  r.timeline = timeline_;
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     UavRecord u;
     u.id = id;

@@ -805,6 +805,8 @@ struct WorldApp::Impl {
       SceneGeometry g;
       g.threats = scenario.threats;
       g.target = scenario.target;
+      g.target_radius = scenario.world.target_radius;
+      g.collision_radius = scenario.world.collision_radius;
       g.starts = scenario.uavs;
       if (route) {
         g.voronoi_edges = route->voronoi_edges;

@@ -262,7 +262,8 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
       "scenario",     "scenario_source",      "mode",           "uav_count",
       "arrived_count", "mission_time_s",      "wall_time_s",    "threat_entries_total",
       "collisions",   "min_separation",       "min_threat_clearance", "metrics",
-      "route",        "routes",               "replans",        "uavs",
+      "timeline",     "scene",                "route",          "routes",
+      "replans",      "uavs",
       "hits",         "faults",               "dropped_samples",
       "success",      "end_reason",           "warnings"};
   REQUIRE(j.is_object());
@@ -425,16 +426,18 @@ TEST_CASE("reportJson writes the route versions and the replans", "[report]") {
   CHECK_FALSE(hasNonFiniteText(text));
   const json j = json::parse(text);
   const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(text);
-  // Right after "route".
+  // Right after "route" (which follows the timeline and the scene).
   std::vector<std::string> keys;
   for (auto it = ordered.begin(); it != ordered.end(); ++it) {
     keys.push_back(it.key());
   }
-  REQUIRE(keys.size() > 15);
-  CHECK(keys[12] == "route");
-  CHECK(keys[13] == "routes");
-  CHECK(keys[14] == "replans");
-  CHECK(keys[15] == "uavs");
+  REQUIRE(keys.size() > 17);
+  CHECK(keys[12] == "timeline");
+  CHECK(keys[13] == "scene");
+  CHECK(keys[14] == "route");
+  CHECK(keys[15] == "routes");
+  CHECK(keys[16] == "replans");
+  CHECK(keys[17] == "uavs");
 
   REQUIRE(j["routes"].size() == 2);
   const auto& r0 = j["routes"][0];

@@ -140,6 +140,8 @@ OfflineRun flyOffline(const Scenario& scenario) {
   out.samples = sim.samples();
   out.scene.threats = s.threats;
   out.scene.target = s.target;
+  out.scene.target_radius = s.world.target_radius;
+  out.scene.collision_radius = s.world.collision_radius;
   out.scene.starts = s.uavs;
   out.scene.voronoi_edges = planner.graph().voronoiSegments();
   out.scene.route = route.waypoints;

@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -36,9 +38,107 @@ Json series(const MetricSeries& s) {
   return j;
 }
 
-} // namespace
+/// `v` rounded to `digits` significant digits (null when not finite): the shortest text of the
+/// rounded value is what the dump writes, so a long timeline stays small. to_chars rounds
+/// correctly and from_chars reads back exactly, independent of the locale: deterministic.
+Json rounded(double v, int digits) {
+  if (!std::isfinite(v)) {
+    return nullptr;
+  }
+  std::array<char, 64> buf{};
+  const auto w = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::scientific, digits - 1);
+  double out = v;
+  std::from_chars(buf.data(), w.ptr, out);
+  return out == 0.0 ? Json(0.0) : Json(out); // no "-0.0"
+}
 
-std::string reportJson(const RunReport& r) {
+/// [s] a tick's time to the microsecond: k dt prints as the tick's time, not 0.30000000000000004.
+Json microseconds(double t) {
+  return std::isfinite(t) ? Json(std::round(t * 1e6) / 1e6) : Json(nullptr);
+}
+
+/// One line `    "key": [v, v, ...]` of the timeline object.
+template <typename F>
+std::string timelineLine(const char* key, const std::vector<TimelineSample>& samples, F value) {
+  std::string out = std::string("    \"") + key + "\": [";
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    out += (i == 0 ? "" : ", ") + value(samples[i]).dump();
+  }
+  return out + "]";
+}
+
+/// The timeline object as text at the top level's indent: one array per quantity (the keys once,
+/// not per tick), each on one line; the pretty dump's one number per line would make a long run's
+/// report.json ten times larger. The same JSON value either way.
+std::string timelineText(const std::vector<TimelineSample>& samples) {
+  const auto metric = [](double TimelineSample::*m) {
+    return [m](const TimelineSample& s) { return rounded(s.*m, kTimelineDigits); };
+  };
+  const auto count = [](std::uint32_t TimelineSample::*m) {
+    return [m](const TimelineSample& s) { return Json(s.*m); };
+  };
+  return "{\n" +
+         timelineLine("t", samples, [](const TimelineSample& s) { return microseconds(s.t); }) + ",\n" +
+         timelineLine("order", samples, metric(&TimelineSample::order)) + ",\n" +
+         timelineLine("safety", samples, metric(&TimelineSample::safety)) + ",\n" +
+         timelineLine("union", samples, metric(&TimelineSample::union_)) + ",\n" +
+         timelineLine("algebraic_connectivity", samples, metric(&TimelineSample::connectivity)) + ",\n" +
+         timelineLine("min_separation", samples, metric(&TimelineSample::min_separation)) + ",\n" +
+         timelineLine("min_clearance", samples, metric(&TimelineSample::min_clearance)) + ",\n" +
+         timelineLine("arrived", samples, count(&TimelineSample::arrived)) + ",\n" +
+         timelineLine("active", samples, count(&TimelineSample::active)) + "\n  }";
+}
+
+Json points(const std::vector<Vec2>& ps) {
+  Json j = Json::array();
+  for (const Vec2& p : ps) {
+    j.push_back(point(p));
+  }
+  return j;
+}
+
+/// What a viewer draws the map with (report.hpp, reportJson).
+Json scene(const SceneGeometry& g) {
+  Json j = Json::object();
+  j["target"] = point(g.target);
+  j["target_radius"] = number(g.target_radius);
+  j["collision_radius"] = g.collision_radius > 0.0 ? number(g.collision_radius) : Json(nullptr);
+  Json threats = Json::array();
+  for (std::size_t i = 0; i < g.threats.size(); ++i) {
+    Json jt = Json::object();
+    jt["id"] = i + 1;
+    jt["center"] = point(g.threats[i].center);
+    jt["radius"] = number(g.threats[i].radius);
+    threats.push_back(std::move(jt));
+  }
+  j["threats"] = std::move(threats);
+  j["starts"] = points(g.starts);
+  Json edges = Json::array();
+  for (const auto& e : g.voronoi_edges) {
+    edges.push_back(Json::array({point(e.first), point(e.second)}));
+  }
+  j["voronoi_edges"] = std::move(edges);
+  Json history = Json::array();
+  for (const ThreatHistory& h : g.threat_history) {
+    Json jh = Json::object();
+    jh["id"] = h.id;
+    jh["radius"] = number(h.radius);
+    jh["t_appeared"] = number(h.t_appeared);
+    jh["t_removed"] = timeOrNull(h.t_removed);
+    jh["added"] = h.added;
+    Json track = Json::array();
+    for (const auto& [t, c] : h.track) {
+      track.push_back(Json::array({number(t), number(c.x()), number(c.y())}));
+    }
+    jh["track"] = std::move(track);
+    history.push_back(std::move(jh));
+  }
+  j["threat_history"] = std::move(history);
+  return j;
+}
+
+/// The whole report; `g` null writes "scene": null.
+std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
   Json j = Json::object();
   j["scenario"] = r.scenario;
   j["scenario_source"] = r.scenario_source;
@@ -58,6 +158,8 @@ std::string reportJson(const RunReport& r) {
   metrics["union"] = series(r.union_);
   metrics["algebraic_connectivity"] = series(r.connectivity);
   j["metrics"] = std::move(metrics);
+  j["timeline"] = nullptr; // a place for timelineText, filled in after the dump
+  j["scene"] = g != nullptr ? scene(*g) : Json(nullptr);
 
   if (r.route.present) {
     Json route = Json::object();
@@ -158,7 +260,20 @@ std::string reportJson(const RunReport& r) {
   j["end_reason"] = r.end_reason;
   j["warnings"] = r.warnings;
   // Invalid UTF-8 in a string (e.g. a file name) is replaced rather than thrown on.
-  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+  std::string text = j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+  // The top level's key: strings hold no raw newline, deeper keys have a deeper indent.
+  const std::string mark = "\n  \"timeline\": null";
+  const std::size_t at = text.find(mark);
+  text.replace(at + mark.size() - 4, 4, timelineText(r.timeline));
+  return text;
 }
+
+} // namespace
+
+std::string reportJson(const RunReport& report, const SceneGeometry& scene) {
+  return reportJsonWith(report, &scene);
+}
+
+std::string reportJson(const RunReport& report) { return reportJsonWith(report, nullptr); }
 
 } // namespace swarmnet::world

@@ -15,7 +15,7 @@ void writeRunOutputs(const std::string& dir, const RunReport& report, const Scen
   const fs::path root(dir.empty() ? "." : dir);
   ensureDirectory(root);
   const std::string title = report.scenario.empty() ? std::string("run") : report.scenario;
-  writeFile(root / "report.json", reportJson(report));
+  writeFile(root / "report.json", reportJson(report, scene));
   {
     std::ostringstream csv;
     writeTrajectoriesCsv(csv, samples);

@@ -1,6 +1,8 @@
 #pragma once
-// The run record and its writers: report.json, trajectories.csv, and SVG pictures in the manner of
-// the paper's figures 3 (route and trajectories) and 6 (snapshots). Plain C++, no DDS.
+// The run record and its writers: report.json, trajectories.csv, SVG pictures in the manner of
+// the paper's figures 3 (route and trajectories) and 6 (snapshots), and report.html, the page a
+// person reads first. Plain C++, no DDS. (Implemented in simworld/src/report/: json, csv, svg
+// (the toolkit), figures, html, outputs.)
 //
 // Output never holds NaN or infinity: in JSON a value that does not exist (or is not finite) is
 // null; in the CSV a non-finite number is an empty field; in the SVG non-finite points are skipped.
@@ -8,6 +10,7 @@
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/world/metrics.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <ostream>
@@ -100,6 +103,28 @@ struct ReplanRecord {
   double latency_wall_ms = -1.0;     ///< [ms] wall time from the picture's publication to that (< 0: JSON null)
 };
 
+/// The swarm at one recorded tick (one per tick with a flying UAV: the ticks of trajectories.csv),
+/// over the UAVs flying then. Not measured: NaN (connectivity) or +infinity (the distances), which
+/// report.json writes as null.
+struct TimelineSample {
+  double t = 0.0;                    ///< [s] the tick's simulation time
+  double order = 0.0;                ///< [-] SwarmMetrics::order of the tick
+  double safety = 1.0;               ///< [-] SwarmMetrics::safety
+  double union_ = 1.0;               ///< [-] SwarmMetrics::union_
+  /// [-] SwarmMetrics::connectivity; NaN when not sampled at this tick (a large swarm's is
+  /// sampled every few ticks: SimWorld::record).
+  double connectivity = std::numeric_limits<double>::quiet_NaN();
+  /// [m] smallest distance between two flying UAVs at the tick (not over the step); +infinity when
+  /// fewer than 2 fly.
+  double min_separation = std::numeric_limits<double>::infinity();
+  /// [m] smallest (distance to a live threat's centre - its radius) of a flying UAV at the tick,
+  /// negative inside; a threat a UAV started inside is left out for it until it is out by the
+  /// safety margin (as RunReport::min_threat_clearance). +infinity when no threat counts.
+  double min_clearance = std::numeric_limits<double>::infinity();
+  std::uint32_t arrived = 0;         ///< UAVs that have arrived by the tick
+  std::uint32_t active = 0;          ///< UAVs flying (Active or Arrived) at the tick
+};
+
 /// Everything report.json holds.
 struct RunReport {
   std::string scenario;
@@ -116,6 +141,7 @@ struct RunReport {
   /// [m] over the run, negative inside a threat; +infinity (JSON null) when never measured.
   double min_threat_clearance = std::numeric_limits<double>::infinity();
   MetricSeries order, safety, union_, connectivity;
+  std::vector<TimelineSample> timeline; ///< every recorded tick, in time order
   RouteRecord route;                 ///< the route flown last
   std::vector<RouteVersionRecord> routes; ///< every route version, in the order the world had them
   std::vector<ReplanRecord> replans;      ///< every picture change after the first, in time order
@@ -127,28 +153,6 @@ struct RunReport {
   std::string end_reason;
   std::vector<std::string> warnings;
 };
-
-/// The pretty JSON (indent 2, keys in the order below, ends with a newline) of a run:
-///   scenario, scenario_source, mode, uav_count, arrived_count, mission_time_s, wall_time_s,
-///   threat_entries_total, collisions, min_separation, min_threat_clearance,
-///   metrics {order, safety, union, algebraic_connectivity: {min, mean, final}},
-///   route {waypoints [[x, y]...], cost, length, threat_cost, k, length_scale, mode, version} or null,
-///   routes [{version, picture_version, reason, t, tick, length, cost, waypoints [[x, y]...]}],
-///   replans [{picture_version, reason, t, tick, route_version, t_flown, tick_flown,
-///             latency_ticks, latency_wall_ms}],
-///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s}],
-///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
-///   faults [{kind, uav_id, t_injected, t_detected, detection_delay_s, outcome}],
-///   dropped_samples, success, end_reason, warnings [string...].
-/// Null: an empty metric series' min/mean/final, an infinite min_separation or
-/// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected /
-/// detection_delay_s, a replan's route_version 0 and negative t_flown / tick_flown /
-/// latency_ticks / latency_wall_ms, and any other non-finite number.
-std::string reportJson(const RunReport& report);
-
-/// CSV with header `t,id,x,y,vx,vy`, one row per sample in the given order, numbers as %.17g
-/// (locale independent, exact round trip), "\n" line ends: identical runs give identical bytes.
-void writeTrajectoriesCsv(std::ostream& out, const std::vector<TrajectorySample>& samples);
 
 /// A threat that is not simply there for the whole run (issue 10's events): added, removed or
 /// moving. The pictures draw it where it was: an added one with its time, a moving one as its track.
@@ -167,6 +171,9 @@ struct ThreatHistory {
 struct SceneGeometry {
   std::vector<Threat> threats;                        ///< T1..Tn in order
   Vec2 target = Vec2::Zero();                         ///< [m]
+  double target_radius = 0.0;                         ///< [m] a UAV this close to `target` has arrived
+  /// [m] the hazard detector's collision distance (world.collision_radius); 0: not known.
+  double collision_radius = 0.0;
   std::vector<Vec2> starts;                           ///< [m] UAV start positions, id = index + 1
   std::vector<std::pair<Vec2, Vec2>> voronoi_edges;   ///< [m] finite edges (clipped to the view)
   std::vector<Vec2> route;                            ///< [m] planned route, may be empty
@@ -175,6 +182,47 @@ struct SceneGeometry {
   /// The threats that events added, removed or moved (the ones of `threats` among them too).
   std::vector<ThreatHistory> threat_history;
 };
+
+/// The pretty JSON (indent 2, keys in the order below, ends with a newline) of a run:
+///   scenario, scenario_source, mode, uav_count, arrived_count, mission_time_s, wall_time_s,
+///   threat_entries_total, collisions, min_separation, min_threat_clearance,
+///   metrics {order, safety, union, algebraic_connectivity: {min, mean, final}},
+///   timeline {t, order, safety, union, algebraic_connectivity, min_separation, min_clearance,
+///             arrived, active: [one value per TimelineSample]},
+///   scene {target [x, y], target_radius, collision_radius, threats [{id, center [x, y], radius}],
+///          starts [[x, y]...], voronoi_edges [[[ax, ay], [bx, by]]...],
+///          threat_history [{id, radius, t_appeared, t_removed, added, track [[t, x, y]...]}]}
+///          (the SceneGeometry; null from the one-argument reportJson),
+///   route {waypoints [[x, y]...], cost, length, threat_cost, k, length_scale, mode, version} or null,
+///   routes [{version, picture_version, reason, t, tick, length, cost, waypoints [[x, y]...]}],
+///   replans [{picture_version, reason, t, tick, route_version, t_flown, tick_flown,
+///             latency_ticks, latency_wall_ms}],
+///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s}],
+///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
+///   faults [{kind, uav_id, t_injected, t_detected, detection_delay_s, outcome}],
+///   dropped_samples, success, end_reason, warnings [string...].
+/// Null: an empty metric series' min/mean/final, an infinite min_separation or
+/// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected /
+/// detection_delay_s, a replan's route_version 0 and negative t_flown / tick_flown /
+/// latency_ticks / latency_wall_ms, and any other non-finite number.
+/// The timeline's arrays have equal lengths: t rounded to the microsecond; the metrics and the
+/// distances to 4 significant digits (kTimelineDigits), null where not measured (connectivity at a
+/// tick it was not sampled, min_separation with fewer than 2 flying UAVs, min_clearance with no
+/// threat counting); arrived and active are counts. The scene is what a viewer needs to draw the
+/// map from report.json and trajectories.csv alone (the route versions are `routes`): threats are
+/// the scenario's T1..Tn where they start (id = index + 1); threat_history lists the threats that
+/// are not simply there for the whole run (added, removed or moving; t_removed null when never),
+/// each with its track; collision_radius is null when not known (0).
+std::string reportJson(const RunReport& report, const SceneGeometry& scene);
+/// As above with `scene` null.
+std::string reportJson(const RunReport& report);
+
+/// Significant digits of the timeline's metrics and distances in report.json.
+inline constexpr int kTimelineDigits = 4;
+
+/// CSV with header `t,id,x,y,vx,vy`, one row per sample in the given order, numbers as %.17g
+/// (locale independent, exact round trip), "\n" line ends: identical runs give identical bytes.
+void writeTrajectoriesCsv(std::ostream& out, const std::vector<TrajectorySample>& samples);
 
 /// Figure-3 style picture: threat discs with radii and labels, Voronoi edges, the route with
 /// numbered waypoints, one coloured trajectory per UAV, starts, target, metre axes, legend, title.
@@ -201,8 +249,25 @@ std::string snapshotsSvg(const SceneGeometry& scene, const std::vector<Trajector
 /// non-finite T.
 std::vector<double> defaultSnapshotTimes(double mission_time_s);
 
+/// report.html: one self-contained page of the run (inline CSS and SVG, no script, no link to the
+/// network): a header with the scenario, mode, outcome and the key numbers; the two pictures
+/// (trajectory_svg and snapshots_svg as trajectorySvg and snapshotsSvg drew them, embedded inline
+/// with their ids prefixed so that they stay unique); line charts of the timeline (order, safety,
+/// union, algebraic connectivity, min separation with the collision radius, min clearance with
+/// its zero line, arrivals) decimated to at most kHtmlPlotPoints points per line; the route
+/// versions, replans, UAVs, faults and hits as tables ("none" when empty). Marks for machines:
+/// <span id="success">, <svg id="plot-order"> (plot-safety, plot-union, plot-connectivity,
+/// plot-min-separation, plot-min-clearance, plot-arrivals), <table id="uavs"> with one
+/// <tr data-uav="ID"> per UAV, tables routes, replans, faults and hits. All text is escaped.
+std::string reportHtml(const RunReport& report, const SceneGeometry& scene,
+                       const std::string& trajectory_svg, const std::string& snapshots_svg);
+
+/// At most this many points per line of report.html's charts (min and max of each bucket of
+/// consecutive samples, so that spikes survive).
+inline constexpr std::size_t kHtmlPlotPoints = 800;
+
 /// Creates `dir` (with parents) if needed and writes report.json, trajectories.csv,
-/// trajectories.svg and snapshots.svg into it. Throws std::runtime_error naming the path that
+/// trajectories.svg, snapshots.svg and report.html into it. Throws std::runtime_error naming the path that
 /// could not be created or written.
 void writeRunOutputs(const std::string& dir, const RunReport& report, const SceneGeometry& scene,
                      const std::vector<TrajectorySample>& samples,

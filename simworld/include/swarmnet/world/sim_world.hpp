@@ -82,6 +82,10 @@ class SimWorld {
   std::uint32_t threatEntries() const { return threat_entries_; }
   std::uint32_t collisions() const { return collisions_; }
   const std::vector<TrajectorySample>& samples() const { return samples_; }
+  /// The swarm at every recorded tick so far (a tick with a flying UAV), in time order.
+  const std::vector<TimelineSample>& timeline() const { return timeline_; }
+  /// The newest timeline sample (what the live status tells); nullptr before the first tick.
+  const TimelineSample* latestSample() const { return timeline_.empty() ? nullptr : &timeline_.back(); }
 
   /// The report of the run so far (route, wall time, mode and faults are the caller's to fill).
   /// min_separation and min_threat_clearance are true minima over the run (see the members).
@@ -125,6 +129,7 @@ class SimWorld {
   /// of the step - the threat's radius), with the leaving_start_threat_ exception (record()).
   double min_clearance_;
   MetricSeries order_, safety_, union_, connectivity_;
+  std::vector<TimelineSample> timeline_;
   std::vector<TrajectorySample> samples_;
 };
 
