@@ -368,6 +368,19 @@ struct WorldApp::Impl {
               scenario.uavs.size(), scenario.threats.size(), toString(scenario.clock));
   }
 
+  /// The status's metrics from the world's newest timeline sample, in the wire's conventions
+  /// (idl/SwarmStatus.idl: no NaN or infinity; -1 or a flag for "not measured").
+  static void setMetrics(swarmnet_msg_SwarmStatus& st, const TimelineSample* s) {
+    st.metrics_valid = s != nullptr;
+    st.order = s != nullptr ? s->order : 0.0;
+    st.safety = s != nullptr ? s->safety : 0.0;
+    st.union_metric = s != nullptr ? s->union_ : 0.0;
+    st.connectivity = s != nullptr && std::isfinite(s->connectivity) ? s->connectivity : -1.0;
+    st.min_separation = s != nullptr && std::isfinite(s->min_separation) ? s->min_separation : -1.0;
+    st.clearance_valid = s != nullptr && std::isfinite(s->min_clearance);
+    st.min_clearance = st.clearance_valid ? s->min_clearance : 0.0;
+  }
+
   void publishStatus(swarmnet_msg_RunPhase phase, bool success) {
     std::vector<std::uint32_t> ids = sim.flyingIds();
     swarmnet_msg_SwarmStatus st{};
@@ -382,6 +395,7 @@ struct WorldApp::Impl {
     st.threat_entries = sim.threatEntries();
     st.collisions = sim.collisions();
     st.success = success;
+    setMetrics(st, sim.latestSample());
     st.active_ids = {static_cast<uint32_t>(ids.size()), static_cast<uint32_t>(ids.size()), ids.data(), false};
     w_status.write(st);
     status_dirty = false;
