@@ -10,6 +10,7 @@ add_library(swarmnet_world_core STATIC
   src/report/csv.cpp
   src/report/svg.cpp
   src/report/figures.cpp
+  src/report/html.cpp
   src/report/outputs.cpp)
 target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src) # src/report/*.hpp: the report writers' private headers

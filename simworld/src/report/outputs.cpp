@@ -21,10 +21,11 @@ void writeRunOutputs(const std::string& dir, const RunReport& report, const Scen
     writeTrajectoriesCsv(csv, samples);
     writeFile(root / "trajectories.csv", csv.str());
   }
-  writeFile(root / "trajectories.svg",
-            trajectorySvg(scene, samples, title + ": route and trajectories"));
-  writeFile(root / "snapshots.svg", snapshotsSvg(scene, samples, snapshot_times,
-                                                 title + ": snapshots"));
+  const std::string trajectories = trajectorySvg(scene, samples, title + ": route and trajectories");
+  writeFile(root / "trajectories.svg", trajectories);
+  const std::string snapshots = snapshotsSvg(scene, samples, snapshot_times, title + ": snapshots");
+  writeFile(root / "snapshots.svg", snapshots);
+  writeFile(root / "report.html", reportHtml(report, scene, trajectories, snapshots));
 }
 
 } // namespace swarmnet::world

@@ -102,6 +102,14 @@ class Svg {
     }
     out_ += "\" fill=\"none\" " + style + "/>\n";
   }
+  /// Polyline of pixel points (x, y); the caller has left out what must not be drawn.
+  void polylinePx(const std::vector<std::pair<double, double>>& pts, const std::string& style) {
+    out_ += "<polyline points=\"";
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      out_ += (i == 0 ? "" : " ") + fx(pts[i].first) + "," + fx(pts[i].second);
+    }
+    out_ += "\" fill=\"none\" " + style + "/>\n";
+  }
   /// Arrowhead centred at (cx, cy) px pointing along (dx, dy) px, `size` px long.
   void arrow(double cx, double cy, double dx, double dy, double size, const std::string& style) {
     const double n = std::hypot(dx, dy);
