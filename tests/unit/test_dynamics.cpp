@@ -517,3 +517,89 @@ TEST_CASE("SimWorld: arrival latches, lost UAVs stop, the run finishes", "[dynam
   CHECK(r.uavs[0].arrival_time_s == Approx(t).margin(1e-9));
   CHECK(r.uavs[0].path_length == Approx(w.body(1).position.x()));
 }
+
+TEST_CASE("SimWorld: the timeline has one sample per recorded tick, as computeMetrics of that tick", "[dynamics][timeline]") {
+  Scenario s;
+  s.world.dt = 0.1;
+  s.world.duration = 10.0;
+  s.world.collision_radius = 1.0;
+  s.world.target_radius = 3.0;
+  s.target = Vec2(6, 0);
+  s.behavior.max_speed = 10.0;
+  s.behavior.max_accel = 1000.0;
+  s.behavior.sense_radius = 5.0;
+  s.threats = {{Vec2(5, 8), 2.0}, {Vec2(-4, -6), 1.5}};
+  s.uavs = {Vec2(0, 0), Vec2(1, 2), Vec2(-3, 1), Vec2(9, -1)};
+  SimWorld w(s);
+  CHECK(w.latestSample() == nullptr);
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    w.activate(id); // U4 never comes: not flying, not in the metrics
+  }
+  const std::vector<Vec2> demand = {Vec2(30, 0), Vec2(20, -10), Vec2(5, 40)};
+  for (int k = 0; k < 12; ++k) {
+    for (std::uint32_t id = 1; id <= 3; ++id) {
+      w.setCommand(id, k % 3 == 0 ? demand[id - 1] : Vec2(-demand[id - 1].y(), demand[id - 1].x()) * 0.3);
+    }
+    w.step();
+    REQUIRE(w.latestSample() != nullptr);
+    CHECK(w.latestSample()->t == w.time());
+  }
+  // The trajectory samples of each tick, recomputed independently.
+  std::vector<double> times;
+  std::vector<std::vector<Vec2>> pos, vel;
+  for (const TrajectorySample& smp : w.samples()) {
+    if (times.empty() || times.back() != smp.t) {
+      times.push_back(smp.t);
+      pos.emplace_back();
+      vel.emplace_back();
+    }
+    pos.back().push_back(smp.position);
+    vel.back().push_back(smp.velocity);
+  }
+  const auto& tl = w.timeline();
+  REQUIRE(tl.size() == 13); // tick 0 and 12 steps
+  REQUIRE(tl.size() == times.size());
+  bool some_arrived = false;
+  for (std::size_t k = 0; k < tl.size(); ++k) {
+    INFO("tick " << k);
+    const SwarmMetrics m = computeMetrics(pos[k], vel[k], s.behavior.sense_radius, s.world.collision_radius);
+    CHECK(tl[k].t == times[k]);
+    CHECK(tl[k].order == m.order);
+    CHECK(tl[k].safety == m.safety);
+    CHECK(tl[k].union_ == m.union_);
+    CHECK(tl[k].connectivity == m.connectivity); // 3 UAVs: sampled every tick
+    CHECK(tl[k].min_separation == minSeparation(pos[k]));
+    CHECK(tl[k].min_clearance == minThreatClearance(pos[k], s.threats));
+    CHECK(tl[k].active == 3);
+    std::uint32_t arrived = 0;
+    for (const Vec2& p : pos[k]) {
+      arrived += (p - s.target).norm() <= s.world.target_radius ? 1 : 0;
+    }
+    CHECK(tl[k].arrived <= 3);
+    CHECK(tl[k].arrived >= arrived); // arrival latches: a UAV may have flown on out of the circle
+    some_arrived = some_arrived || tl[k].arrived > 0;
+  }
+  CHECK(some_arrived);
+  CHECK(tl.back().arrived == w.arrivedCount());
+  const RunReport r = w.report();
+  REQUIRE(r.timeline.size() == tl.size());
+  CHECK(r.timeline.back().t == tl.back().t);
+  // The run's minima are true minima over the steps: never above the instants'.
+  for (const TimelineSample& x : tl) {
+    CHECK(r.min_separation <= x.min_separation);
+    CHECK(r.min_threat_clearance <= x.min_clearance);
+  }
+
+  SECTION("one UAV: no separation; no threat: no clearance") {
+    Scenario one = s;
+    one.threats.clear();
+    one.uavs = {Vec2(0, 0)};
+    SimWorld w1(one);
+    w1.activate(1);
+    w1.step();
+    REQUIRE(w1.timeline().size() == 2);
+    CHECK(std::isinf(w1.latestSample()->min_separation));
+    CHECK(std::isinf(w1.latestSample()->min_clearance));
+    CHECK(w1.latestSample()->active == 1);
+  }
+}

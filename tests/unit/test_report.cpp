@@ -756,13 +756,153 @@ TEST_CASE("default snapshot times", "[report]") {
   CHECK(defaultSnapshotTimes(std::numeric_limits<double>::quiet_NaN()).empty());
 }
 
-TEST_CASE("writeRunOutputs writes the four files", "[report]") {
+TEST_CASE("reportJson writes the timeline and the scene", "[report][timeline]") {
+  RunReport r = sampleReport();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  r.timeline = {{0.0, 0.123456, 1.0, 0.8888888, 0.5, 7.0710678, -0.25, 0, 2},
+                {0.1 + 0.2, 0.99996, 0.75, 1.0, nan, 4.31765, 5.6155281, 1, 2},
+                {0.35, -0.5, 1.0, 1.0, 0.0123456, inf, inf, 1, 1}};
+  const SceneGeometry scene = replannedScene();
+  const std::string text = reportJson(r, scene);
+  CHECK_FALSE(hasNonFiniteText(text));
+  const json j = json::parse(text);
+  const json& tl = j["timeline"];
+  const std::vector<std::string> keys = {"t", "order", "safety", "union", "algebraic_connectivity",
+                                         "min_separation", "min_clearance", "arrived", "active"};
+  std::vector<std::string> got;
+  const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(text);
+  for (auto it = ordered["timeline"].begin(); it != ordered["timeline"].end(); ++it) {
+    got.push_back(it.key());
+  }
+  CHECK(got == keys);
+  for (const auto& k : keys) {
+    INFO(k);
+    REQUIRE(tl[k].is_array());
+    CHECK(tl[k].size() == 3);
+  }
+  CHECK(tl["t"] == json::parse("[0.0, 0.3, 0.35]")); // to the microsecond: not 0.30000000000000004
+  CHECK(tl["order"] == json::parse("[0.1235, 1.0, -0.5]"));
+  CHECK(tl["union"][0].get<double>() == 0.8889);
+  CHECK(tl["algebraic_connectivity"] == json::parse("[0.5, null, 0.01235]"));
+  CHECK(tl["min_separation"] == json::parse("[7.071, 4.318, null]"));
+  CHECK(tl["min_clearance"] == json::parse("[-0.25, 5.616, null]"));
+  CHECK(tl["arrived"] == json::parse("[0, 1, 1]"));
+  CHECK(tl["active"] == json::parse("[2, 2, 1]"));
+  // Each array on one line, the rest pretty.
+  CHECK(text.find("\n    \"order\": [0.1235, 1.0, -0.5],\n") != std::string::npos);
+  CHECK(text.find("\n  },\n  \"scene\": {\n") != std::string::npos);
+
+  const json& sc = j["scene"];
+  REQUIRE(sc.is_object());
+  CHECK(sc["target"] == json::array({90.0, 10.0}));
+  CHECK(sc["target_radius"].get<double>() == 0.0);
+  CHECK(sc["collision_radius"].is_null()); // not known
+  REQUIRE(sc["threats"].size() == paperThreats().size());
+  for (std::size_t i = 0; i < paperThreats().size(); ++i) {
+    INFO("T" << i + 1);
+    CHECK(sc["threats"][i]["id"] == i + 1);
+    CHECK(sc["threats"][i]["center"] ==
+          json::array({paperThreats()[i].center.x(), paperThreats()[i].center.y()}));
+    CHECK(sc["threats"][i]["radius"].get<double>() == paperThreats()[i].radius);
+  }
+  CHECK(sc["starts"].size() == scene.starts.size());
+  CHECK(sc["starts"][1] == json::array({-93.0, -80.0}));
+  REQUIRE(sc["voronoi_edges"].size() == scene.voronoi_edges.size());
+  CHECK(sc["voronoi_edges"][0] == json::parse("[[-48.0, -52.0], [-45.0, -12.0]]"));
+  REQUIRE(sc["threat_history"].size() == 4);
+  const json& t2 = sc["threat_history"][0];
+  CHECK(t2["id"] == 2);
+  CHECK(t2["t_removed"].is_null());
+  CHECK(t2["added"] == false);
+  CHECK(t2["track"] == json::parse("[[0.0, -75.0, -10.0], [3.0, -75.0, -10.0], [15.0, -51.0, -10.0]]"));
+  const json& t11 = sc["threat_history"][2];
+  CHECK(t11["id"] == 11);
+  CHECK(t11["added"] == true);
+  CHECK(t11["radius"].get<double>() == 8.0);
+  CHECK(t11["t_appeared"].get<double>() == 4.0);
+  CHECK(t11["t_removed"].get<double>() == 12.0);
+
+  SceneGeometry known = scene;
+  known.target_radius = 15.0;
+  known.collision_radius = 1.0;
+  const json k = json::parse(reportJson(r, known));
+  CHECK(k["scene"]["target_radius"].get<double>() == 15.0);
+  CHECK(k["scene"]["collision_radius"].get<double>() == 1.0);
+  // Without a scene: null, and the timeline empty but there.
+  const json plain = json::parse(reportJson(sampleReport()));
+  CHECK(plain["scene"].is_null());
+  CHECK(plain["timeline"]["t"] == json::array());
+}
+
+TEST_CASE("report.html is one self-contained, escaped page with its plots and tables", "[report][html]") {
+  RunReport r = sampleReport();
+  r.scenario = "a<b & \"c\"";
+  for (int k = 0; k <= 3000; ++k) { // more ticks than a plot's line has points
+    const double t = 0.05 * k;
+    r.timeline.push_back({t, std::cos(0.01 * k), 1.0, 1.0, k % 4 == 0 ? 0.3 : std::numeric_limits<double>::quiet_NaN(),
+                          5.0 + std::sin(0.02 * k), 3.0 - 0.001 * k, static_cast<std::uint32_t>(k / 1500), 2});
+  }
+  SceneGeometry scene = replannedScene();
+  scene.collision_radius = 1.0;
+  const auto samples = syntheticRun(scene, 2, 15.0, 0.1);
+  const std::string trajectory = trajectorySvg(scene, samples, r.scenario);
+  const std::string snapshots = snapshotsSvg(scene, samples, {5.4, 9.7}, r.scenario);
+  const std::string html = reportHtml(r, scene, trajectory, snapshots);
+  CHECK(html.rfind("<!DOCTYPE html>", 0) == 0);
+  for (const char* bad : {"http://", "https://", "<script", "<link", "@import", "url(http", "src="}) {
+    INFO(bad);
+    CHECK(html.find(bad) == std::string::npos);
+  }
+  CHECK_FALSE(hasNonFiniteText(html));
+  std::string why;
+  const bool balanced = tagsBalanced(html.substr(html.find("<html")), why);
+  INFO(why);
+  CHECK(balanced);
+  // The name escaped everywhere, never raw.
+  CHECK(html.find("a<b") == std::string::npos);
+  CHECK(html.find("<h1 id=\"scenario\">a&lt;b &amp; &quot;c&quot;</h1>") != std::string::npos);
+  CHECK(html.find("<title>a&lt;b &amp; &quot;c&quot;: swarmnet run report</title>") != std::string::npos);
+  CHECK(html.find("<span id=\"success\">FAILED</span>") != std::string::npos);
+  // One row per UAV.
+  CHECK(countOf(html, "<tr data-uav=\"") == r.uavs.size());
+  CHECK(countOf(html, "<tr data-uav=\"2\">") == 1);
+  for (const char* plot : {"plot-order", "plot-safety", "plot-union", "plot-connectivity", "plot-min-separation",
+                           "plot-min-clearance", "plot-arrivals"}) {
+    INFO(plot);
+    CHECK(countOf(html, std::string("<svg id=\"") + plot + "\"") == 1);
+  }
+  // Both pictures inline, their ids unique on the page.
+  CHECK(countOf(html, "<svg ") == 2 + 7);
+  CHECK(html.find("id=\"trj-plot-clip\"") != std::string::npos);
+  CHECK(html.find("url(#trj-plot-clip)") != std::string::npos);
+  CHECK(html.find("id=\"snp-panel-1\"") != std::string::npos);
+  CHECK(html.find("id=\"legend\"") == std::string::npos);
+  // The collision radius and the zero line of the clearance.
+  CHECK(html.find(">collision radius 1.00 m<") != std::string::npos);
+  CHECK(html.find(">threat edge<") != std::string::npos);
+  // Decimated: no line of more than kHtmlPlotPoints points.
+  for (std::size_t p = html.find("class=\"series\""); p != std::string::npos; p = html.find("class=\"series\"", p + 1)) {
+    const std::size_t open = html.rfind("<polyline points=\"", p);
+    const std::string points = html.substr(open, p - open);
+    CHECK(countOf(points, ",") <= kHtmlPlotPoints * 2); // steps double the arrivals' points
+  }
+  // The tables, "none" where empty.
+  for (const char* t : {"routes", "replans", "uavs", "faults", "hits"}) {
+    CHECK(countOf(html, std::string("<table id=\"") + t + "\">") == 1);
+  }
+  CHECK(countOf(html, ">none</td>") == 2); // no route versions, no replans
+  // Deterministic.
+  CHECK(reportHtml(r, scene, trajectory, snapshots) == html);
+}
+
+TEST_CASE("writeRunOutputs writes the five files", "[report]") {
   const auto root = scratchDir("ok");
   const auto dir = root / "nested" / "run";
   const SceneGeometry scene = paperScene();
   const auto samples = syntheticRun(scene, 3, 4.0, 0.5);
   writeRunOutputs(dir.string(), sampleReport(), scene, samples, defaultSnapshotTimes(4.0));
-  for (const char* name : {"report.json", "trajectories.csv", "trajectories.svg", "snapshots.svg"}) {
+  for (const char* name : {"report.json", "trajectories.csv", "trajectories.svg", "snapshots.svg", "report.html"}) {
     INFO(name);
     CHECK(std::filesystem::is_regular_file(dir / name));
   }
@@ -771,6 +911,8 @@ TEST_CASE("writeRunOutputs writes the four files", "[report]") {
   writeTrajectoriesCsv(csv, samples);
   CHECK(slurp(dir / "trajectories.csv") == csv.str());
   CHECK(slurp(dir / "snapshots.svg").rfind("<svg", 0) == 0);
+  CHECK(json::parse(slurp(dir / "report.json"))["scene"]["threats"].size() == scene.threats.size());
+  CHECK(slurp(dir / "report.html").find("<svg id=\"plot-order\"") != std::string::npos);
   // Writing again into the existing directory works and gives the same bytes.
   const std::string first = slurp(dir / "trajectories.svg");
   writeRunOutputs(dir.string(), sampleReport(), scene, samples, defaultSnapshotTimes(4.0));

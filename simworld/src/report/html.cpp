@@ -461,8 +461,8 @@ std::string eventTables(const RunReport& r) {
 std::string reportHtml(const RunReport& report, const SceneGeometry& scene, const std::string& trajectory_svg,
                        const std::string& snapshots_svg) {
   const std::string name = report.scenario.empty() ? std::string("run") : report.scenario;
-  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-                  "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n"
+                  "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n"
                   "<title>" + esc(name) + ": swarmnet run report</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
   h += header(report);
   h += "<main>\n";
