@@ -174,6 +174,12 @@ TEST_CASE("the live view draws the realtime paper run as it flies, and bad clien
   CHECK(browser.eval("document.querySelectorAll('#threats [data-threat]').length").get<int>() == 10);
   CHECK(browser.eval("document.querySelectorAll('#routes polyline.route').length").get<int>() >= 1);
   CHECK(browser.eval("document.querySelectorAll('#voronoi line').length").get<int>() > 10);
+  // The metrics the world sends with the status, drawn over time.
+  REQUIRE(browser.waitFor("+document.getElementById('plot-order').dataset.points > 20", 10.0));
+  for (const char* plot : {"order", "safety", "union", "connectivity", "min_separation", "min_clearance", "arrived"}) {
+    INFO(plot);
+    CHECK(browser.eval(std::string("document.querySelectorAll('#plot-") + plot + " path.line').length").get<int>() == 1);
+  }
   browser.screenshot(out + "/live.png");
 
   // The same positions as the run's own record, at the tick the page showed: freeze a frame in the

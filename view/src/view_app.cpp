@@ -288,7 +288,18 @@ struct ViewApp::Impl {
   }
 
   /// The metrics the world sends with the status (issue 12); a value it marks as not measured stays NaN.
-  static void readMetrics(const swarmnet_msg_SwarmStatus& s, StatusPoint& p) { (void)s; (void)p; }
+  static void readMetrics(const swarmnet_msg_SwarmStatus& s, StatusPoint& p) {
+    if (!s.metrics_valid) {
+      return;
+    }
+    auto keep = [](double v, bool valid) { return valid && std::isfinite(v) ? v : std::nan(""); };
+    p.order = keep(s.order, true);
+    p.safety = keep(s.safety, true);
+    p.union_ = keep(s.union_metric, true);
+    p.connectivity = keep(s.connectivity, s.connectivity >= 0.0);
+    p.min_separation = keep(s.min_separation, s.min_separation >= 0.0);
+    p.min_clearance = keep(s.min_clearance, s.clearance_valid);
+  }
 
   int runLive(ShutdownSignal& shutdown) {
     Bus& b = *bus;
