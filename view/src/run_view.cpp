@@ -34,6 +34,23 @@ Json frameJson(const Frame& f) {
   return Json{{"tick", f.tick}, {"t", rounded(f.t, 9)}, {"uavs", std::move(uavs)}};
 }
 
+Json hitJson(const HitMark& h) {
+  return Json{{"kind", h.kind}, {"uav", h.uav}, {"other", h.other}, {"t", rounded(h.t, 9)},
+              {"x", rounded(h.x)}, {"y", rounded(h.y)}, {"depth", rounded(h.depth, 4)}};
+}
+
+Json faultJson(const FaultMark& f) { return Json{{"kind", f.kind}, {"uav", f.uav}, {"t", rounded(f.t, 9)}}; }
+
+/// Items from..end of a list, each as JSON.
+template <typename T, typename F>
+Json listJson(const std::vector<T>& list, std::size_t from, F&& each) {
+  Json out = Json::array();
+  for (std::size_t i = from; i < list.size(); ++i) {
+    out.push_back(each(list[i]));
+  }
+  return out;
+}
+
 bool sameTrack(const ThreatMark::Corner& c, const ThreatTrack& tr) {
   // The corner's line is the track's when the velocity is the same and the base lies on it.
   if ((c.velocity - tr.velocity).norm() > 1e-12) {
@@ -308,17 +325,8 @@ Json RunView::document() const {
     starts.push_back(xy(s));
   }
   d["starts"] = std::move(starts);
-  Json hits = Json::array();
-  for (const auto& h : hits_) {
-    hits.push_back(Json{{"kind", h.kind}, {"uav", h.uav}, {"other", h.other}, {"t", rounded(h.t, 9)},
-                        {"x", rounded(h.x)}, {"y", rounded(h.y)}, {"depth", rounded(h.depth, 4)}});
-  }
-  d["hits"] = std::move(hits);
-  Json faults = Json::array();
-  for (const auto& f : faults_) {
-    faults.push_back(Json{{"kind", f.kind}, {"uav", f.uav}, {"t", rounded(f.t, 9)}});
-  }
-  d["faults"] = std::move(faults);
+  d["hits"] = listJson(hits_, 0, hitJson);
+  d["faults"] = listJson(faults_, 0, faultJson);
   d["timeline"] = timelineJson(0);
   d["phase"] = phase_;
   d["success"] = success_;
@@ -356,21 +364,11 @@ Json RunView::delta(Cursor& c) const {
     c.frame_seq = frame_seq_;
   }
   if (c.hits < hits_.size()) {
-    Json hits = Json::array();
-    for (std::size_t i = c.hits; i < hits_.size(); ++i) {
-      const auto& h = hits_[i];
-      hits.push_back(Json{{"kind", h.kind}, {"uav", h.uav}, {"other", h.other}, {"t", rounded(h.t, 9)},
-                          {"x", rounded(h.x)}, {"y", rounded(h.y)}, {"depth", rounded(h.depth, 4)}});
-    }
-    d["hits"] = std::move(hits);
+    d["hits"] = listJson(hits_, c.hits, hitJson);
     c.hits = hits_.size();
   }
   if (c.faults < faults_.size()) {
-    Json faults = Json::array();
-    for (std::size_t i = c.faults; i < faults_.size(); ++i) {
-      faults.push_back(Json{{"kind", faults_[i].kind}, {"uav", faults_[i].uav}, {"t", rounded(faults_[i].t, 9)}});
-    }
-    d["faults"] = std::move(faults);
+    d["faults"] = listJson(faults_, c.faults, faultJson);
     c.faults = faults_.size();
   }
   if (c.timeline_epoch != timeline_epoch_) {
