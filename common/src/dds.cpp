@@ -107,6 +107,11 @@ Qos& Qos::partition(const std::vector<std::string>& names) {
   return *this;
 }
 
+Qos& Qos::dataRepresentation(const std::vector<dds_data_representation_id_t>& ids) {
+  dds_qset_data_representation(qos_, static_cast<uint32_t>(ids.size()), ids.data());
+  return *this;
+}
+
 std::string loopbackConfig() {
   return "<CycloneDDS><Domain id=\"any\"><General><Interfaces>"
          "<NetworkInterface name=\"lo\" multicast=\"true\"/>"

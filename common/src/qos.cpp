@@ -3,27 +3,46 @@
 
 namespace swarmnet::qos {
 
-dds::Qos mission() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
-dds::Qos picture() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
-dds::Qos route() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
+namespace {
+/// Every named QoS (topics, writers, readers) says its data representation. Writers write the
+/// first: XCDR1, which every DDS decodes, also one whose readers announce no representation
+/// (Fast DDS 2.x: no announcement means XCDR1 only). Readers take XCDR1 and XCDR2, so a
+/// vendor whose writers write XCDR2 is read too. Cyclone 0.10.2
+/// allows XCDR1 only for types without @appendable or @mutable: the topic types are @final
+/// (idl/), and a type made @appendable again fails here at once (BAD_PARAMETER) rather than
+/// being silently unreadable to other vendors. docs/architecture.md, docs/interop.md.
+/// (SWARMNET_WIRE_APPENDABLE: the bench's build of the old @appendable types, XCDR2 only.)
+#ifdef SWARMNET_WIRE_APPENDABLE
+const std::vector<dds_data_representation_id_t> kWire{DDS_DATA_REPRESENTATION_XCDR2};
+#else
+const std::vector<dds_data_representation_id_t> kWire{DDS_DATA_REPRESENTATION_XCDR1, DDS_DATA_REPRESENTATION_XCDR2};
+#endif
+dds::Qos base() { return dds::Qos().dataRepresentation(kWire); }
+} // namespace
+
+const std::vector<dds_data_representation_id_t>& wireRepresentations() { return kWire; }
+
+dds::Qos mission() { return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
+dds::Qos picture() { return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
+dds::Qos route() { return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
 dds::Qos state(dds_duration_t lease) {
-  return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
+  return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
 }
 dds::Qos neighbourState() {
   // Liveliness set explicitly: unset, it would come from the topic QoS (a lease).
-  return dds::Qos().bestEffort().volatileDurability().keepLast(1).livelinessAutomatic(DDS_INFINITY).autodispose(false);
+  return base().bestEffort().volatileDurability().keepLast(1).livelinessAutomatic(DDS_INFINITY).autodispose(false);
 }
 dds::Qos command(dds_duration_t lease) {
-  return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
+  return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
 }
 dds::Qos commandWriter(dds_duration_t lease) { return command(lease).livelinessManualByTopic(lease); }
 dds::Qos claimWriter(dds_duration_t lease) { return claim(lease).livelinessManualByTopic(lease); }
-dds::Qos event() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepAll(); }
-dds::Qos status() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
+dds::Qos event() { return base().reliable(DDS_SECS(1)).transientLocal().keepAll(); }
+dds::Qos status() { return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
 dds::Qos claim(dds_duration_t lease) {
-  return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
+  return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1).livelinessAutomatic(lease);
 }
-dds::Qos grant() { return dds::Qos().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
+dds::Qos grant() { return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
 
 } // namespace swarmnet::qos
 

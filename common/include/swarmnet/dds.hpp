@@ -73,6 +73,9 @@ class Qos {
   Qos& autodispose(bool on);
   /// Partitions of a publisher or subscriber (names may hold the wildcards * and ?).
   Qos& partition(const std::vector<std::string>& names);
+  /// The data representations (DDS_DATA_REPRESENTATION_XCDR1, _XCDR2): a writer writes the first,
+  /// a reader accepts each. Cyclone refuses (BAD_PARAMETER) one the type does not allow.
+  Qos& dataRepresentation(const std::vector<dds_data_representation_id_t>& ids);
 
   const dds_qos_t* get() const { return qos_; }
 

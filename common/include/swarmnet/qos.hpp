@@ -7,6 +7,10 @@ namespace swarmnet::qos {
 /// Default liveliness lease of the state and command writers: a killed agent is noticed within it.
 constexpr dds_duration_t kDefaultLease = DDS_SECS(1);
 
+/// The data representations every named QoS below carries: XCDR1 (what the writers write) and
+/// XCDR2 (also accepted by the readers). Why: common/src/qos.cpp, docs/interop.md.
+const std::vector<dds_data_representation_id_t>& wireRepresentations();
+
 /// Mission: reliable, transient-local, keep-last 1.
 dds::Qos mission();
 /// Route: reliable, transient-local, keep-last 1.
