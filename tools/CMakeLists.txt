@@ -33,3 +33,4 @@ target_link_libraries(swarmnet_campaign PUBLIC swarmnet_core PRIVATE swarmnet_wo
 
 add_executable(swarm-campaign src/campaign_main.cpp)
 target_link_libraries(swarm-campaign PRIVATE swarmnet_campaign swarmnet_dds Boost::program_options) # swarmnet_dds: cli.hpp's headers
+add_subdirectory(interop)
