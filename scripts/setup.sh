@@ -6,7 +6,8 @@ packages=(cmake ninja-build g++ pkg-config
           libeigen3-dev libboost-dev libboost-graph-dev libboost-program-options-dev
           libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev catch2
           clang libclang-rt-14-dev
-          openssl tcpdump)   # DDS Security material (scripts/make_security.sh) and the wire test
+          openssl tcpdump    # DDS Security material (scripts/make_security.sh) and the wire test
+          libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless)  # the interop test (tools/interop: Fast DDS 2.9)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
