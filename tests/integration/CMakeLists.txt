@@ -50,3 +50,19 @@ add_executable(integration_security test_security.cpp)
 target_link_libraries(integration_security PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
 add_dependencies(integration_security swarm-world swarm-planner swarm-agent swarm-fault)
 swarmnet_integration_tests(integration_security "integration;security" 300)
+
+# A second DDS vendor reads the swarm: Fast DDS (tools/interop) decodes a realtime run's mission,
+# route, states and status (docs/interop.md); and Cyclone's side: every topic written as XCDR1.
+# Without Fast DDS the reader is not built: its test cases warn that they skipped, and a stand-in
+# test reports itself skipped to CTest.
+add_executable(integration_interop test_interop.cpp)
+target_link_libraries(integration_interop PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
+add_dependencies(integration_interop swarm-world swarm-planner swarm-agent)
+swarmnet_integration_tests(integration_interop "integration;interop" 420)
+if(TARGET swarm-interop-fastdds)
+  add_dependencies(integration_interop swarm-interop-fastdds)
+else()
+  add_test(NAME integration_interop_fastdds_absent COMMAND sh -c
+    "echo 'SKIPPED: the Fast DDS interop tests need libfastrtps-dev, libfastcdr-dev and fastddsgen (scripts/setup.sh), then a new cmake run'; exit 77")
+  set_tests_properties(integration_interop_fastdds_absent PROPERTIES LABELS "integration;interop" SKIP_RETURN_CODE 77)
+endif()
