@@ -18,7 +18,7 @@ set(SWARMNET_TOPIC_TYPES Mission Route ThreatPicture UavState SteeringCommand Wo
   SwarmStatus SlotRequest SlotGrant FaultEvent)
 
 # bench/wiretype.sh only: the topic types as they were before issue 13, @appendable, which Cyclone
-# 0.10.2 writes as XCDR2 only (no Fast DDS 2.x, no OpenDDS 3.x, no RTI before 6 reads them). The
+# 0.10.2 writes as XCDR2 only (Fast DDS 2.x cannot read them: docs/interop.md). The
 # IDL is rewritten into the build tree; the named QoS then ask for XCDR2 (common/src/qos.cpp).
 option(SWARMNET_WIRE_APPENDABLE "bench only: @appendable topic types, XCDR2 on the wire (the types before issue 13)" OFF)
 set(idl_dir ${CMAKE_CURRENT_SOURCE_DIR})
