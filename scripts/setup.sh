@@ -7,11 +7,8 @@ packages=(cmake ninja-build g++ pkg-config
           libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev catch2
           clang libclang-rt-14-dev
           openssl tcpdump    # DDS Security material (scripts/make_security.sh) and the wire test
-<<<<<<< HEAD
-          chromium)          # swarm-view's page in a real browser (tests/integration/test_view.cpp)
-=======
+          chromium           # swarm-view's page in a real browser (tests/integration/test_view.cpp)
           libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless)  # the interop test (tools/interop: Fast DDS 2.9)
->>>>>>> issue13
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
