@@ -205,6 +205,37 @@ TEST_CASE("the live view draws the realtime paper run as it flies, and bad clien
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
+TEST_CASE("the live view marks a UAV whose agent was killed as lost, where it was last", "[view][fault]") {
+  const std::string chromium = Browser::find();
+  if (chromium.empty()) {
+    WARN("skipped: no Chromium (scripts/setup.sh installs the chromium package; or set SWARMNET_CHROMIUM)");
+    return;
+  }
+  DomainLease domain;
+  const std::string out = freshDir("view_lost");
+  const std::string log = out + "/run_swarm.log";
+  Process run({SWARMNET_SOURCE_DIR "/scripts/run_swarm.sh", SWARMNET_SOURCE_DIR "/scenarios/paper2012.yaml", "--mode", "realtime",
+               "--view", "0", "--kill", "3@4", "--out", out, "--build-dir", SWARMNET_BUILD_DIR, "--no-build", "--domain",
+               std::to_string(domain.id())},
+              log);
+  REQUIRE(waitForText(log, "swarm: live view at http://", 60.0));
+  Browser browser(chromium, out + "/chromium-profile");
+  browser.open(urlIn(log));
+  // UAV 3 is drawn lost once the world has given up on it; the other nine fly on.
+  REQUIRE(browser.waitFor("(document.querySelector('#uavs [data-uav=\"3\"]') || {dataset: {}}).dataset.status === 'lost'", 60.0));
+  const double t_lost = std::stod(browser.eval("document.getElementById('clock').textContent").get<std::string>());
+  CHECK(t_lost >= 4.0);
+  const auto x3 = browser.eval("+document.querySelector('#uavs [data-uav=\"3\"]').dataset.x").get<double>();
+  REQUIRE(browser.waitFor("+document.getElementById('clock').textContent >= " + std::to_string(t_lost + 1.0), 30.0));
+  CHECK(browser.eval("+document.querySelector('#uavs [data-uav=\"3\"]').dataset.x").get<double>() == x3); // it stays put
+  CHECK(browser.eval("document.querySelectorAll('#uavs [data-status=\"active\"], #uavs [data-status=\"arrived\"]').length").get<int>() == 9);
+  CHECK(browser.eval("document.getElementById('lost-count').textContent") == "1");
+  CHECK(browser.eval("[...document.querySelectorAll('#event-list li.fault')].map(e => e.textContent).join('|')").get<std::string>().find("kill U3") != std::string::npos);
+  run.wait(120.0);
+  const auto report = readJson(out + "/report.json");
+  CHECK(report["uavs"][2]["status"] == "lost");
+}
+
 TEST_CASE("the replay serves a finished run with a time slider, pop-up threat included", "[view]") {
   const std::string chromium = Browser::find();
   if (chromium.empty()) {
