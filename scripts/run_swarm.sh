@@ -305,7 +305,7 @@ rc=$?
 cleanup
 trap - EXIT
 if [ -f "$out/report.json" ]; then
-  echo "swarm: report $out/report.json, trajectories $out/trajectories.csv, pictures $out/trajectories.svg $out/snapshots.svg"
+  echo "swarm: report $out/report.html ($out/report.json), trajectories $out/trajectories.csv, pictures $out/trajectories.svg $out/snapshots.svg"
 fi
 case $rc in
   0) echo "swarm: mission succeeded" ;;

@@ -20,6 +20,7 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 using namespace swarmnet::test;
 
@@ -234,6 +235,49 @@ TEST_CASE("the live view marks a UAV whose agent was killed as lost, where it wa
   run.wait(120.0);
   const auto report = readJson(out + "/report.json");
   CHECK(report["uavs"][2]["status"] == "lost");
+}
+
+TEST_CASE("under DDS Security the view reads the run with the monitor's identity; a plain view reads nothing", "[view][security]") {
+  DomainLease domain;
+  const std::string out = freshDir("view_secure");
+  const std::string log = out + "/run_swarm.log";
+  Process run({SWARMNET_SOURCE_DIR "/scripts/run_swarm.sh", SWARMNET_SOURCE_DIR "/scenarios/paper2012.yaml", "--mode", "realtime",
+               "--secure", "--view", "0", "--out", out, "--build-dir", SWARMNET_BUILD_DIR, "--no-build", "--domain",
+               std::to_string(domain.id())},
+              log);
+  REQUIRE(waitForText(log, "swarm: live view at http://", 60.0));
+  const int port = portOf(urlIn(log));
+  // A view without credentials on the same domain.
+  Process plain({kBin + "swarm-view", "--port", "0", "--domain", std::to_string(domain.id())}, out + "/plain-view.log",
+                {"CYCLONEDDS_URI=file://" SWARMNET_SOURCE_DIR "/config/cyclonedds-loopback.xml"});
+  REQUIRE(waitForText(out + "/plain-view.log", "swarm-view: serving http://", 30.0));
+  const int plain_port = portOf(urlIn(out + "/plain-view.log"));
+  auto runDoc = [](int p) {
+    Client c(p);
+    c.send("GET /api/run HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    const std::string r = c.receive(5.0);
+    return nlohmann::json::parse(r.substr(r.find("\r\n\r\n") + 4));
+  };
+  // The monitor's view: the mission, the route and all ten UAVs flying.
+  nlohmann::json d;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    d = runDoc(port);
+    if (d.is_object() && d["frame"].is_object() && d["frame"]["t"].get<double>() > 2.0) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  REQUIRE(d.is_object());
+  CHECK(d["scenario"] == "paper2012");
+  CHECK(d["frame"]["uavs"].size() == 10);
+  CHECK(d["routes"].size() >= 1);
+  CHECK(d["threats"].size() == 10);
+  // The plain one, at the same moment of the flight: nothing at all.
+  CHECK(runDoc(plain_port).is_null());
+  REQUIRE(run.wait(120.0) == 0);
+  CHECK(runDoc(plain_port).is_null());
+  CHECK(readJson(out + "/report.json")["success"] == true);
 }
 
 TEST_CASE("the replay serves a finished run with a time slider, pop-up threat included", "[view]") {
