@@ -63,14 +63,9 @@ struct HttpServer::Impl {
     beast::flat_buffer buffer;
     std::optional<http::request_parser<http::string_body>> parser;
     std::shared_ptr<void> answer; // the response being written
-    bool counted = true;
 
     Session(Impl& s, tcp::socket socket) : srv(s), stream(std::move(socket)) { ++srv.clients; }
-    ~Session() {
-      if (counted) {
-        --srv.clients;
-      }
-    }
+    ~Session() { --srv.clients; }
 
     void start() { read(); }
 

@@ -72,7 +72,7 @@ struct Bus {
         ws(pp) {
     ws.attach(g_stop.get(), kStop);
     for (dds_entity_t r : {r_mission.get(), r_picture.get(), r_route.get(), r_world.get(), r_status.get(), r_hit.get(), r_fault.get()}) {
-      conditions.emplace_back(r, DDS_ANY_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ALIVE_INSTANCE_STATE);
+      conditions.emplace_back(r);
       ws.attach(conditions.back().get(), kData);
     }
   }
@@ -119,8 +119,9 @@ struct ViewApp::Impl {
   std::vector<RouteData> early_routes;
   std::vector<SwarmPicture> early_pictures;
   std::vector<std::pair<std::uint64_t, HitMark>> early_hits;
-  bool was_assembling = false;
-  std::chrono::steady_clock::time_point assembling_since{};
+  /// The tick being assembled when it was first seen, and when: a tick is timed from its first fix.
+  std::optional<std::uint64_t> timed_tick;
+  std::chrono::steady_clock::time_point timed_since{};
   std::uint64_t seen_frames = 0;
 
   /// Takes everything that came and folds it into the model. True when something changed.
@@ -135,7 +136,8 @@ struct ViewApp::Impl {
         try {
           const Scenario s = scenarioFromMission(m);
           if (m.run_id != v.runId() || !v.hasMission()) {
-            now_t = 0.0; // a new run's clock
+            now_t = 0.0; // a new run's clock and ticks
+            timed_tick.reset();
             log->info("mission '{}': run {:#018x}, {} UAVs, {} threats", s.name, m.run_id, s.uavs.size(), s.threats.size());
           }
           const bool fresh = !v.hasMission() || m.run_id != v.runId();
@@ -246,11 +248,11 @@ struct ViewApp::Impl {
       });
       // A tick whose fixes stopped coming (a UAV lost on it) or the run's last: shown as it is.
       const auto now = std::chrono::steady_clock::now();
-      if (v.assembling() && !was_assembling) {
-        assembling_since = now;
+      if (v.assembling() && timed_tick != v.assemblingTick()) {
+        timed_tick = v.assemblingTick();
+        timed_since = now;
       }
-      v.flushFrame(now - assembling_since > std::chrono::milliseconds(150) || finished);
-      was_assembling = v.assembling();
+      v.flushFrame(now - timed_since > std::chrono::milliseconds(150) || finished);
       changed = changed || v.frameSeq() != seen_frames;
       seen_frames = v.frameSeq();
     });
@@ -306,14 +308,13 @@ struct ViewApp::Impl {
     shutdown.onSignal([&b](int) { b.g_stop.set(true); });
     std::thread web([this] { server.run(); });
     for (;;) {
-      const auto woke = b.ws.wait(DDS_MSECS(100));
+      (void)b.ws.wait(DDS_MSECS(100)); // data or the stop; on a timeout too, a quiet tick is flushed
       if (shutdown.requested()) {
         break;
       }
       if (takeAll()) {
         server.notify();
       }
-      (void)woke;
     }
     server.stop();
     web.join();

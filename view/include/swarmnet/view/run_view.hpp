@@ -136,6 +136,8 @@ class RunView {
   /// Frames made so far (moves on at each new newest frame).
   std::uint64_t frameSeq() const { return frame_seq_; }
   bool assembling() const { return assembling_; }
+  /// The tick of the frame being assembled (meaningful while assembling()).
+  std::uint64_t assemblingTick() const { return asm_tick_; }
 
   void addStatus(const StatusPoint& s, const std::string& phase, bool success);
   void addHit(const HitMark& h);
