@@ -39,3 +39,4 @@ target_link_libraries(unit_agent PRIVATE swarmnet_agent_core)
 # swarm-view's core and web server (loopback sockets, no DDS).
 swarmnet_unit_test(unit_view unit/test_view.cpp)
 target_link_libraries(unit_view PRIVATE swarmnet_view_app)
+target_include_directories(unit_view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support) # loopback_client.hpp, shared with integration_view

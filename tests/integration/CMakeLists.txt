@@ -54,6 +54,7 @@ swarmnet_integration_tests(integration_security "integration;security" 300)
 # swarm-view in headless Chromium (tests skip without it): the live page, the replay, bad clients.
 add_executable(integration_view test_view.cpp browser.cpp)
 target_link_libraries(integration_view PRIVATE swarmnet_harness swarmnet_catch_main)
+target_include_directories(integration_view PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 add_dependencies(integration_view swarm-world swarm-planner swarm-agent swarm-view)
 swarmnet_integration_tests(integration_view "integration;view" 300)
 

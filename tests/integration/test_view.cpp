@@ -3,13 +3,10 @@
 // The tests skip with a message where Chromium is absent (scripts/setup.sh installs it).
 #include "browser.hpp"
 #include "harness.hpp"
+#include "loopback_client.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -83,43 +80,12 @@ std::string urlIn(const std::string& log) {
   return m[0];
 }
 
-/// A TCP connection to the view on loopback.
-struct Client {
-  int fd = -1;
-  explicit Client(int port) {
-    fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
-  }
-  ~Client() { ::close(fd); }
-  void send(const std::string& s) const { REQUIRE(::send(fd, s.data(), s.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(s.size())); }
-  /// What arrives until the server closes or `timeout_s` passes.
-  std::string receive(double timeout_s) const {
-    std::string out;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-      pollfd p{fd, POLLIN, 0};
-      if (left <= 0 || ::poll(&p, 1, static_cast<int>(left)) <= 0) {
-        return out;
-      }
-      char buf[4096];
-      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-      if (n <= 0) {
-        return out;
-      }
-      out.append(buf, static_cast<std::size_t>(n));
-    }
-  }
-};
+using Client = LoopbackClient;
 
 std::string statusLine(int port, const std::string& request) {
   Client c(port);
   c.send(request);
-  const std::string r = c.receive(5.0);
+  const std::string r = c.read("", 5.0);
   return r.substr(0, r.find("\r\n"));
 }
 
@@ -255,7 +221,7 @@ TEST_CASE("under DDS Security the view reads the run with the monitor's identity
   auto runDoc = [](int p) {
     Client c(p);
     c.send("GET /api/run HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
-    const std::string r = c.receive(5.0);
+    const std::string r = c.read("", 5.0);
     return nlohmann::json::parse(r.substr(r.find("\r\n\r\n") + 4));
   };
   // The monitor's view: the mission, the route and all ten UAVs flying.

@@ -3,14 +3,11 @@
 #include "swarmnet/view/http_server.hpp"
 #include "swarmnet/view/replay.hpp"
 #include "swarmnet/view/run_view.hpp"
+#include "loopback_client.hpp"
 
 #include <catch2/catch.hpp>
 #include <spdlog/spdlog.h>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -283,40 +280,7 @@ TEST_CASE("replay: a bad run folder is named with what is wrong", "[view]") {
 
 namespace {
 
-struct Conn {
-  int fd = -1;
-  explicit Conn(std::uint16_t port) {
-    fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(port);
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
-  }
-  ~Conn() { ::close(fd); }
-  void send(const std::string& s) { REQUIRE(::send(fd, s.data(), s.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(s.size())); }
-  /// Reads until `until` appears, the peer closes, or timeout_s.
-  std::string read(const std::string& until, double timeout_s) {
-    std::string out;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (until.empty() || out.find(until) == std::string::npos) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-      pollfd p{fd, POLLIN, 0};
-      if (left <= 0 || ::poll(&p, 1, static_cast<int>(left)) <= 0) {
-        break;
-      }
-      char buf[8192];
-      const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-      if (n <= 0) {
-        closed = true;
-        break;
-      }
-      out.append(buf, static_cast<std::size_t>(n));
-    }
-    return out;
-  }
-  bool closed = false;
-};
+using Conn = swarmnet::test::LoopbackClient;
 
 struct Served {
   ViewState state;
@@ -379,7 +343,7 @@ TEST_CASE("the server: page, files, run document; unknown paths, methods and hug
   Conn slow(port);
   slow.send("GET / HTTP/1.1\r\n");
   slow.read("", 2.0);
-  CHECK(slow.closed);
+  CHECK(slow.closed());
   CHECK(status("GET / HTTP/1.1\r\n\r\n") == "HTTP/1.1 200 OK");
 }
 
@@ -399,7 +363,7 @@ TEST_CASE("the stream: deltas as events; a client that does not read is closed, 
   std::atomic<bool> stop{false}, seen{false};
   std::thread reader([&] {
     std::string carry;
-    while (!stop && !good.closed) {
+    while (!stop && !good.closed()) {
       const std::string window = carry + good.read("", 0.05);
       if (window.find("\"tick\":100000") != std::string::npos) {
         seen = true;
@@ -410,12 +374,12 @@ TEST_CASE("the stream: deltas as events; a client that does not read is closed, 
   // A client that never reads, and a big stream of frames: its socket fills, and it is reset.
   Conn stalled(port);
   int rcv = 4096;
-  ::setsockopt(stalled.fd, SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
+  ::setsockopt(stalled.fd(), SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
   stalled.send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
   const std::string big_name(1 << 14, 'n');
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
   std::uint64_t tick = 0;
-  while (std::chrono::steady_clock::now() < until && !stalled.closed) {
+  while (std::chrono::steady_clock::now() < until && !stalled.closed()) {
     s.state.update([&](RunView& rv) {
       for (std::uint32_t k = 0; k < 20; ++k) {
         rv.addHit(HitMark{big_name, 1, 2, 0.1 * static_cast<double>(tick), 0, 0, 0}); // 16 KiB each
@@ -429,10 +393,10 @@ TEST_CASE("the stream: deltas as events; a client that does not read is closed, 
     std::this_thread::sleep_for(std::chrono::milliseconds(10)); // the pace of a fast run: 100 ticks a second
   }
   // The stalled one: the server gave up on it (reading now gets what was in flight, then the reset).
-  for (int i = 0; i < 200 && !stalled.closed; ++i) {
+  for (int i = 0; i < 200 && !stalled.closed(); ++i) {
     stalled.read("", 0.05);
   }
-  CHECK(stalled.closed);
+  CHECK(stalled.closed());
   // The good one still gets the newest frame.
   s.state.update([&](RunView& rv) {
     rv.addFix(100000, 1e4, UavFix{1, 42.5, 0, 1, 0, UavMark::Active});
@@ -445,6 +409,6 @@ TEST_CASE("the stream: deltas as events; a client that does not read is closed, 
   }
   stop = true;
   reader.join();
-  CHECK_FALSE(good.closed);
+  CHECK_FALSE(good.closed());
   CHECK(seen);
 }
