@@ -19,6 +19,11 @@ add_executable(integration_mission test_mission.cpp)
 target_link_libraries(integration_mission PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_mission swarm-world swarm-planner swarm-agent swarm-sim swarm-scenario)
 swarmnet_integration_tests(integration_mission "integration" 300)
+# The 100-process test loads both cores by design: it runs alone, so that a timing-sensitive test
+# beside it (a lock-step layout's agents hold 1 s leases) is not starved into losing a UAV.
+set(serial "${CMAKE_CURRENT_BINARY_DIR}/integration_mission_serial.cmake")
+file(WRITE "${serial}" "set_tests_properties(\"100 UAV processes on this machine: no wedge, the run ends with the world's report\" PROPERTIES RUN_SERIAL TRUE)\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${serial}")
 
 # Bad input: malformed scenarios and options, through the real binaries and the launcher.
 add_executable(integration_bad_input test_bad_input.cpp)
