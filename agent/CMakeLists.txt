@@ -2,6 +2,7 @@
 # barrier (when a tick's command may be computed) (no DDS).
 add_library(swarmnet_agent_core STATIC
   src/behaviors.cpp
+  src/heard_table.cpp
   src/id_list.cpp
   src/tick_barrier.cpp)
 target_include_directories(swarmnet_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -8,13 +8,14 @@ set(SWARMNET_IDL_FILES
   UavState.idl
   SteeringCommand.idl
   WorldUavState.idl
+  RadioFrame.idl
   HitEvent.idl
   SwarmStatus.idl
   Slot.idl
   FaultEvent.idl)
 # The topic types (the rest are nested value types). All are @final: the one extensibility that
 # Cyclone 0.10.2 offers as XCDR1, which every DDS decodes (docs/architecture.md, docs/interop.md).
-set(SWARMNET_TOPIC_TYPES Mission Route ThreatPicture UavState SteeringCommand WorldUavState HitEvent
+set(SWARMNET_TOPIC_TYPES Mission Route ThreatPicture UavState SteeringCommand WorldUavState RadioFrame HitEvent
   SwarmStatus SlotRequest SlotGrant FaultEvent)
 
 # bench/wiretype.sh only: the topic types as they were before issue 13, @appendable, which Cyclone

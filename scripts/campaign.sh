@@ -19,6 +19,9 @@ usage: scripts/campaign.sh --seeds A..B|S --uavs LIST [options]
   --build-dir DIR        build tree (default: build); built once at the start
   --no-build             use the binaries in the build tree as they are
   --mode MODE            lockstep (default) or realtime
+  --radio SPEC           the radio every scenario flies (scenario key radio:, docs/method.md):
+                         perfect (default), disc:range=R[,loss=P][,latency=L][,hold=H][,seed=S] or
+                         log_distance:range=R[,exponent=N][,shadowing=DB][,loss=P][,latency=L][,hold=H][,seed=S]
   --engine ENGINE        dds (default): the processes over DDS (scripts/run_swarm.sh);
                          sim: the same cores in one process (swarm-sim), lock-step only, whose
                          trajectories are byte-identical to the processes' lock-step run
@@ -33,7 +36,7 @@ source "$root/scripts/lib.sh"
 die() { echo "campaign.sh: error: $*" >&2; usage >&2; exit 2; }
 # need OPTION ARGC WHAT NEXT: OPTION must be followed by a value (not by another option).
 need() { [ "$2" -ge 2 ] && [[ "$4" != --* ]] || die "$1 needs $3"; }
-seeds="" sizes_text="" threats=10 popups=0 out="" build="$root/build" no_build=0 mode=lockstep engine=dds
+seeds="" sizes_text="" threats=10 popups=0 out="" build="$root/build" no_build=0 mode=lockstep engine=dds radio=perfect
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) need "$1" $# "A..B or a seed" "${2-}"; seeds=$2; shift 2 ;;
@@ -45,6 +48,7 @@ while [ $# -gt 0 ]; do
     --no-build) no_build=1; shift ;;
     --mode) need "$1" $# "lockstep or realtime" "${2-}"; mode=$2; shift 2 ;;
     --engine) need "$1" $# "dds or sim" "${2-}"; engine=$2; shift 2 ;;
+    --radio) need "$1" $# "a radio (perfect, disc:range=R,... or log_distance:range=R,...)" "${2-}"; radio=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) die "unknown option '$1'" ;;
     *) die "unexpected argument '$1'" ;;
@@ -80,6 +84,30 @@ case "$mode" in lockstep|realtime) ;; *) die "--mode must be lockstep or realtim
 case "$engine" in dds|sim) ;; *) die "--engine must be dds or sim, got '$engine'" ;; esac
 [ "$engine" = dds ] || [ "$mode" = lockstep ] || die "--engine sim flies lock-step only (got --mode $mode)"
 
+# --radio SPEC -> the scenario's radio: block (appended to each generated scenario; the scenario
+# loader then checks every value and names the key).
+radio_yaml=""
+radio_model=${radio%%:*}
+case "$radio_model" in
+  perfect) [ "$radio" = perfect ] || die "--radio perfect takes no parameters, got '$radio'" ;;
+  disc|log_distance)
+    [[ "$radio" == *:* ]] || die "--radio $radio_model needs parameters, e.g. $radio_model:range=40"
+    radio_yaml=$'radio:\n  model: '"$radio_model"
+    IFS=, read -r -a kvs <<<"${radio#*:}"
+    for kv in "${kvs[@]}"; do
+      [[ "$kv" =~ ^([a-z_]+)=([0-9.eE+-]+)$ ]] || die "--radio: '$kv' is not key=number"
+      k=${BASH_REMATCH[1]} v=${BASH_REMATCH[2]}
+      case "$k" in
+        range) key=range ;; loss) key=loss ;; latency) key=latency_ticks ;; hold) key=hold_ticks ;; seed) key=seed ;;
+        exponent) [ "$radio_model" = log_distance ] || die "--radio: exponent is for log_distance"; key=path_loss_exponent ;;
+        shadowing) [ "$radio_model" = log_distance ] || die "--radio: shadowing is for log_distance"; key=shadowing_db ;;
+        *) die "--radio: unknown parameter '$k' (range, loss, latency, hold, seed, exponent, shadowing)" ;;
+      esac
+      radio_yaml+=$'\n  '"$key: $v"
+    done ;;
+  *) die "--radio must be perfect, disc:... or log_distance:..., got '$radio'" ;;
+esac
+
 if [ "$no_build" -eq 0 ]; then
   echo "campaign: building in $build"
   swarmnet_build "$build" || { echo "campaign.sh: error: the build failed" >&2; exit 2; }
@@ -97,7 +125,7 @@ json_string() { local s=${1//\\/\\\\}; s=${s//\"/\\\"}; printf '"%s"' "$s"; }
 interrupted=0
 trap 'interrupted=1' INT TERM
 total=$(( ${#sizes[@]} * (last - first + 1) ))
-echo "campaign: $total scenarios (UAVs ${sizes[*]}, seeds $first..$last, $threats threats, $popups pop-ups, $mode, engine $engine), output $out"
+echo "campaign: $total scenarios (UAVs ${sizes[*]}, seeds $first..$last, $threats threats, $popups pop-ups, radio $radio, $mode, engine $engine), output $out"
 runs=() i=0
 for n in "${sizes[@]}"; do
   for ((s = first; s <= last; s++)); do
@@ -109,6 +137,9 @@ for n in "${sizes[@]}"; do
     "$bin/swarm-scenario" --seed "$s" --uavs "$n" --threats "$threats" --popups "$popups" --out "$scenario" \
       2>"$dir/generate.log"
     gen_rc=$?
+    if [ "$gen_rc" -eq 0 ] && [ -n "$radio_yaml" ]; then
+      printf '%s\n' "$radio_yaml" >>"$scenario"
+    fi
     rc=null
     if [ "$gen_rc" -eq 0 ]; then
       if [ "$engine" = sim ]; then

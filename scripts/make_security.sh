@@ -151,15 +151,15 @@ XML
 }
 
 # What each role publishes and subscribes (docs/architecture.md, "Processes").
-all="swarmnet_mission swarmnet_route swarmnet_threat_picture swarmnet_uav_state swarmnet_world_state
+all="swarmnet_mission swarmnet_route swarmnet_threat_picture swarmnet_uav_state swarmnet_world_state swarmnet_radio_frame
 swarmnet_steering_command swarmnet_slot_request swarmnet_slot_grant swarmnet_swarm_status
 swarmnet_hit_event swarmnet_fault_event"
-world_pub="swarmnet_mission swarmnet_threat_picture swarmnet_slot_grant swarmnet_world_state swarmnet_swarm_status swarmnet_hit_event"
+world_pub="swarmnet_mission swarmnet_threat_picture swarmnet_slot_grant swarmnet_world_state swarmnet_radio_frame swarmnet_swarm_status swarmnet_hit_event"
 world_sub="swarmnet_slot_request swarmnet_steering_command swarmnet_route swarmnet_fault_event"
 planner_pub="swarmnet_route"
 planner_sub="swarmnet_mission swarmnet_threat_picture swarmnet_swarm_status"
 agent_pub="swarmnet_slot_request swarmnet_uav_state swarmnet_steering_command"
-agent_sub="swarmnet_mission swarmnet_threat_picture swarmnet_slot_grant swarmnet_route swarmnet_world_state swarmnet_uav_state swarmnet_swarm_status"
+agent_sub="swarmnet_mission swarmnet_threat_picture swarmnet_slot_grant swarmnet_route swarmnet_world_state swarmnet_radio_frame swarmnet_uav_state swarmnet_swarm_status"
 fault_pub="swarmnet_fault_event"
 fault_sub="swarmnet_swarm_status"
 

@@ -10,6 +10,8 @@ usage() {
 usage: scripts/run_swarm.sh SCENARIO [options]
   --out DIR              output folder (default: runs/<scenario>)
   --mode MODE            lockstep or realtime (default: the scenario's clock)
+  --comms MODE           radio (default: the world hands each UAV what its radio heard, the
+                         scenario's radio model) or direct (each agent reads the others' states)
   --domain N             DDS domain id (default: a free one, leased for this run)
   --build-dir DIR        build tree (default: build); built if needed
   --no-build             use the binaries in the build tree as they are
@@ -45,7 +47,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/scripts/lib.sh"
 
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
-scenario="" out="" mode="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
+scenario="" out="" mode="" comms="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
 order=normal planner=1 replan=1 secure=0 secure_dir="" loss="" grace="" faults=() per_process=1 cells=0 time_limit= view=""
 # need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
 need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
@@ -53,6 +55,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --out) need "$1" "a folder" $# "${2-}"; out=$2; shift 2 ;;
     --mode) need "$1" "lockstep or realtime" $# "${2-}"; mode=$2; shift 2 ;;
+    --comms) need "$1" "radio or direct" $# "${2-}"; comms=$2; shift 2 ;;
     --domain) need "$1" "a number" $# "${2-}"; domain=$2; shift 2 ;;
     --build-dir) need "$1" "a folder" $# "${2-}"; build=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
@@ -84,6 +87,7 @@ done
 [ -n "$scenario" ] || { echo "run_swarm.sh: error: no scenario given" >&2; usage >&2; exit 2; }
 [ -f "$scenario" ] || die "$scenario: no such scenario file"
 case "$mode" in ""|lockstep|realtime) ;; *) die "--mode must be lockstep or realtime, got '$mode'" ;; esac
+case "$comms" in ""|radio|direct) ;; *) die "--comms must be radio or direct, got '$comms'" ;; esac
 case "$order" in normal|reverse) ;; *) die "--start-order must be normal or reverse, got '$order'" ;; esac
 case "$level" in trace|debug|info|warn|error|critical|off) ;; *) die "--log-level must be trace, debug, info, warn, error, critical or off, got '$level'" ;; esac
 case "$cost" in ""|safe|paper) ;; *) die "--cost must be safe or paper, got '$cost'" ;; esac
@@ -187,6 +191,7 @@ trap cleanup EXIT
 common=(--domain "$domain" --log-level "$level")
 world_args=(--scenario "$scenario" --out "$out" --start-timeout "$start_timeout")
 [ -n "$mode" ] && world_args+=(--mode "$mode")
+[ -n "$comms" ] && world_args+=(--comms "$comms")
 [ -n "$grace" ] && world_args+=(--grace "$grace")
 [ -n "$time_limit" ] && world_args+=(--wall-limit "$time_limit")
 [ "$replan" = 0 ] && world_args+=(--no-replan)

@@ -1,7 +1,9 @@
 # Core: kinematics, hazard detection, the slot authority, swarm metrics and the run report (no DDS).
 add_library(swarmnet_world_core STATIC
+  src/command_timing.cpp
   src/dynamics.cpp
   src/hazards.cpp
+  src/radio.cpp
   src/sim_world.cpp
   src/slot_authority.cpp
   src/threat_picture.cpp

@@ -1,6 +1,7 @@
 #include "swarmnet/agent/agent_app.hpp"
 
 #include "swarmnet/agent/behaviors.hpp"
+#include "swarmnet/agent/heard_table.hpp"
 #include "swarmnet/agent/tick_barrier.hpp"
 #include "swarmnet/convert.hpp"
 #include "swarmnet/interest.hpp"
@@ -46,6 +47,30 @@ struct WorldState {
   std::uint32_t picture_version = 0; ///< the threat picture to fly this tick on (0: the newest held)
   std::uint32_t route_version = 0;   ///< the route to fly this tick on (0: the newest held)
 };
+
+WorldState fromMsg(const swarmnet_msg_RadioFrame& m) {
+  WorldState w;
+  w.id = m.id;
+  w.run_id = m.run_id;
+  w.tick = m.tick;
+  w.t = m.t;
+  w.position = {m.x, m.y};
+  w.velocity = {m.vx, m.vy};
+  w.status = m.status;
+  w.picture_version = m.picture_version;
+  w.route_version = m.route_version;
+  return w;
+}
+
+std::vector<HeardTable::Heard> heardOf(const swarmnet_msg_RadioFrame& m) {
+  std::vector<HeardTable::Heard> out;
+  out.reserve(m.heard._length);
+  for (std::uint32_t i = 0; i < m.heard._length; ++i) {
+    const swarmnet_msg_HeardState& h = m.heard._buffer[i];
+    out.push_back(HeardTable::Heard{h.id, h.tick, {h.x, h.y}, {h.vx, h.vy}, h.obstacle});
+  }
+  return out;
+}
 
 WorldState fromMsg(const swarmnet_msg_WorldUavState& m) {
   WorldState w;
@@ -103,7 +128,8 @@ struct Shared {
         g_stop(pp),
         ws(pp),
         cells(opt.cells),
-        filter(opt.filter) {}
+        filter(opt.filter),
+        process_nonce(newNonce()) {}
   /// Several UAVs in one partition: they share one state writer and one neighbours' reader, and
   /// the process's writes go out in batches (Cyclone's Internal/WriteBatch), flushed once a round:
   /// K states of a tick in one packet instead of K.
@@ -118,7 +144,13 @@ struct Shared {
   dds::WaitSet ws;
   bool cells;  ///< states in per-cell partitions (else all in one)
   bool filter; ///< neighbour states through a content filter around the UAV
+  /// This process (one for all its UAVs): the world writes its UAVs' radio frames in the partition
+  /// named after it (comms radio), so no other process receives them.
+  std::uint64_t process_nonce;
+  /// How the mission says the UAVs hear each other; the readers follow it (setComms).
+  std::optional<CommsMode> comms;
   DroppedSamples dropped{log};
+  std::uint64_t frame_samples = 0; ///< radio frames taken
   std::uint64_t peer_samples = 0;  ///< neighbour states taken (all UAVs of the process)
   /// Neighbour states that did not come: a gap of one or two ticks in a neighbour's states heard
   /// on (a longer one is a neighbour out of range, whom the content filter keeps out).
@@ -153,7 +185,20 @@ struct Shared {
     dds::Reader<swarmnet_msg_WorldUavState> r;
     dds::ReadCondition c;
   };
-  std::unique_ptr<WorldIn> world;
+  std::unique_ptr<WorldIn> world; ///< comms direct only: the world's states of this process's UAVs
+  /// The radio frames of this process's UAVs (comms radio): its own partition, no filter needed.
+  struct RadioIn {
+    explicit RadioIn(Shared& s)
+        : sub(s.pp, dds::Qos().partition({interest::radioPartition(s.process_nonce)})),
+          r(sub, s.topics.radio_frame(), qos::state(s.lease)),
+          c(r.get()) {}
+    dds::Subscriber sub;
+    dds::Reader<swarmnet_msg_RadioFrame> r;
+    dds::ReadCondition c;
+  };
+  std::unique_ptr<RadioIn> radio;
+  /// Frames that came before their UAV's grant was taken (kept, as `unclaimed`, with their list).
+  std::map<std::uint32_t, std::pair<WorldState, std::vector<HeardTable::Heard>>> unclaimed_frames;
   /// The newest world state of each id not (yet) held here, with its info: the first state of a
   /// UAV can come before its grant.
   std::map<std::uint32_t, std::pair<swarmnet_msg_WorldUavState, dds_sample_info_t>> unclaimed;
@@ -164,20 +209,52 @@ struct Shared {
     }
   }
   /// batched: the state writer and neighbours' reader of all the UAVs of the process.
+  /// `read` false (comms radio): the writer only; the states are for monitors, and with no reader
+  /// of them in the agents no agent process receives them.
   struct SharedIo {
-    explicit SharedIo(Shared& s)
+    SharedIo(Shared& s, bool read)
         : pub(s.pp, dds::Qos().partition({interest::kOnePartition})),
-          w(pub, s.topics.uav_state(), qos::neighbourState()),
-          sub(s.pp, dds::Qos().partition({interest::kOnePartition})),
-          r(sub, s.topics.uav_state(), qos::neighbourState()),
-          c(r.get()) {}
+          w(pub, s.topics.uav_state(), qos::neighbourState()) {
+      if (read) {
+        sub.emplace(s.pp, dds::Qos().partition({interest::kOnePartition}));
+        r.emplace(*sub, s.topics.uav_state(), qos::neighbourState());
+        c.emplace(r->get());
+      }
+    }
     dds::Publisher pub;
     dds::Writer<swarmnet_msg_UavState> w;
-    dds::Subscriber sub;
-    dds::Reader<swarmnet_msg_UavState> r;
-    dds::ReadCondition c;
+    std::optional<dds::Subscriber> sub;
+    std::optional<dds::Reader<swarmnet_msg_UavState>> r;
+    std::optional<dds::ReadCondition> c;
   };
   std::unique_ptr<SharedIo> io;
+
+  /// The mission's comms: direct reads the world's states and (batched) the neighbours' states;
+  /// radio reads neither (the frames carry both). Changes only between runs.
+  void setComms(CommsMode m) {
+    if (comms == m) {
+      return;
+    }
+    comms = m;
+    const bool direct = m == CommsMode::Direct;
+    if (io && io->c) {
+      ws.detach(io->c->get());
+    }
+    io.reset();
+    if (batched) {
+      io = std::make_unique<SharedIo>(*this, direct);
+      if (io->c) {
+        ws.attach(io->c->get(), 2);
+      }
+    }
+    if (direct && !world) {
+      world = std::make_unique<WorldIn>(*this);
+      ws.attach(world->c.get(), 2);
+    } else if (!direct && world) {
+      ws.detach(world->c.get());
+      world.reset();
+    }
+  }
   /// Sends what the batch holds (batched only).
   void flush() {
     if (!batched) {
@@ -196,7 +273,7 @@ struct Pilot {
   Pilot(Shared& sh, std::uint32_t wanted) : s(sh), nonce(newNonce()), requested_id(wanted) {}
   ~Pilot() {
     if (cell) {
-      s.ws.detach(cell->c.get());
+      detachCell(*cell);
       cell.reset(); // its reader's filter reads `near`: the reader goes first
     }
   }
@@ -204,14 +281,18 @@ struct Pilot {
   /// The state writer in the UAV's cell and the neighbours' reader of the 3 x 3 cells around it
   /// (or both in the one partition), the reader behind a content filter of the UAV's own.
   struct CellIo {
+    /// `read_in` empty (comms radio): the writer only.
     CellIo(Shared& s, const std::string& write_in, const std::vector<std::string>& read_in, NearFilter* near)
         : pub(s.pp, dds::Qos().partition({write_in})),
           // No dispose when this writer goes for the next cell's: the UAV is not gone.
-          w(pub, s.topics.uav_state(), qos::neighbourState()),
-          sub(s.pp, dds::Qos().partition(read_in)),
-          topic(filtered(s, near)),
-          r(sub, topic, qos::neighbourState()),
-          c(r.get()) {}
+          w(pub, s.topics.uav_state(), qos::neighbourState()) {
+      if (!read_in.empty()) {
+        sub.emplace(s.pp, dds::Qos().partition(read_in));
+        topic.emplace(filtered(s, near));
+        r.emplace(*sub, *topic, qos::neighbourState());
+        c.emplace(r->get());
+      }
+    }
     static dds::Topic<swarmnet_msg_UavState> filtered(Shared& s, NearFilter* near) {
       dds::Topic<swarmnet_msg_UavState> t(s.pp, qos::state(s.lease));
       if (near != nullptr) {
@@ -221,11 +302,22 @@ struct Pilot {
     }
     dds::Publisher pub;
     dds::Writer<swarmnet_msg_UavState> w;
-    dds::Subscriber sub;
-    dds::Topic<swarmnet_msg_UavState> topic;
-    dds::Reader<swarmnet_msg_UavState> r;
-    dds::ReadCondition c;
+    std::optional<dds::Subscriber> sub;
+    std::optional<dds::Topic<swarmnet_msg_UavState>> topic;
+    std::optional<dds::Reader<swarmnet_msg_UavState>> r;
+    std::optional<dds::ReadCondition> c;
   };
+  /// Attaches (or detaches) the cell reader's condition, if it has one.
+  void attachCell(CellIo& io) {
+    if (io.c) {
+      s.ws.attach(io.c->get(), kData);
+    }
+  }
+  void detachCell(CellIo& io) {
+    if (io.c) {
+      s.ws.detach(io.c->get());
+    }
+  }
 
   Shared& s;
   // Slot
@@ -270,6 +362,11 @@ struct Pilot {
   swarmnet_msg_SteeringCommand last_cmd{};
   Clock::time_point last_cmd_time{};
   std::optional<WorldState> early_world; ///< the world state seen before the start
+  // Comms radio
+  bool radio = false;            ///< the mission's comms is radio: the frames carry the neighbours
+  HeardTable heard;              ///< what the radio frames said of the neighbours
+  bool frame_pending = false;    ///< the newest frame's tick waits for its command
+  dds_instance_handle_t frame_writer = 0; ///< the world's writer of this UAV's frames
   bool finished = false;
   std::uint64_t commands = 0;
 
@@ -282,11 +379,12 @@ struct Pilot {
     if (s.io) {
       return; // the process's shared writer and reader
     }
-    if (!s.cells) {
+    if (!s.cells || radio) {
       if (!cell) {
-        cell = std::make_unique<CellIo>(s, interest::kOnePartition, std::vector<std::string>{interest::kOnePartition},
+        cell = std::make_unique<CellIo>(s, interest::kOnePartition,
+                                        radio ? std::vector<std::string>{} : std::vector<std::string>{interest::kOnePartition},
                                         s.filter ? &near : nullptr);
-        s.ws.attach(cell->c.get(), kData);
+        attachCell(*cell);
       }
       return;
     }
@@ -296,9 +394,9 @@ struct Pilot {
     // The new cell's first, then the old one goes.
     auto next = std::make_unique<CellIo>(s, interest::cellPartition(*cells->cell()), cells->neighbourhood(),
                                          s.filter ? &near : nullptr);
-    s.ws.attach(next->c.get(), kData);
+    attachCell(*next);
     if (cell) {
-      s.ws.detach(cell->c.get());
+      detachCell(*cell);
     }
     cell = std::move(next);
   }
@@ -395,6 +493,7 @@ struct Pilot {
     q.requested_id = id != 0 ? id : requested_id;
     q.attempt = attempt;
     q.route_version = mission ? route_version : 0;
+    q.process_nonce = s.process_nonce;
     s.w_req.write(q);
   }
 
@@ -443,6 +542,10 @@ struct Pilot {
     mission = std::move(offered);
     offered.reset();
     run_id = offered_run_id;
+    radio = mission->comms == CommsMode::Radio;
+    s.setComms(mission->comms);
+    heard.start(id, mission->radio.hold_ticks, mission->world.dt);
+    frame_pending = false;
     behavior = SwarmBehavior();
     behavior.setParams(mission->behavior);
     behavior.setThreats(mission->threats);
@@ -466,7 +569,7 @@ struct Pilot {
     near.radius = interest::filterRadius(mission->behavior, mission->world.dt);
     near.set(position);
     if (cell) {
-      s.ws.detach(cell->c.get());
+      detachCell(*cell);
       cell.reset();
     }
     moveTo(position);
@@ -524,9 +627,45 @@ struct Pilot {
     onWorldState(fromMsg(m));
   }
 
+  /// A radio frame of this UAV (comms radio): its fix and what it heard, checked here.
+  void onFrameSample(const swarmnet_msg_RadioFrame& m, const dds_sample_info_t& info) {
+    if (!info.valid_data) {
+      if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished && m.id == id) {
+        if (info.publication_handle != 0 && frame_writer != 0 && info.publication_handle != frame_writer) {
+          dropSample("radio frame: a dispose of UAV " + std::to_string(m.id) + " from a writer that is not the world's");
+        } else {
+          worldGone();
+        }
+      }
+      return;
+    }
+    std::string why;
+    if (!checkRadioFrame(m, mission ? uavCount() : UINT32_MAX, mission ? mission->behavior.max_speed : 1e300, &why)) {
+      dropSample("radio frame: " + why);
+      return;
+    }
+    frame_writer = info.publication_handle;
+    onFrame(fromMsg(m), heardOf(m));
+  }
+
+  /// A (checked) frame: the own fix as a world state, the heard states into the table.
+  void onFrame(const WorldState& w, const std::vector<HeardTable::Heard>& h) {
+    if (!mission || !radio) {
+      return; // before the start: the world offers the tick again until answered
+    }
+    if (w.id != id || w.run_id != run_id || (w.status != swarmnet_msg_UAV_ACTIVE && w.status != swarmnet_msg_UAV_ARRIVED)) {
+      return;
+    }
+    if (static_cast<std::int64_t>(w.tick) > last_commanded && !heard.onFrame(w.tick, h)) {
+      dropSample("radio frame for tick " + std::to_string(w.tick) + " not after the newest (" + std::to_string(heard.tick()) + ")");
+      return;
+    }
+    onWorldState(w);
+  }
+
   void poll() {
-    if (cell) {
-      s.peer_samples += cell->r.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
+    if (cell && cell->r) {
+      s.peer_samples += cell->r->take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
         if (!info.valid_data) {
           if (info.instance_state != DDS_IST_ALIVE) {
             barrier.onPeerGone(m.id); // its agent is gone (or left these cells): its state is no longer used
@@ -566,7 +705,11 @@ struct Pilot {
     t = m.t;
     named_picture = m.picture_version;
     named_route = m.route_version;
-    barrier.onOwnState({m.tick, position, velocity}, m.reach);
+    if (radio) {
+      frame_pending = true; // the frame brought the neighbours: the command can be computed now
+    } else {
+      barrier.onOwnState({m.tick, position, velocity}, m.reach);
+    }
     state_tick = m.tick;
     worldBack();
     if (!flying) {
@@ -639,6 +782,19 @@ struct Pilot {
     if (!flying || finished) {
       return;
     }
+    if (radio) {
+      if (!frame_pending) {
+        return;
+      }
+      const std::uint64_t k = state_tick;
+      if (const std::string missing = missingInputs(); !missing.empty()) {
+        noteWaiting(k, missing);
+        return;
+      }
+      sendCommand(k, heard.neighbours());
+      frame_pending = false;
+      return;
+    }
     const TickBarrier::Answer a = barrier.check();
     if (a.kind == TickBarrier::Answer::Kind::Idle) {
       return;
@@ -652,8 +808,14 @@ struct Pilot {
       noteWaiting(k, missing);
       return;
     }
+    sendCommand(k, a.neighbours);
+    barrier.clearOwnState();
+  }
+
+  /// The behaviour's command for tick k from these neighbours, sent.
+  void sendCommand(std::uint64_t k, const std::vector<Neighbour>& neighbours) {
     syncInputs(t);
-    const BehaviorTerms terms = behavior.update(id, Kinematics{position, velocity}, a.neighbours);
+    const BehaviorTerms terms = behavior.update(id, Kinematics{position, velocity}, neighbours);
     swarmnet_msg_SteeringCommand c{};
     c.id = id;
     c.agent_nonce = nonce;
@@ -668,7 +830,6 @@ struct Pilot {
     last_cmd = c;
     last_cmd_time = Clock::now();
     last_commanded = static_cast<std::int64_t>(k);
-    barrier.clearOwnState();
   }
 
   /// Says (at most every 2 s) what a lock-step tick has been waiting for.
@@ -692,7 +853,8 @@ struct Pilot {
   /// hundreds of agents stalled behind one slow neighbour, re-sent states were a storm that kept
   /// the slow one slow. The world asks for a state again itself (it re-offers a stalled tick).
   void resendIfStalled() {
-    if (!flying || finished || last_commanded < 0 || barrier.pendingTick() || mission->clock != ClockMode::Lockstep) {
+    if (!flying || finished || last_commanded < 0 || barrier.pendingTick() || frame_pending ||
+        mission->clock != ClockMode::Lockstep) {
       return;
     }
     const auto now = Clock::now();
@@ -726,6 +888,7 @@ struct Pilot {
     }
     flying = false;
     barrier.clearOwnState();
+    frame_pending = false;
   }
 };
 
@@ -751,16 +914,15 @@ struct AgentApp::Impl {
     for (const std::uint32_t w : wanted) {
       pilots.push_back(std::make_unique<Pilot>(sh, w));
     }
-    if (sh.batched) {
-      sh.io = std::make_unique<Shared::SharedIo>(sh);
-      sh.ws.attach(sh.io->c.get(), kData);
-    }
     if (wanted.front() != 0) {
       sh.world_ids.lo = *std::min_element(wanted.begin(), wanted.end());
       sh.world_ids.hi = *std::max_element(wanted.begin(), wanted.end());
     }
-    sh.world = std::make_unique<Shared::WorldIn>(sh);
-    sh.ws.attach(sh.world->c.get(), kData);
+    // The radio frames' reader from the start (its partition is this process's): matched before the
+    // first grant. The world's states and the neighbours' are read only under comms direct
+    // (Shared::setComms, once the mission says so).
+    sh.radio = std::make_unique<Shared::RadioIn>(sh);
+    sh.ws.attach(sh.radio->c.get(), kData);
     sh.on_granted = [this](Pilot& p) { granted(p); };
   }
 
@@ -781,15 +943,23 @@ struct AgentApp::Impl {
       sh.unclaimed.erase(it);
       p.onWorldSample(m, info);
     }
+    if (const auto it = sh.unclaimed_frames.find(p.id); it != sh.unclaimed_frames.end()) {
+      const auto kept = std::move(it->second);
+      sh.unclaimed_frames.erase(it);
+      p.onFrame(kept.first, kept.second);
+    }
   }
   std::map<std::uint32_t, Pilot*> by_id;
   ~Impl() {
     pilots.clear(); // their readers first (filters read the pilots)
-    if (sh.io) {
-      sh.ws.detach(sh.io->c.get());
+    if (sh.io && sh.io->c) {
+      sh.ws.detach(sh.io->c->get());
     }
     if (sh.world) {
       sh.ws.detach(sh.world->c.get());
+    }
+    if (sh.radio) {
+      sh.ws.detach(sh.radio->c.get());
     }
   }
 
@@ -879,21 +1049,35 @@ struct AgentApp::Impl {
         p->onStatus(m, active);
       }
     });
-    sh.world_samples += sh.world->r.take([&](const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
+    if (sh.world) {
+      sh.world_samples += sh.world->r.take([&](const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
+        if (const auto it = by_id.find(m.id); it != by_id.end()) {
+          it->second->onWorldSample(m, info);
+        } else if (info.valid_data) {
+          swarmnet_msg_WorldUavState kept = m;
+          kept.reach_ids = {0, 0, nullptr, false}; // the sample is a loan: the list is not kept
+          sh.unclaimed[m.id] = {kept, info};
+        }
+      });
+    }
+    sh.frame_samples += sh.radio->r.take([&](const swarmnet_msg_RadioFrame& m, const dds_sample_info_t& info) {
       if (const auto it = by_id.find(m.id); it != by_id.end()) {
-        it->second->onWorldSample(m, info);
+        it->second->onFrameSample(m, info);
       } else if (info.valid_data) {
-        swarmnet_msg_WorldUavState kept = m;
-        kept.reach_ids = {0, 0, nullptr, false}; // the sample is a loan: the list is not kept
-        sh.unclaimed[m.id] = {kept, info};
+        std::string why;
+        if (checkRadioFrame(m, UINT32_MAX, 1e300, &why)) {
+          sh.unclaimed_frames[m.id] = {fromMsg(m), heardOf(m)}; // copied: the sample is a loan
+        } else {
+          sh.dropped.drop("radio frame: " + why);
+        }
       }
     });
     for (const auto& p : pilots) {
       p->poll();
     }
-    if (sh.io) {
+    if (sh.io && sh.io->r) {
       std::string bad;
-      sh.peer_samples += sh.io->r.take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
+      sh.peer_samples += sh.io->r->take([&](const swarmnet_msg_UavState& m, const dds_sample_info_t& info) {
         bad.clear();
         const Scenario* ms = nullptr; // one mission for all: the process's
         for (const auto& p : pilots) {
@@ -1016,8 +1200,8 @@ struct AgentApp::Impl {
     for (const auto& p : pilots) {
       ticks = std::max(ticks, p->commands);
     }
-    sh.log->info("samples taken: peers {}, world {}, status {} over {} ticks ({} UAVs, {:.2f} s)", sh.peer_samples,
-                 sh.world_samples, sh.status_samples, ticks, pilots.size(),
+    sh.log->info("samples taken: peers {}, world {}, radio frames {}, status {} over {} ticks ({} UAVs, {:.2f} s)",
+                 sh.peer_samples, sh.world_samples, sh.frame_samples, sh.status_samples, ticks, pilots.size(),
                  std::chrono::duration<double>(Clock::now() - since).count());
     sh.log->info("neighbour states missed: {} of {} (gaps of one or two ticks)", sh.peer_missed,
                  sh.peer_missed + sh.peer_heard);

@@ -125,7 +125,9 @@ Vec2 neighbourTerm(std::uint32_t self_id, const Vec2& self, const std::vector<Ne
   const double r = nonNeg(p.sense_radius);
   const double d = nonNeg(p.desired_distance);
 
-  const std::vector<const Neighbour*> nb = sensed(self_id, self, others, r);
+  std::vector<const Neighbour*> nb = sensed(self_id, self, others, r);
+  // A silent airframe is no flock mate: separation keeps clear of it, the mean leaves it out.
+  nb.erase(std::remove_if(nb.begin(), nb.end(), [](const Neighbour* o) { return o->obstacle; }), nb.end());
   if (nb.empty()) {
     return Vec2::Zero();
   }

@@ -59,6 +59,17 @@ MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(
   msg_.planner.replan_motion = s.planner.replan_motion;
 #define SWARMNET_BEHAVIOR_PARAM(member, ...) msg_.behavior.member = s.behavior.member;
 #include "swarmnet/behavior_params.def"
+  msg_.comms = s.comms == CommsMode::Direct ? swarmnet_msg_COMMS_DIRECT : swarmnet_msg_COMMS_RADIO;
+  msg_.radio.model = s.radio.model == RadioModel::Disc          ? swarmnet_msg_RADIO_DISC
+                     : s.radio.model == RadioModel::LogDistance ? swarmnet_msg_RADIO_LOG_DISTANCE
+                                                                : swarmnet_msg_RADIO_PERFECT;
+  msg_.radio.range = s.radio.range;
+  msg_.radio.loss = s.radio.loss;
+  msg_.radio.latency_ticks = s.radio.latency_ticks;
+  msg_.radio.seed = s.radio.seed;
+  msg_.radio.path_loss_exponent = s.radio.path_loss_exponent;
+  msg_.radio.shadowing_db = s.radio.shadowing_db;
+  msg_.radio.hold_ticks = s.radio.hold_ticks;
 }
 
 Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
@@ -85,6 +96,20 @@ Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
   s.planner.replan_motion = msg.planner.replan_motion;
 #define SWARMNET_BEHAVIOR_PARAM(member, ...) s.behavior.member = msg.behavior.member;
 #include "swarmnet/behavior_params.def"
+  s.comms = msg.comms == swarmnet_msg_COMMS_DIRECT ? CommsMode::Direct : CommsMode::Radio;
+  switch (msg.radio.model) {
+    case swarmnet_msg_RADIO_PERFECT: s.radio.model = RadioModel::Perfect; break;
+    case swarmnet_msg_RADIO_DISC: s.radio.model = RadioModel::Disc; break;
+    case swarmnet_msg_RADIO_LOG_DISTANCE: s.radio.model = RadioModel::LogDistance; break;
+    default: throw ScenarioError("mission topic: key radio.model: unknown model " + std::to_string(msg.radio.model));
+  }
+  s.radio.range = msg.radio.range;
+  s.radio.loss = msg.radio.loss;
+  s.radio.latency_ticks = msg.radio.latency_ticks;
+  s.radio.seed = msg.radio.seed;
+  s.radio.path_loss_exponent = msg.radio.path_loss_exponent;
+  s.radio.shadowing_db = msg.radio.shadowing_db;
+  s.radio.hold_ticks = msg.radio.hold_ticks;
   validateScenario(s);
   return s;
 }
@@ -237,6 +262,33 @@ bool checkWorldState(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_coun
       return false;
     }
     prev = r;
+  }
+  return true;
+}
+
+bool checkRadioFrame(const swarmnet_msg_RadioFrame& f, std::uint32_t uav_count, double max_speed, std::string* why) {
+  if (!checkKinematics(f.id, uav_count, f.x, f.y, f.vx, f.vy, f.t, max_speed, why)) {
+    return false;
+  }
+  std::uint32_t prev = 0;
+  for (std::uint32_t i = 0; i < f.heard._length; ++i) {
+    const swarmnet_msg_HeardState& h = f.heard._buffer[i];
+    if (h.id < 1 || h.id > uav_count || h.id == f.id || h.id <= prev) {
+      *why = "radio frame of UAV " + std::to_string(f.id) + ": heard ids not ascending ids 1.." +
+             std::to_string(uav_count) + " without its own (" + std::to_string(h.id) + ")";
+      return false;
+    }
+    if (h.tick > f.tick) {
+      *why = "radio frame of UAV " + std::to_string(f.id) + " for tick " + std::to_string(f.tick) + ": UAV " +
+             std::to_string(h.id) + " heard from the future (tick " + std::to_string(h.tick) + ")";
+      return false;
+    }
+    std::string w;
+    if (!checkKinematics(h.id, uav_count, h.x, h.y, h.vx, h.vy, f.t, max_speed, &w)) {
+      *why = "radio frame of UAV " + std::to_string(f.id) + ": heard " + w;
+      return false;
+    }
+    prev = h.id;
   }
   return true;
 }

@@ -21,6 +21,17 @@ double filterRadius(const BehaviorParams& b, double dt) { return reach(b, dt) + 
 
 double cellSize(double reach) { return 1.5 * reach; }
 
+std::string radioPartition(std::uint64_t process_nonce) {
+  char hex[17];
+  static const char* digits = "0123456789abcdef";
+  for (int i = 15; i >= 0; --i) {
+    hex[i] = digits[process_nonce & 0xf];
+    process_nonce >>= 4;
+  }
+  hex[16] = '\0';
+  return std::string("swarmnet.radio.") + hex;
+}
+
 std::string cellPartition(const Cell& c) { return "swarmnet.cell." + std::to_string(c.x) + "." + std::to_string(c.y); }
 
 

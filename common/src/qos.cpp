@@ -53,6 +53,7 @@ const Topic<swarmnet_msg_Route>& SwarmTopics::route() { return get(route_, qos::
 const Topic<swarmnet_msg_UavState>& SwarmTopics::uav_state() { return get(uav_state_, qos::state(lease_)); }
 const Topic<swarmnet_msg_SteeringCommand>& SwarmTopics::command() { return get(command_, qos::command(lease_)); }
 const Topic<swarmnet_msg_WorldUavState>& SwarmTopics::world_state() { return get(world_state_, qos::state(lease_)); }
+const Topic<swarmnet_msg_RadioFrame>& SwarmTopics::radio_frame() { return get(radio_frame_, qos::state(lease_)); }
 const Topic<swarmnet_msg_HitEvent>& SwarmTopics::hit() { return get(hit_, qos::event()); }
 const Topic<swarmnet_msg_SwarmStatus>& SwarmTopics::status() { return get(status_, qos::status()); }
 const Topic<swarmnet_msg_SlotRequest>& SwarmTopics::slot_request() { return get(slot_request_, qos::claim(lease_)); }

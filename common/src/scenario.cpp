@@ -20,6 +20,15 @@ namespace swarmnet {
 
 const char* toString(ClockMode m) { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
 const char* toString(CostMode m) { return m == CostMode::Paper ? "paper" : "safe"; }
+const char* toString(RadioModel m) {
+  switch (m) {
+    case RadioModel::Perfect: return "perfect";
+    case RadioModel::Disc: return "disc";
+    case RadioModel::LogDistance: return "log_distance";
+  }
+  return "?";
+}
+const char* toString(CommsMode m) { return m == CommsMode::Direct ? "direct" : "radio"; }
 const char* toString(ThreatEvent::Kind k) {
   switch (k) {
     case ThreatEvent::Kind::Add: return "add_threat";
@@ -184,6 +193,34 @@ class Reader {
                     node.Scalar() + "'", &node);
     }
     return static_cast<std::uint32_t>(v);
+  }
+
+  /// A whole number in [0, max]: plain digits are read exactly (a seed may need all 64 bits), any
+  /// other number (1e3) must be whole and exact in a double.
+  std::uint64_t wholeNumber(const YAML::Node& node, const std::string& key, std::uint64_t max) const {
+    if (!node.IsScalar()) {
+      fail(key, "expected a whole number >= 0", &node);
+    }
+    const std::string text = node.Scalar();
+    std::uint64_t v = 0;
+    if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) {
+      errno = 0;
+      const unsigned long long u = std::strtoull(text.c_str(), nullptr, 10);
+      if (errno == ERANGE) {
+        fail(key, "must be at most " + std::to_string(max) + ", got " + text, &node);
+      }
+      v = u;
+    } else {
+      const double d = number(node, key); // not a number at all: that error
+      if (!(d >= 0.0) || d != std::floor(d) || d > 9007199254740992.0) { // 2^53: beyond, doubles skip integers
+        fail(key, "expected a whole number >= 0, got " + text, &node);
+      }
+      v = static_cast<std::uint64_t>(d);
+    }
+    if (v > max) {
+      fail(key, "must be at most " + std::to_string(max) + ", got " + text, &node);
+    }
+    return v;
   }
 
   YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& name) const {
@@ -392,6 +429,47 @@ PlainThreats plainThreats(const std::string& text) {
 
 } // namespace
 
+namespace {
+
+// radio: {model: disc, range: 40, loss: 0.1, latency_ticks: 1, seed: 7, hold_ticks: 3}. The ranges
+// of the values are validateScenario()'s (a mission received over DDS is checked the same way).
+void readRadio(const Reader& r, const YAML::Node& rn, RadioParams& radio) {
+  r.checkKeys(rn, "radio",
+              {"model", "range", "loss", "latency_ticks", "seed", "path_loss_exponent", "shadowing_db", "hold_ticks"});
+  if (const YAML::Node m = rn["model"]) {
+    const auto v = r.text(m, "radio.model");
+    if (v == "perfect") {
+      radio.model = RadioModel::Perfect;
+    } else if (v == "disc") {
+      radio.model = RadioModel::Disc;
+    } else if (v == "log_distance") {
+      radio.model = RadioModel::LogDistance;
+    } else {
+      r.fail("radio.model", "expected 'perfect', 'disc' or 'log_distance', got '" + v + "'", &m);
+    }
+  }
+  radio.range = r.number(rn, "radio", "range", false, radio.range);
+  radio.loss = r.number(rn, "radio", "loss", false, radio.loss);
+  radio.path_loss_exponent = r.number(rn, "radio", "path_loss_exponent", false, radio.path_loss_exponent);
+  radio.shadowing_db = r.number(rn, "radio", "shadowing_db", false, radio.shadowing_db);
+  constexpr std::uint64_t kMax32 = 0xffffffffULL; // validateScenario() then asks for much less
+  if (const YAML::Node n = rn["latency_ticks"]) {
+    radio.latency_ticks = static_cast<std::uint32_t>(r.wholeNumber(n, "radio.latency_ticks", kMax32));
+  }
+  if (const YAML::Node n = rn["seed"]) {
+    radio.seed = r.wholeNumber(n, "radio.seed", ~std::uint64_t{0});
+  }
+  if (const YAML::Node n = rn["hold_ticks"]) {
+    radio.hold_ticks = static_cast<std::uint32_t>(r.wholeNumber(n, "radio.hold_ticks", kMax32));
+  } else {
+    // A radio that loses or delays states: fly a few ticks on the newest one heard. The parsed
+    // Scenario holds the effective value (the mission carries it as it is).
+    radio.hold_ticks = radio.model == RadioModel::Perfect ? 0 : 3;
+  }
+}
+
+} // namespace
+
 // events: [{t: 5, add_threat: [x, y, r]}, {t: 9, remove_threat: ID}, {t: 0, move_threat: {id: ID, velocity: [vx, vy]}}]
 // Ids of added threats are given here, in list order; validateScenario() checks the rest.
 void readEvents(const Reader& r, const YAML::Node& ev, Scenario& s) {
@@ -453,7 +531,8 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   if (!root.IsMap()) {
     r.fail("", "expected a mapping with keys world, threats, target, uavs at the top level", &root);
   }
-  r.checkKeys(root, "", {"name", "clock", "world", "threats", "target", "uavs", "planner", "behavior", "events"});
+  r.checkKeys(root, "",
+              {"name", "clock", "world", "threats", "target", "uavs", "planner", "behavior", "radio", "events"});
 
   Scenario s;
   s.source = source;
@@ -549,6 +628,10 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
     readBehaviorParams(r, b, "behavior", "", s.behavior);
   }
 
+  if (const YAML::Node rn = root["radio"]) {
+    readRadio(r, rn, s.radio);
+  }
+
   if (const YAML::Node ev = root["events"]) {
     readEvents(r, ev, s);
   }
@@ -614,6 +697,51 @@ void validateEvents(Scenario& s, const Fail& fail) {
         }
         break;
     }
+  }
+}
+
+// The radio's values for its model (RadioParams).
+template <class Fail>
+void validateRadio(const RadioParams& r, const Fail& fail) {
+  auto inRange = [&](bool ok, const std::string& key, const std::string& bound, double v) {
+    if (!ok) {
+      fail("radio." + key, "must lie in " + bound + ", got " + std::to_string(v));
+    }
+  };
+  switch (r.model) {
+    case RadioModel::Perfect:
+      // Its range is the behaviours' reach; a value here would be silently ignored.
+      if (r.range != 0.0) {
+        fail("radio.range", "the perfect radio has no range (use model: disc)");
+      }
+      if (r.loss != 0.0) {
+        fail("radio.loss", "the perfect radio loses nothing (use model: disc)");
+      }
+      if (r.latency_ticks != 0) {
+        fail("radio.latency_ticks", "the perfect radio has no latency (use model: disc)");
+      }
+      break;
+    case RadioModel::Disc:
+    case RadioModel::LogDistance:
+      if (!std::isfinite(r.range) || !(r.range > 0.0)) {
+        fail("radio.range", std::string("must be a finite number > 0 [m] (the ") + toString(r.model) +
+                                " radio needs it), got " + std::to_string(r.range));
+      }
+      break;
+    default:
+      fail("radio.model", "unknown model " + std::to_string(static_cast<int>(r.model)));
+  }
+  if (r.model == RadioModel::LogDistance) {
+    inRange(r.path_loss_exponent >= 1.0 && r.path_loss_exponent <= 6.0, "path_loss_exponent", "[1, 6]",
+            r.path_loss_exponent);
+    inRange(r.shadowing_db > 0.0 && r.shadowing_db <= 20.0, "shadowing_db", "(0, 20] [dB]", r.shadowing_db);
+  }
+  inRange(r.loss >= 0.0 && r.loss < 1.0, "loss", "[0, 1)", r.loss);
+  if (r.latency_ticks > 100) {
+    fail("radio.latency_ticks", "must be at most 100 [ticks], got " + std::to_string(r.latency_ticks));
+  }
+  if (r.hold_ticks > 100) {
+    fail("radio.hold_ticks", "must be at most 100 [ticks], got " + std::to_string(r.hold_ticks));
   }
 }
 
@@ -696,6 +824,7 @@ void validateScenario(Scenario& s) {
   if (b.sense_radius <= b.desired_distance) {
     fail("behavior.r", "the sense radius must be larger than behavior.d");
   }
+  validateRadio(s.radio, fail);
   validateEvents(s, fail);
 }
 

@@ -14,12 +14,16 @@ int main(int argc, char** argv) {
     const char* synopsis = "--scenario FILE [--mode lockstep|realtime] [--out DIR] [--domain N]";
     swarmnet::world::WorldOptions opt;
     std::string clock;
+    std::string comms = "radio";
     bool check_only = false;
     po::options_description desc("swarm-world options");
     desc.add_options()
         ("scenario", po::value<std::string>(&opt.scenario_path)->required(), "scenario YAML file")
         ("check", po::bool_switch(&check_only), "only check the scenario: print its UAV count and exit")
         ("mode", po::value<std::string>(&clock), "clock: lockstep or realtime (default: the scenario's)")
+        ("comms", po::value<std::string>(&comms)->default_value("radio"),
+         "how the agents hear their neighbours: radio (the world hands each UAV what its radio heard: "
+         "the scenario's radio model) or direct (each agent reads the others' own states on the bus)")
         ("out", po::value<std::string>(&opt.out_dir), "folder for report.json, trajectories.csv and the SVG pictures")
         ("start-timeout", po::value<double>(&opt.start_timeout_s)->default_value(30.0),
          "[s] wait this long for every agent before starting without the missing ones")
@@ -50,6 +54,13 @@ int main(int argc, char** argv) {
         return swarmnet::cli::usageError("swarm-world", synopsis, std::string("option '--mode' must be lockstep or realtime, got '") + clock + "'");
       }
     }
+    if (comms == "radio") {
+      opt.comms = swarmnet::CommsMode::Radio;
+    } else if (comms == "direct") {
+      opt.comms = swarmnet::CommsMode::Direct;
+    } else {
+      return swarmnet::cli::usageError("swarm-world", synopsis, "option '--comms' must be radio or direct, got '" + comms + "'");
+    }
     if (!(opt.start_timeout_s > 0.0) || !(opt.lease_s > 0.0) || !(opt.progress_interval_s > 0.0) || !(opt.grace_s >= 0.0)) {
       return swarmnet::cli::usageError("swarm-world", synopsis, "--start-timeout, --lease and --progress must be > 0, --grace >= 0");
     }
@@ -62,6 +73,12 @@ int main(int argc, char** argv) {
     opt.dds = common.dds;
     auto log = swarmnet::makeLogger("world", common.log_level);
     auto scenario = swarmnet::loadScenarioFile(opt.scenario_path);
+    if (opt.comms == swarmnet::CommsMode::Direct && scenario.radio.model != swarmnet::RadioModel::Perfect) {
+      return swarmnet::cli::usageError("swarm-world", synopsis,
+                                       "option '--comms direct': the agents then hear each other on the bus, but " +
+                                           opt.scenario_path + " key radio.model is " + toString(scenario.radio.model) +
+                                           ", which only the world can model (--comms radio)");
+    }
     if (check_only) {
       for (const auto& w : scenario.warnings) {
         std::cerr << "swarm-world: warning: " << opt.scenario_path << ": " << w << "\n";

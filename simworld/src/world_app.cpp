@@ -4,7 +4,9 @@
 #include "swarmnet/interest.hpp"
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
+#include "swarmnet/world/command_timing.hpp"
 #include "swarmnet/world/hazards.hpp"
+#include "swarmnet/world/radio.hpp"
 #include "swarmnet/world/sim_world.hpp"
 #include "swarmnet/world/slot_authority.hpp"
 
@@ -12,6 +14,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -60,6 +63,16 @@ struct WorldApp::Impl {
   struct AgentView {
     std::uint64_t nonce = 0;         ///< the holder that sent it
     std::uint32_t route_version = 0; ///< route the holder has
+    std::uint64_t process = 0;       ///< the holder's agent process: where its radio frames go
+  };
+  /// Comms radio: the radio frames of one agent process, in its own partition (RadioFrame.idl).
+  /// Made when the process's first UAV is granted; its one remote reader makes it unicast.
+  struct RadioOut {
+    RadioOut(Impl& w, std::uint64_t process)
+        : pub(w.pp, dds::Qos().partition({interest::radioPartition(process)})),
+          wr(pub, w.topics.radio_frame(), qos::state(w.lease)) {}
+    dds::Publisher pub;
+    dds::Writer<swarmnet_msg_RadioFrame> wr;
   };
   struct InjectedFault {
     FaultRecord record;
@@ -96,7 +109,9 @@ struct WorldApp::Impl {
         agents(scenario.uavs.size()),
         cmd_tick(scenario.uavs.size(), -1),
         cmd_picture(scenario.uavs.size(), 0),
-        cmd_route(scenario.uavs.size(), 0) {
+        cmd_route(scenario.uavs.size(), 0),
+        radio(scenario.radio, interest::reach(scenario.behavior, scenario.world.dt)),
+        timing(static_cast<std::uint32_t>(scenario.uavs.size())) {
     ws.attach(g_stop.get(), kStop);
     ws.attach(c_route.get(), kData);
     ws.attach(c_cmd.get(), kData);
@@ -132,6 +147,12 @@ struct WorldApp::Impl {
   std::vector<std::int64_t> cmd_tick;
   std::vector<std::uint32_t> cmd_picture; ///< [id - 1] the picture of the UAV's newest command
   std::vector<std::uint32_t> cmd_route;   ///< [id - 1] the route of the UAV's newest command
+  Radio radio;                            ///< comms radio: who hears whom each tick
+  std::uint64_t radio_tick = UINT64_MAX;  ///< the tick the radio last decided
+  std::map<std::uint64_t, std::unique_ptr<RadioOut>> radio_out; ///< by agent process
+  std::vector<swarmnet_msg_HeardState> heard_buf;
+  CommandTiming timing;
+  bool radioComms() const { return scenario.comms == CommsMode::Radio; }
   std::optional<RouteData> route;         ///< the route the agents are told to fly: the newest picture's
   std::optional<SwarmPicture> told;       ///< the newest threat picture published
   std::vector<RouteVersionRecord> routes; ///< every route version received, in order
@@ -219,7 +240,12 @@ struct WorldApp::Impl {
   /// decides). Returns the UAV granted (0: refused).
   std::uint32_t handleRequest(const SlotAuthority::Request& r) {
     const SlotAuthority::Decision d = slots.request(r);
-    answer(d);
+    // A repeat (the holder's once-a-second heartbeat) is not answered again: the grant it holds is
+    // still the newest sample of its key (reliable, transient-local). Answering every heartbeat was
+    // N grants a second to every agent process (the grant topic has every agent as a reader).
+    if (!(d.granted && d.repeat)) {
+      answer(d);
+    }
     if (d.granted && !d.repeat) {
       log->info("UAV {} granted to agent {:#018x}{}", d.id, d.nonce, d.automatic ? " (auto)" : "");
     }
@@ -230,6 +256,7 @@ struct WorldApp::Impl {
   void applyJoins() {
     for (const std::uint32_t id : slots.takeJoins()) {
       cmd_tick[id - 1] = -1;
+      timing.reset(id);
       if (sim.reclaim(id)) {
         log->info("UAV {} taken back by its agent (restarted, or back from a partition) at t = {:.2f} s", id, sim.time());
         InjectedFault* f = openFault("restart", id);
@@ -282,6 +309,10 @@ struct WorldApp::Impl {
         }
         a.nonce = m.agent_nonce;
         a.route_version = m.route_version;
+        a.process = m.process_nonce != 0 ? m.process_nonce : m.agent_nonce;
+        if (radioComms()) {
+          radioOut(a.process); // now, not at its first frame: discovery is done before tick 0
+        }
       }
     });
     r_fault.take([&](const swarmnet_msg_FaultEvent& m, const dds_sample_info_t& info) {
@@ -353,6 +384,9 @@ struct WorldApp::Impl {
   void flush() {
     w_mission.flush();
     w_world.flush();
+    for (auto& [process, out] : radio_out) {
+      out->wr.flush();
+    }
     w_hit.flush();
     w_status.flush();
     w_grant.flush();
@@ -402,12 +436,77 @@ struct WorldApp::Impl {
   }
 
   void publishStates() {
-    updateReach();
+    if (radioComms()) {
+      hearTick();
+    } else {
+      updateReach();
+    }
     for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
       if (sim.flying(id)) {
         publishState(id);
+        if (radioComms()) {
+          publishFrame(id);
+        }
       }
     }
+  }
+
+  /// Comms radio: the radio decides this tick's links once (a re-offered tick is the same tick).
+  /// The flying UAVs transmit; a lost UAV's airframe, still there, is sensed as a silent obstacle.
+  void hearTick() {
+    if (radio_tick == sim.tick()) {
+      return;
+    }
+    std::vector<Radio::Fix> tx;
+    std::vector<Radio::Fix> silent;
+    for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
+      const auto& b = sim.body(id);
+      if (sim.flying(id)) {
+        tx.push_back({id, b.position, b.velocity});
+      } else if (sim.reclaimable(id)) {
+        silent.push_back({id, b.position, b.velocity});
+      }
+    }
+    radio.update(sim.tick(), tx, silent);
+    radio_tick = sim.tick();
+  }
+
+  /// Comms radio: UAV id's frame of this tick (its fix and what it heard) to the process flying it.
+  void publishFrame(std::uint32_t id) {
+    const std::uint64_t process = agents[id - 1].process;
+    if (process == 0 || !agentUp(id)) {
+      return;
+    }
+    RadioOut& out = radioOut(process);
+    const auto& b = sim.body(id);
+    swarmnet_msg_RadioFrame f{};
+    f.id = id;
+    f.run_id = run_id;
+    f.tick = sim.tick();
+    f.t = sim.time();
+    f.x = b.position.x();
+    f.y = b.position.y();
+    f.vx = b.velocity.x();
+    f.vy = b.velocity.y();
+    f.status = toMsg(sim.status(id));
+    f.picture_version = told ? told->version : 0;
+    f.route_version = route ? route->version : 0;
+    heard_buf.clear();
+    for (const Radio::Heard& h : radio.heard(id)) {
+      heard_buf.push_back(swarmnet_msg_HeardState{h.id, h.tick, h.position.x(), h.position.y(), h.velocity.x(),
+                                                  h.velocity.y(), h.obstacle});
+    }
+    f.heard = {static_cast<uint32_t>(heard_buf.size()), static_cast<uint32_t>(heard_buf.size()), heard_buf.data(), false};
+    out.wr.write(f);
+  }
+
+  /// The radio frames' writer of an agent process, made on first use.
+  RadioOut& radioOut(std::uint64_t process) {
+    auto it = radio_out.find(process);
+    if (it == radio_out.end()) {
+      it = radio_out.emplace(process, std::make_unique<RadioOut>(*this, process)).first;
+    }
+    return *it->second;
   }
 
   /// For each flying UAV, the flying UAVs within reach of it at this tick (interest management:
@@ -451,10 +550,41 @@ struct WorldApp::Impl {
     if (reach_tick == sim.tick() && sim.flying(id) && id <= reach.size()) {
       r = &reach[id - 1];
     }
-    if (r != nullptr) {
+    if (r != nullptr && !radioComms()) {
       s.reach_ids = {static_cast<uint32_t>(r->size()), static_cast<uint32_t>(r->size()), r->data(), false};
     }
     w_world.write(s);
+  }
+
+  /// report.json `radio` and `commands`, with a warning when the commands were stale beyond the bounds.
+  void fillComms(CommsRecord& c) const {
+    c.mode = toString(scenario.comms);
+    c.radio = scenario.radio;
+    c.radio_measured = radioComms();
+    const Radio::Stats& st = radio.stats();
+    c.offered = st.offered;
+    c.heard = st.heard;
+    c.lost = st.lost;
+    c.late_dropped = st.late_dropped;
+    c.obstacles = st.obstacles;
+    c.loss_rate = st.lossRate();
+    c.applied = timing.age().count();
+    c.age_median = timing.age().quantile(0.5);
+    c.age_p99 = timing.age().quantile(0.99);
+    c.age_max = timing.age().max();
+    c.stale_median = timing.stale().quantile(0.5);
+    c.stale_p99 = timing.stale().quantile(0.99);
+    c.stale_max = timing.stale().max();
+    if (c.age_p99 > CommandTiming::kAgeP99Bound || c.stale_max > CommandTiming::kStaleBound) {
+      log->warn("commands were late: age p99 {} ticks (bound {}), up to {} ticks without a fresh command (bound {}): "
+                "the agents did not keep up with the clock", c.age_p99, CommandTiming::kAgeP99Bound, c.stale_max,
+                CommandTiming::kStaleBound);
+    }
+    if (radioComms()) {
+      log->info("radio ({}): {} links tried, {} heard, {} lost ({:.2f} %), {} late, {} obstacle sightings",
+                toString(scenario.radio.model), st.offered, st.heard, st.lost, 100.0 * st.lossRate(), st.late_dropped,
+                st.obstacles);
+    }
   }
 
   void publishHits(const std::vector<Hazard>& hits) {
@@ -751,6 +881,9 @@ struct WorldApp::Impl {
       if (!lockstep) {
         noteFlown();
       }
+      for (const std::uint32_t id : sim.flyingIds()) {
+        timing.onApplied(sim.tick(), id, cmd_tick[id - 1]);
+      }
       publishHits(sim.step());
       if (sim.time() + 1e-9 >= next_progress) {
         log->info("t = {:5.1f} s | arrived {}/{} | lost {} | threat entries {} | collisions {}", sim.time(),
@@ -789,6 +922,7 @@ struct WorldApp::Impl {
       report.faults.push_back(rec);
     }
     report.dropped_samples = dropped.count();
+    fillComms(report.comms);
     report.routes = routes;
     for (const auto& r : replans) {
       report.replans.push_back(r.record);
@@ -851,6 +985,7 @@ Scenario withOverrides(Scenario s, const WorldOptions& o) {
   if (o.no_replan) {
     s.planner.replan = false;
   }
+  s.comms = o.comms;
   return s;
 }
 } // namespace

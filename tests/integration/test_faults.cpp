@@ -318,7 +318,8 @@ TEST_CASE("world killed: agents hold, say so, and fly the next world's run", "[f
 TEST_CASE("10% transmit loss: the realtime mission still completes without threat entries", "[fault][loss]") {
   DomainLease domain;
   const auto out = freshDir("fault-loss");
-  const auto res = runSwarm(kPaper, out, domain.id(), "--mode realtime --loss 100");
+  // Comms direct: the agents hear each other's own (best-effort) states on the bus, and lose some.
+  const auto res = runSwarm(kPaper, out, domain.id(), "--mode realtime --loss 100 --comms direct");
   INFO(res.output);
   REQUIRE(res.exit_code == 0);
   const auto r = readJson(out + "/report.json");
@@ -338,6 +339,17 @@ TEST_CASE("10% transmit loss: the realtime mission still completes without threa
   INFO("missed " << missed << " of " << all);
   REQUIRE(all > 1000);
   CHECK(static_cast<double>(missed) / static_cast<double>(all) > 0.05); // 10 % of packets dropped
+  // Comms radio (the default): the frames are reliable, so a lost packet is sent again; what the
+  // loss costs is time, which the world measures as the applied commands' age.
+  const auto radio_out = freshDir("fault-loss-radio");
+  const auto rr = runSwarm(kPaper, radio_out, domain.id(), "--mode realtime --loss 100");
+  INFO(rr.output);
+  REQUIRE(rr.exit_code == 0);
+  const auto rj = readJson(radio_out + "/report.json");
+  checkAllArrivedSafely(rj);
+  CHECK(rj["radio"]["comms"] == "radio");
+  CHECK(rj["commands"]["applied"].get<std::uint64_t>() > 1000);
+  CHECK(rj["commands"]["age_ticks"]["median"] == 0);
   CHECK(processesOnDomain(domain.id()).empty());
 }
 

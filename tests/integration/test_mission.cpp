@@ -445,11 +445,20 @@ TEST_CASE("lock-step trajectories are byte-identical whatever the process layout
                            ///< world drop late repeats of commands it already has)
   };
   const std::string paper = std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper;
+  // Both comms: radio (the default: the world hands each UAV what a perfect radio heard) and
+  // direct (each agent reads the others' own states on the bus): the same flight, byte for byte.
   for (const Layout& l : {Layout{paper, "--agents-per-process 3", "agent-1-3.log"},
                           Layout{paper, "--agents-per-process 10", "agent-1-10.log"},
-                          Layout{paper, "--cells", "agent-1.log", false},
+                          Layout{paper, "--comms direct", "agent-1.log"},
+                          Layout{paper, "--comms direct --agents-per-process 3", "agent-1-3.log"},
+                          Layout{paper, "--comms direct --cells", "agent-1.log", false},
                           Layout{generated, "--agents-per-process 7", "agent-1-7.log"},
-                          Layout{generated, "--agents-per-process 30", "agent-1-30.log"}}) {
+                          Layout{generated, "--comms direct --agents-per-process 7", "agent-1-7.log"},
+                          Layout{generated, "--agents-per-process 30", "agent-1-30.log"},
+                          // 30 processes of one UAV, each reading the others' states: on a loaded
+                          // host tick 0 may stall past the world's 1 s re-offer, and a late repeat
+                          // of a command is dropped; the flight is the same.
+                          Layout{generated, "--comms direct", "agent-1.log", false}}) {
     INFO(l.scenario << " " << l.options);
     const auto dds = dir + "/dds";
     const auto sim = dir + "/sim";
@@ -463,10 +472,58 @@ TEST_CASE("lock-step trajectories are byte-identical whatever the process layout
     const auto a = readFile(dds + "/trajectories.csv");
     CHECK(csvRows(a) > 100);
     CHECK(a == readFile(sim + "/trajectories.csv"));
+    const auto r = readJson(dds + "/report.json");
     if (l.clean) {
-      CHECK(readJson(dds + "/report.json")["dropped_samples"] == 0);
+      CHECK(r["dropped_samples"] == 0);
     }
+    const bool direct = l.options.find("--comms direct") != std::string::npos;
+    CHECK(r["radio"]["comms"] == (direct ? "direct" : "radio"));
+    CHECK(r["commands"]["age_ticks"]["max"] == 0); // lock-step: every command answers its own tick
   }
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("a lossy, late radio: the processes fly it as swarm-sim does, byte for byte, and the report measures it",
+          "[integration][determinism][radio]") {
+  // The radio's every decision is a hash of (seed, tick, sender, receiver), made by the world; the
+  // agents dead-reckon what is late and hold what is lost. So a lossy radio is as reproducible as
+  // the perfect one: the processes (one per UAV, and 3 per process) and the in-process flight agree.
+  DomainLease domain;
+  const auto dir = freshDir("radio-disc");
+  std::string text = readFile(std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper);
+  text += "\nradio:\n  model: disc\n  range: 40\n  loss: 0.2\n  latency_ticks: 2\n  seed: 5\n  hold_ticks: 3\n";
+  const auto scenario = dir + "/paper-disc.yaml";
+  {
+    std::ofstream f(scenario);
+    f << text;
+  }
+  const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + scenario + " --out " + dir + "/sim");
+  INFO(rs.output);
+  REQUIRE(rs.exit_code == 0);
+  const auto sim_csv = readFile(dir + "/sim/trajectories.csv");
+  for (const std::string options : {"", "--agents-per-process 3"}) {
+    INFO(options);
+    const auto rd = runSwarm(scenario, dir + "/dds", domain.id(), options);
+    INFO(rd.output);
+    REQUIRE(rd.exit_code == 0);
+    CHECK(readFile(dir + "/dds/trajectories.csv") == sim_csv);
+    const auto r = readJson(dir + "/dds/report.json");
+    const auto& radio = r["radio"];
+    CHECK(radio["model"] == "disc");
+    CHECK(radio["latency_ticks"] == 2);
+    const double tried = radio["offered"].get<double>();
+    REQUIRE(tried > 2000);
+    // 20 % lost: the measured rate within 4.5 standard errors of 0.2.
+    CHECK(std::abs(radio["loss_rate"].get<double>() - 0.2) <= 4.5 * std::sqrt(0.2 * 0.8 / tried));
+    CHECK(radio["lost"].get<double>() + radio["heard"].get<double>() <= tried);
+    CHECK(r["collisions"] == 0);
+    CHECK(r["threat_entries_total"] == 0);
+  }
+  // The radio made a difference: the perfect radio's flight is another.
+  const auto rp = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " SWARMNET_SOURCE_DIR "/" + kPaper + " --out " + dir +
+                      "/perfect");
+  REQUIRE(rp.exit_code == 0);
+  CHECK(readFile(dir + "/perfect/trajectories.csv") != sim_csv);
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
@@ -510,17 +567,20 @@ TEST_CASE("100 UAVs in lock-step: in 10 processes the mission succeeds, byte for
 }
 
 TEST_CASE("100 UAV processes on this machine: no wedge, the run ends with the world's report", "[integration][scale]") {
-  // One process per UAV on 2 cores is slow (docs/performance.md); what is held here is that an
-  // overloaded host neither wedges the swarm nor loses the report: the time limit ends the run.
+  // One process per UAV on 2 cores (docs/performance.md: with the world as the radio about 3x real
+  // time once flying); what is held here is that it flies to the end, and that an overloaded host
+  // neither wedges the swarm nor loses the report: the time limit would end the run.
   DomainLease domain;
   const auto dir = freshDir("scale-100-processes");
   const auto generated = dir + "/gen.yaml";
   REQUIRE(run(SWARMNET_BUILD_DIR "/bin/swarm-scenario --seed 3 --uavs 100 --threats 10 --out " + generated).exit_code == 0);
   const auto rd = runSwarm(generated, dir + "/dds", domain.id(), "--time-limit 90 --start-timeout 60");
   INFO(rd.output);
-  CHECK((rd.exit_code == 0 || rd.exit_code == 1));
+  CHECK(rd.exit_code == 0);
   const auto r = readJson(dir + "/dds/report.json");
   CHECK(r["uav_count"] == 100);
+  CHECK(r["arrived_count"] == 100);
+  CHECK(r["radio"]["comms"] == "radio");
   CHECK(r["collisions"] == 0);
   CHECK(r["threat_entries_total"] == 0);
   CHECK(r["mission_time_s"].get<double>() > 1.0); // it flew, and went on flying

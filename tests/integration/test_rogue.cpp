@@ -194,12 +194,15 @@ struct Sent {
 };
 
 /// scripts/run_swarm.sh in realtime mode in the background; its output goes to `launcher_log`.
-std::unique_ptr<Process> startSwarm(int domain, const std::string& out, const std::string& launcher_log) {
+/// `comms`: direct (the default here: the agents read the world's states and each other's, which
+/// is what most rogues below write) or radio (they read only their radio frames).
+std::unique_ptr<Process> startSwarm(int domain, const std::string& out, const std::string& launcher_log,
+                                    const std::string& comms = "direct") {
   std::filesystem::remove(launcher_log);
   return std::make_unique<Process>(
       std::vector<std::string>{"/bin/bash", SWARMNET_SOURCE_DIR "/scripts/run_swarm.sh", SWARMNET_SOURCE_DIR "/" + kPaper,
-                               "--mode", "realtime", "--no-build", "--build-dir", SWARMNET_BUILD_DIR, "--domain",
-                               std::to_string(domain), "--out", out},
+                               "--mode", "realtime", "--comms", comms, "--no-build", "--build-dir", SWARMNET_BUILD_DIR,
+                               "--domain", std::to_string(domain), "--out", out},
       launcher_log);
 }
 
@@ -560,4 +563,77 @@ TEST_CASE("a rogue dispose of UAV 1's world state does not ground its agent",
   const int rc = swarm->wait(90.0);
   INFO(readFile(launcher_log));
   CHECK(rc == 0);
+}
+
+TEST_CASE("comms radio: rogue radio frames are dropped by the agents with a warning, the mission untouched",
+          "[integration][fault][rogue][radio]") {
+  // Under comms radio an agent reads one topic of the world's per UAV: its radio frames, in its
+  // process's partition. A rogue that writes frames into every such partition (a wildcard) with a
+  // NaN fix, heard ids out of order, a neighbour heard from the future or with a NaN position, and
+  // disposes of frames, must not reach a command, ground an agent, or put a NaN in a position.
+  DomainLease domain;
+  const auto out = freshDir("rogue-radio");
+  const auto launcher_log = out + ".launcher.log";
+  const auto swarm = startSwarm(domain.id(), out, launcher_log, "radio");
+  Rogue rogue(domain.id());
+  const std::uint64_t run_id = rogue.join(*swarm, launcher_log);
+  dds::Topic<swarmnet_msg_RadioFrame> t_frame(rogue.pp, qos::state());
+  dds::Publisher p_frame(rogue.pp, dds::Qos().partition({"swarmnet.radio.*"}));
+  dds::Writer<swarmnet_msg_RadioFrame> w_frame(p_frame, t_frame, qos::state());
+  const auto start = Clock::now();
+  auto next = start;
+  std::uint64_t sent = 0;
+  for (std::uint32_t cycle = 0; Clock::now() - start < std::chrono::milliseconds(2000); ++cycle) {
+    rogue.poll();
+    const std::uint32_t id = cycle % kUavs + 1;
+    const std::uint32_t other = id % kUavs + 1;
+    const std::uint64_t tick = rogue.status->tick + 1;
+    swarmnet_msg_HeardState h[2] = {{other, tick, 0.0, 0.0, 0.0, 0.0, false}, {other, tick, 1.0, 1.0, 0.0, 0.0, false}};
+    swarmnet_msg_RadioFrame f{};
+    f.id = id;
+    f.run_id = run_id;
+    f.tick = tick;
+    f.t = static_cast<double>(tick) * kDt;
+    f.status = swarmnet_msg_UAV_ACTIVE;
+    switch (cycle % 4) {
+      case 0: // a NaN fix
+        f.x = kNaN;
+        break;
+      case 1: // the same neighbour twice (ids not ascending)
+        f.heard = {2, 2, h, false};
+        break;
+      case 2: // a neighbour heard from the future
+        h[0].tick = tick + 5;
+        f.heard = {1, 1, h, false};
+        break;
+      default: // a neighbour heard at a NaN position
+        h[0].y = kNaN;
+        f.heard = {1, 1, h, false};
+        break;
+    }
+    w_frame.write(f);
+    ++sent;
+    if (cycle % 10 == 0) {
+      w_frame.dispose(f); // not the world's writer: no agent may take it for the world gone
+    }
+    next += kRoguePeriod;
+    std::this_thread::sleep_until(next); // the rogue's own publishing rate, not a stand-in for sync
+  }
+  const int rc = swarm->wait(90.0);
+  INFO(readFile(launcher_log));
+  REQUIRE(rc == 0);
+  REQUIRE(sent > 20);
+  const auto report = readJson(out + "/report.json");
+  CHECK(report["success"] == true);
+  CHECK(report["collisions"] == 0);
+  CHECK(report["threat_entries_total"] == 0);
+  REQUIRE(report["min_separation"].is_number()); // a NaN would be written as null
+  for (std::uint32_t id = 1; id <= kUavs; ++id) {
+    INFO("agent " << id);
+    const auto log = readFile(out + "/logs/agent-" + std::to_string(id) + ".log");
+    CHECK(countLines(log, "dropped a bad sample: radio frame: ") >= 1);
+    CHECK(countLines(log, "the world is gone") == 0);
+    CHECK(countLines(log, "run finished") == 1);
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
 }

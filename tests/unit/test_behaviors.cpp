@@ -1339,3 +1339,22 @@ TEST_CASE("switchRoute: a replanned route, progress from the UAV's nearest point
   b.setRoute({Vec2(0, 10), Vec2(0, 30), Vec2(40, 30)}); // the same again: progress kept
   CHECK(b.progress() == Approx(32.0));
 }
+
+TEST_CASE("neighbour term leaves a silent airframe out; separation keeps clear of it", "[behaviors][radio]") {
+  swarmnet::BehaviorParams p;
+  const swarmnet::Vec2 self(0.0, 0.0);
+  // A flock mate 20 m east would pull; an obstacle 5 m north must not enter the mean.
+  const std::vector<swarmnet::agent::Neighbour> mates = {{2, {14.0, 0.0}, {0.0, 0.0}, false}};
+  std::vector<swarmnet::agent::Neighbour> with_obstacle = mates;
+  with_obstacle.push_back({3, {0.0, 5.0}, {0.0, 0.0}, true});
+  const swarmnet::Vec2 n0 = swarmnet::agent::neighbourTerm(1, self, mates, p);
+  const swarmnet::Vec2 n1 = swarmnet::agent::neighbourTerm(1, self, with_obstacle, p);
+  CHECK(n0.x() == n1.x());
+  CHECK(n0.y() == n1.y());
+  CHECK(n0.x() == Approx(14.0 - p.desired_distance)); // one mate: unit(east) * (14 - d)
+  // Separation: the obstacle at 5 m (inside separation_radius 8) pushes south by gain * (8 - 5).
+  const swarmnet::agent::Kinematics k{self, swarmnet::Vec2::Zero()};
+  const swarmnet::Vec2 s = swarmnet::agent::separationTerm(1, k, {with_obstacle.back()}, p);
+  CHECK(s.x() == Approx(0.0).margin(1e-12));
+  CHECK(s.y() == Approx(-p.separation_gain * (p.separation_radius - 5.0)));
+}

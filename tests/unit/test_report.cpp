@@ -56,6 +56,20 @@ RunReport sampleReport() {
   r.hits.push_back({"threat_entry", 1, 1, 0.0, Vec2(-50.0, -80.0), 15.0});
   r.faults.push_back({"silence", 2, 5.0, -1.0, -1.0, "lost"});
   r.dropped_samples = 3;
+  r.comms.radio.model = swarmnet::RadioModel::Disc;
+  r.comms.radio.range = 30.0;
+  r.comms.radio.loss = 0.1;
+  r.comms.radio.latency_ticks = 1;
+  r.comms.radio.hold_ticks = 3;
+  r.comms.radio_measured = true;
+  r.comms.offered = 1000;
+  r.comms.lost = 97;
+  r.comms.heard = 900;
+  r.comms.loss_rate = 0.097;
+  r.comms.applied = 500;
+  r.comms.age_p99 = 1;
+  r.comms.age_max = 2;
+  r.comms.stale_max = 4;
   r.success = false;
   r.end_reason = "time_limit";
   r.warnings = {"U1 starts inside T1"};
@@ -264,8 +278,8 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
       "collisions",   "min_separation",       "min_threat_clearance", "metrics",
       "timeline",     "scene",                "route",          "routes",
       "replans",      "uavs",
-      "hits",         "faults",               "dropped_samples",
-      "success",      "end_reason",           "warnings"};
+      "hits",         "faults",               "dropped_samples", "radio",
+      "commands",     "success",              "end_reason",      "warnings"};
   REQUIRE(j.is_object());
   CHECK(j.size() == keys.size());
   for (const auto& k : keys) {
@@ -350,6 +364,25 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
   CHECK(j["faults"][0]["t_injected"].get<double>() == 5.0);
   CHECK(j["faults"][0]["detection_delay_s"].is_null());
   CHECK(j["dropped_samples"] == 3);
+  // The radio block: the scenario's radio and what the world's radio did (sampleReport: a disc
+  // radio, 1000 tries of which 97 lost); the commands' age and staleness quantiles.
+  const json& radio = j["radio"];
+  CHECK(radio["comms"] == "radio");
+  CHECK(radio["model"] == "disc");
+  CHECK(radio["range"].get<double>() == 30.0);
+  CHECK(radio["loss"].get<double>() == 0.1);
+  CHECK(radio["latency_ticks"] == 1);
+  CHECK(radio["hold_ticks"] == 3);
+  CHECK(radio["offered"] == 1000);
+  CHECK(radio["lost"] == 97);
+  CHECK(radio["heard"] == 900);
+  CHECK(radio["loss_rate"].get<double>() == 0.097);
+  const json& cmd = j["commands"];
+  CHECK(cmd["applied"] == 500);
+  CHECK(cmd["age_ticks"]["median"] == 0);
+  CHECK(cmd["age_ticks"]["p99"] == 1);
+  CHECK(cmd["age_ticks"]["max"] == 2);
+  CHECK(cmd["ticks_without_fresh"]["max"] == 4);
   CHECK(j["faults"][0]["t_detected"].is_null());
   CHECK(j["faults"][0]["outcome"] == "lost");
 

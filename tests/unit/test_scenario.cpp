@@ -435,3 +435,138 @@ TEST_CASE("the plain threats block is read as yaml-cpp reads it", "[scenario]") 
     }
   }
 }
+
+TEST_CASE("radio: a disc block parses with all its values", "[scenario][radio]") {
+  const auto s = parseScenario(kGood + "radio: {model: disc, range: 40.5, loss: 0.125, latency_ticks: 2, seed: "
+                                       "18446744073709551615, path_loss_exponent: 3, shadowing_db: 6, hold_ticks: 5}\n",
+                               "good.yaml");
+  CHECK(s.radio.model == swarmnet::RadioModel::Disc);
+  CHECK(s.radio.range == 40.5);
+  CHECK(s.radio.loss == 0.125);
+  CHECK(s.radio.latency_ticks == 2);
+  CHECK(s.radio.seed == 18446744073709551615ULL); // all 64 bits, not through a double
+  CHECK(s.radio.path_loss_exponent == 3.0);
+  CHECK(s.radio.shadowing_db == 6.0);
+  CHECK(s.radio.hold_ticks == 5);
+  const auto l = parseScenario(kGood + "radio:\n  model: log_distance\n  range: 30\n  path_loss_exponent: 2\n"
+                                       "  shadowing_db: 20\n  seed: 1e3\n",
+                               "good.yaml");
+  CHECK(l.radio.model == swarmnet::RadioModel::LogDistance);
+  CHECK(l.radio.range == 30.0);
+  CHECK(l.radio.path_loss_exponent == 2.0);
+  CHECK(l.radio.shadowing_db == 20.0);
+  CHECK(l.radio.seed == 1000);
+  CHECK(std::string(swarmnet::toString(swarmnet::RadioModel::Perfect)) == "perfect");
+  CHECK(std::string(swarmnet::toString(swarmnet::RadioModel::Disc)) == "disc");
+  CHECK(std::string(swarmnet::toString(swarmnet::RadioModel::LogDistance)) == "log_distance");
+}
+
+TEST_CASE("radio: defaults, hold_ticks by model", "[scenario][radio]") {
+  const swarmnet::RadioParams none;
+  const auto s = parseScenario(kGood, "good.yaml"); // no radio key: the perfect radio
+  CHECK(s.radio.model == swarmnet::RadioModel::Perfect);
+  CHECK(s.radio.range == 0.0);
+  CHECK(s.radio.loss == 0.0);
+  CHECK(s.radio.latency_ticks == 0);
+  CHECK(s.radio.seed == 1);
+  CHECK(s.radio.hold_ticks == 0);
+  CHECK(parseScenario(kGood + "radio: {model: perfect}\n", "good.yaml").radio.hold_ticks == 0);
+  CHECK(parseScenario(kGood + "radio: {seed: 4}\n", "good.yaml").radio.hold_ticks == 0); // perfect by default
+  CHECK(parseScenario(kGood + "radio: {model: perfect, hold_ticks: 2}\n", "good.yaml").radio.hold_ticks == 2);
+  // The perfect radio takes explicit zeros (what toYaml writes when another key is set).
+  CHECK_NOTHROW(parseScenario(kGood + "radio: {model: perfect, range: 0, loss: 0, latency_ticks: 0}\n", "good.yaml"));
+  const auto d = parseScenario(kGood + "radio: {model: disc, range: 20}\n", "good.yaml");
+  CHECK(d.radio.hold_ticks == 3); // the parsed scenario holds the effective value
+  CHECK(d.radio.loss == 0.0);
+  CHECK(d.radio.latency_ticks == 0);
+  CHECK(d.radio.seed == none.seed);
+  CHECK(d.radio.path_loss_exponent == none.path_loss_exponent);
+  CHECK(d.radio.shadowing_db == none.shadowing_db);
+  CHECK(parseScenario(kGood + "radio: {model: disc, range: 20, hold_ticks: 0}\n", "good.yaml").radio.hold_ticks == 0);
+  const auto l = parseScenario(kGood + "radio: {model: log_distance, range: 20}\n", "good.yaml");
+  CHECK(l.radio.hold_ticks == 3);
+  CHECK(l.radio.path_loss_exponent == 2.7);
+  CHECK(l.radio.shadowing_db == 4.0);
+}
+
+TEST_CASE("radio: bad values are rejected naming radio.<key>", "[scenario][radio]") {
+  auto errorOfRadio = [](const std::string& r) { return errorOf(kGood + "radio: " + r + "\n"); };
+  CHECK_THAT(errorOfRadio("{model: mesh}"), Contains("bad.yaml") && Contains("radio.model") && Contains("mesh") &&
+                                                Contains("log_distance"));
+  CHECK_THAT(errorOfRadio("{model: disc, ranje: 5}"), Contains("radio.ranje") && Contains("unknown key"));
+  CHECK_THAT(errorOfRadio("3"), Contains("radio") && Contains("mapping"));
+  // The perfect radio: no range, loss or latency (its range is the behaviours' reach).
+  CHECK_THAT(errorOfRadio("{range: 40}"), Contains("radio.range") && Contains("perfect radio has no range") &&
+                                              Contains("use model: disc"));
+  CHECK_THAT(errorOfRadio("{model: perfect, loss: 0.1}"), Contains("radio.loss") && Contains("perfect"));
+  CHECK_THAT(errorOfRadio("{model: perfect, latency_ticks: 1}"),
+             Contains("radio.latency_ticks") && Contains("perfect"));
+  // Disc and log-distance need a range.
+  CHECK_THAT(errorOfRadio("{model: disc}"), Contains("radio.range") && Contains("> 0"));
+  CHECK_THAT(errorOfRadio("{model: disc, range: 0}"), Contains("radio.range") && Contains("> 0"));
+  CHECK_THAT(errorOfRadio("{model: disc, range: -5}"), Contains("radio.range") && Contains("> 0"));
+  CHECK_THAT(errorOfRadio("{model: disc, range: .inf}"), Contains("radio.range") && Contains("finite"));
+  CHECK_THAT(errorOfRadio("{model: disc, range: far}"), Contains("radio.range") && Contains("number"));
+  CHECK_THAT(errorOfRadio("{model: log_distance}"), Contains("radio.range") && Contains("> 0"));
+  // loss in [0, 1).
+  CHECK_THAT(errorOfRadio("{model: disc, range: 5, loss: 1}"), Contains("radio.loss") && Contains("[0, 1)"));
+  CHECK_THAT(errorOfRadio("{model: disc, range: 5, loss: -0.1}"), Contains("radio.loss") && Contains("[0, 1)"));
+  CHECK_THAT(errorOfRadio("{model: disc, range: 5, loss: .nan}"), Contains("radio.loss") && Contains("finite"));
+  CHECK_NOTHROW(parseScenario(kGood + "radio: {model: disc, range: 5, loss: 0.999}\n", "good.yaml"));
+  // Log-distance: n in [1, 6], sigma in (0, 20].
+  const std::string ld = "{model: log_distance, range: 20, ";
+  CHECK_THAT(errorOfRadio(ld + "path_loss_exponent: 0.5}"), Contains("radio.path_loss_exponent") && Contains("[1, 6]"));
+  CHECK_THAT(errorOfRadio(ld + "path_loss_exponent: 6.5}"), Contains("radio.path_loss_exponent") && Contains("[1, 6]"));
+  CHECK_THAT(errorOfRadio(ld + "shadowing_db: 0}"), Contains("radio.shadowing_db") && Contains("(0, 20]"));
+  CHECK_THAT(errorOfRadio(ld + "shadowing_db: 20.5}"), Contains("radio.shadowing_db") && Contains("(0, 20]"));
+  CHECK_NOTHROW(parseScenario(kGood + "radio: " + ld + "path_loss_exponent: 1, shadowing_db: 0.1}\n", "good.yaml"));
+  CHECK_NOTHROW(parseScenario(kGood + "radio: " + ld + "path_loss_exponent: 6}\n", "good.yaml"));
+  // Whole numbers >= 0, at most 100 ticks.
+  CHECK_THAT(errorOfRadio("{model: disc, range: 5, latency_ticks: 1.5}"),
+             Contains("bad.yaml") && Contains("radio.latency_ticks") &&
+                 Contains("expected a whole number >= 0, got 1.5"));
+  CHECK_THAT(errorOfRadio("{model: disc, range: 5, latency_ticks: -1}"),
+             Contains("radio.latency_ticks") && Contains("whole number >= 0") && Contains("-1"));
+  const std::string d5 = "{model: disc, range: 5, ";
+  CHECK_THAT(errorOfRadio(d5 + "latency_ticks: soon}"), Contains("radio.latency_ticks") && Contains("number"));
+  CHECK_THAT(errorOfRadio(d5 + "latency_ticks: 101}"), Contains("radio.latency_ticks") && Contains("100"));
+  CHECK_NOTHROW(parseScenario(kGood + "radio: " + d5 + "latency_ticks: 100, hold_ticks: 100}\n", "good.yaml"));
+  CHECK_THAT(errorOfRadio(d5 + "hold_ticks: 101}"), Contains("radio.hold_ticks") && Contains("100"));
+  CHECK_THAT(errorOfRadio(d5 + "hold_ticks: 2.5}"), Contains("radio.hold_ticks") && Contains("whole number"));
+  CHECK_THAT(errorOfRadio("{model: disc, range: 5, hold_ticks: 99999999999}"), Contains("radio.hold_ticks"));
+  CHECK_THAT(errorOfRadio("{seed: 0.5}"), Contains("radio.seed") && Contains("whole number"));
+  CHECK_THAT(errorOfRadio("{seed: 18446744073709551616}"), Contains("radio.seed")); // 2^64
+  CHECK_THAT(errorOfRadio("{seed: [1]}"), Contains("radio.seed"));
+}
+
+TEST_CASE("radio: validateScenario checks a scenario built in code (a mission) the same way", "[scenario][radio]") {
+  auto s = parseScenario(kGood, "mission");
+  auto errorOfValidate = [&](const swarmnet::RadioParams& r) {
+    auto t = s;
+    t.radio = r;
+    try {
+      swarmnet::validateScenario(t);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  swarmnet::RadioParams r;
+  r.model = swarmnet::RadioModel::Disc;
+  r.range = 10.0;
+  CHECK(errorOfValidate(r).empty());
+  r.range = std::nan("");
+  CHECK_THAT(errorOfValidate(r), Contains("radio.range"));
+  r.range = 10.0;
+  r.loss = std::nan("");
+  CHECK_THAT(errorOfValidate(r), Contains("radio.loss"));
+  r.loss = 0.0;
+  r.latency_ticks = 1000;
+  CHECK_THAT(errorOfValidate(r), Contains("radio.latency_ticks"));
+  r.latency_ticks = 0;
+  r.model = static_cast<swarmnet::RadioModel>(7);
+  CHECK_THAT(errorOfValidate(r), Contains("radio.model"));
+  r = swarmnet::RadioParams{};
+  r.range = std::nan(""); // NaN is not 0 either
+  CHECK_THAT(errorOfValidate(r), Contains("radio.range") && Contains("perfect"));
+}

@@ -551,3 +551,44 @@ TEST_CASE("toYaml writes every kind of event so that it reads back", "[scenario_
     CHECK(back.events[i].velocity == s.events[i].velocity);
   }
 }
+
+TEST_CASE("toYaml writes the radio so that it reads back exactly", "[scenario_gen][radio]") {
+  Scenario base = tools::generateScenario(options(4, 5, 3), tools::defaultBase());
+  // The default perfect radio: no block (files without a radio stay as they were).
+  CHECK(tools::toYaml(base, "").find("radio:") == std::string::npos);
+  auto same = [](const swarmnet::RadioParams& a, const swarmnet::RadioParams& b) {
+    return a.model == b.model && a.range == b.range && a.loss == b.loss && a.latency_ticks == b.latency_ticks &&
+           a.seed == b.seed && a.path_loss_exponent == b.path_loss_exponent && a.shadowing_db == b.shadowing_db &&
+           a.hold_ticks == b.hold_ticks;
+  };
+  std::vector<swarmnet::RadioParams> radios;
+  swarmnet::RadioParams disc;
+  disc.model = swarmnet::RadioModel::Disc;
+  disc.range = 0.1 + 0.2; // not short in decimal: the writer must give all the digits
+  disc.loss = 1.0 / 3.0;
+  disc.latency_ticks = 7;
+  disc.seed = 18446744073709551557ULL; // beyond 2^53
+  disc.hold_ticks = 0;                 // not the disc's default (3): written, read back
+  radios.push_back(disc);
+  swarmnet::RadioParams ld;
+  ld.model = swarmnet::RadioModel::LogDistance;
+  ld.range = 37.123456789012345;
+  ld.loss = 1e-7;
+  ld.path_loss_exponent = 2.0 / 3.0 + 2.0;
+  ld.shadowing_db = 5.5;
+  ld.hold_ticks = 12;
+  radios.push_back(ld);
+  swarmnet::RadioParams perfect; // the perfect radio with a non-default key: written, and valid
+  perfect.hold_ticks = 4;
+  radios.push_back(perfect);
+  for (const auto& r : radios) {
+    CAPTURE(swarmnet::toString(r.model));
+    Scenario s = base;
+    s.radio = r;
+    const std::string text = tools::toYaml(s, "radio");
+    CHECK(text.find("radio:") != std::string::npos);
+    const Scenario back = swarmnet::parseScenario(text, "radio.yaml");
+    CHECK(same(back.radio, r));
+    CHECK(tools::toYaml(back, "radio") == text);
+  }
+}

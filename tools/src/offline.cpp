@@ -1,7 +1,10 @@
 #include "swarmnet/tools/offline.hpp"
 
 #include "swarmnet/agent/behaviors.hpp"
+#include "swarmnet/agent/heard_table.hpp"
+#include "swarmnet/interest.hpp"
 #include "swarmnet/planner/route_planner.hpp"
+#include "swarmnet/world/radio.hpp"
 #include "swarmnet/world/sim_world.hpp"
 
 #include <chrono>
@@ -70,8 +73,18 @@ OfflineRun flyOffline(const Scenario& scenario) {
     b.setRoute(planner.route().waypoints);
   }
 
-  std::vector<agent::Neighbour> others;
+  // The radio, as swarm-world models it (comms radio): each UAV's behaviour steers by what its
+  // radio heard, through its own HeardTable, as its agent does. The perfect radio hears every
+  // flying UAV within reach, which gives the behaviours the same neighbours as hearing everyone.
+  world::Radio radio(s.radio, interest::reach(s.behavior, s.world.dt));
+  std::vector<agent::HeardTable> heard(n);
+  for (std::uint32_t id = 1; id <= n; ++id) {
+    heard[id - 1].start(id, s.radio.hold_ticks, s.world.dt);
+  }
+  std::vector<world::Radio::Fix> fixes;
+  std::vector<agent::HeardTable::Heard> frame;
   std::vector<Vec2> commands(n, Vec2::Zero());
+  std::uint64_t applied = 0;
   std::string end_reason;
   while (end_reason.empty()) {
     if (auto p = sim.takePicture()) {
@@ -93,10 +106,18 @@ OfflineRun flyOffline(const Scenario& scenario) {
       replans.push_back(std::move(r));
     }
     const std::vector<std::uint32_t> ids = sim.flyingIds();
-    others.clear();
+    fixes.clear();
     for (std::uint32_t id : ids) {
       const auto& b = sim.body(id);
-      others.push_back(agent::Neighbour{id, b.position, b.velocity});
+      fixes.push_back(world::Radio::Fix{id, b.position, b.velocity});
+    }
+    radio.update(sim.tick(), fixes);
+    for (std::uint32_t id : ids) {
+      frame.clear();
+      for (const world::Radio::Heard& h : radio.heard(id)) {
+        frame.push_back(agent::HeardTable::Heard{h.id, h.tick, h.position, h.velocity, h.obstacle});
+      }
+      heard[id - 1].onFrame(sim.tick(), frame);
     }
     for (std::uint32_t id : ids) {
       const auto& b = sim.body(id);
@@ -106,11 +127,12 @@ OfflineRun flyOffline(const Scenario& scenario) {
         beh.switchRoute(planner.route().waypoints, b.position);
         flown_route[id - 1] = planner.version();
       }
-      commands[id - 1] = beh.update(id, agent::Kinematics{b.position, b.velocity}, others).acceleration;
+      commands[id - 1] = beh.update(id, agent::Kinematics{b.position, b.velocity}, heard[id - 1].neighbours()).acceleration;
     }
     for (std::uint32_t id : ids) {
       sim.setCommand(id, commands[id - 1]);
     }
+    applied += ids.size();
     sim.step();
     if (sim.flyingIds().empty()) {
       end_reason = "every agent is gone";
@@ -137,6 +159,16 @@ OfflineRun flyOffline(const Scenario& scenario) {
   out.report.route.version = planner.version();
   out.report.routes = routes;
   out.report.replans = replans;
+  out.report.comms.mode = "radio";
+  out.report.comms.radio = s.radio;
+  out.report.comms.radio_measured = true;
+  out.report.comms.offered = radio.stats().offered;
+  out.report.comms.heard = radio.stats().heard;
+  out.report.comms.lost = radio.stats().lost;
+  out.report.comms.late_dropped = radio.stats().late_dropped;
+  out.report.comms.obstacles = radio.stats().obstacles;
+  out.report.comms.loss_rate = radio.stats().lossRate();
+  out.report.comms.applied = applied; // lock-step in one process: every command fresh, of age 0
   out.samples = sim.samples();
   out.scene.threats = s.threats;
   out.scene.target = s.target;

@@ -349,6 +349,7 @@ Scenario generateScenario(const GeneratorOptions& o, const Scenario& base, Gener
   s.world = base.world;
   s.planner = base.planner;
   s.behavior = base.behavior;
+  s.radio = base.radio;
 
   // Start block: cols = ceil(sqrt(N)), rows = ceil(N / cols), ids along the rows.
   GeneratorInfo info;
@@ -538,6 +539,24 @@ std::string toYaml(const Scenario& s, const std::string& header) {
   }
   os << "behavior:\n";
   writeBehavior(os, s.behavior, "", "  ");
+  // The radio only when it is not the default one (older files stay as they were); then every key,
+  // hold_ticks included, so that it reads back exactly whatever the model's defaults.
+  const RadioParams& radio = s.radio;
+  const RadioParams none;
+  if (radio.model != none.model || radio.range != none.range || radio.loss != none.loss ||
+      radio.latency_ticks != none.latency_ticks || radio.seed != none.seed ||
+      radio.path_loss_exponent != none.path_loss_exponent || radio.shadowing_db != none.shadowing_db ||
+      radio.hold_ticks != none.hold_ticks) {
+    os << "radio:\n";
+    os << "  model: " << toString(radio.model) << "\n";
+    os << commented("  range: " + num(radio.range), "[m]");
+    os << commented("  loss: " + num(radio.loss), "per link per tick");
+    os << commented("  latency_ticks: " + std::to_string(radio.latency_ticks), "[ticks]");
+    os << "  seed: " << radio.seed << "\n";
+    os << "  path_loss_exponent: " << num(radio.path_loss_exponent) << "\n";
+    os << commented("  shadowing_db: " + num(radio.shadowing_db), "[dB]");
+    os << commented("  hold_ticks: " + std::to_string(radio.hold_ticks), "[ticks]");
+  }
   return os.str();
 }
 

@@ -83,6 +83,9 @@ std::optional<SwarmPicture> pictureFromMsg(const swarmnet_msg_ThreatPicture& m, 
 /// Wire checks: false (with `why`) for a sample that must be dropped.
 bool checkUavState(const swarmnet_msg_UavState& s, std::uint32_t uav_count, double max_speed, std::string* why);
 bool checkWorldState(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_count, double max_speed, std::string* why);
+/// A radio frame: its own fix as a world state, and every heard state sound (ids ascending in 1..N
+/// without its own, no tick after the frame's, finite and within the speed bound).
+bool checkRadioFrame(const swarmnet_msg_RadioFrame& f, std::uint32_t uav_count, double max_speed, std::string* why);
 bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count, double max_accel, std::string* why);
 
 } // namespace swarmnet

@@ -52,6 +52,9 @@ std::string cellPartition(const Cell& c);
 /// The DDS partition of the world's states of the UAVs: one writer, batched, each agent process
 /// reading its own UAVs' states through a content filter on the id.
 inline const char* kWorldPartition = "swarmnet.world";
+/// The DDS partition of one agent process's radio frames (idl/RadioFrame.idl):
+/// "swarmnet.radio.<nonce as 16 lower-case hex digits>".
+std::string radioPartition(std::uint64_t process_nonce);
 /// The one partition of every UAV state when cells are off.
 inline const char* kOnePartition = "swarmnet.states";
 

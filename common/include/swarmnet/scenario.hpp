@@ -42,6 +42,37 @@ struct PlannerParams {
   double replan_motion = 0.5;
 };
 
+/// The radio between the UAVs in a simulation (scenario key `radio:`; world::Radio). The world is
+/// the physics, and the radio is part of it: with each UAV's fix of tick k the world hands that
+/// UAV's agent what it heard. docs/method.md "The radio" gives the models and their sources.
+enum class RadioModel {
+  Perfect,     ///< every flying UAV within the behaviours' reach (interest::reach) is heard, at once
+  Disc,        ///< heard within `range`, each link each tick lost with probability `loss`, `latency_ticks` late
+  LogDistance, ///< log-distance path loss with log-normal shadowing (Rappaport 2002, sec. 4.9-4.10), then `loss`
+};
+const char* toString(RadioModel m);
+
+/// How the agents hear their neighbours: not a scenario key, the world's `--comms` (carried by the
+/// mission). Radio: the world hands each UAV what it heard (world::Radio). Direct: the agents read
+/// each other's own UavState on the bus, as a deployment without a world does.
+enum class CommsMode { Radio, Direct };
+const char* toString(CommsMode m);
+
+struct RadioParams {
+  RadioModel model = RadioModel::Perfect;
+  /// [m] Disc: the hearing range. LogDistance: the distance at which the mean received power
+  /// equals the receiver's sensitivity (half the packets arrive). Perfect: unused (0).
+  double range = 0.0;
+  double loss = 0.0;               ///< [-] in [0, 1): independent loss per link per tick (Disc, LogDistance)
+  std::uint32_t latency_ticks = 0; ///< [ticks] a state of tick k is heard at tick k + latency_ticks
+  std::uint64_t seed = 1;          ///< the draws are a hash of (seed, tick, sender, receiver)
+  double path_loss_exponent = 2.7; ///< [-] LogDistance: n (2 free space, 2.7-3.5 urban; Rappaport table 4.2)
+  double shadowing_db = 4.0;       ///< [dB] LogDistance: sigma of the log-normal shadowing
+  /// [ticks] how long an agent keeps flying on a neighbour's newest heard state (dead-reckoned)
+  /// while it hears nothing newer from it. Default: 0 with the perfect radio, 3 otherwise.
+  std::uint32_t hold_ticks = 0;
+};
+
 /// Bottom-level parameters. The paper gives none of them; docs/method.md says why these values.
 /// Each member (a double) also has its line in swarmnet/behavior_params.def (YAML key, bound, unit,
 /// doc: parse, validation and the mission conversion walk that list) and a field of the same name
@@ -101,6 +132,8 @@ struct Scenario {
   std::vector<Vec2> uavs;      ///< start positions, UAV id = index + 1
   PlannerParams planner;
   BehaviorParams behavior;
+  RadioParams radio;
+  CommsMode comms = CommsMode::Radio; ///< the world's --comms (not a file key)
   std::vector<ThreatEvent> events;   ///< in time order (non-decreasing t), as the file lists them
   std::vector<std::string> warnings; ///< things worth telling the user that are not errors
 };

@@ -7,6 +7,7 @@
 #include "FaultEvent.h"
 #include "HitEvent.h"
 #include "Mission.h"
+#include "RadioFrame.h"
 #include "Route.h"
 #include "Slot.h"
 #include "SteeringCommand.h"
@@ -28,6 +29,7 @@ SWARMNET_TOPIC(swarmnet_msg_Route, "swarmnet_route")
 SWARMNET_TOPIC(swarmnet_msg_UavState, "swarmnet_uav_state")
 SWARMNET_TOPIC(swarmnet_msg_SteeringCommand, "swarmnet_steering_command")
 SWARMNET_TOPIC(swarmnet_msg_WorldUavState, "swarmnet_world_state")
+SWARMNET_TOPIC(swarmnet_msg_RadioFrame, "swarmnet_radio_frame")
 SWARMNET_TOPIC(swarmnet_msg_HitEvent, "swarmnet_hit_event")
 SWARMNET_TOPIC(swarmnet_msg_SwarmStatus, "swarmnet_swarm_status")
 SWARMNET_TOPIC(swarmnet_msg_SlotRequest, "swarmnet_slot_request")
@@ -46,6 +48,7 @@ class SwarmTopics {
   const Topic<swarmnet_msg_UavState>& uav_state();
   const Topic<swarmnet_msg_SteeringCommand>& command();
   const Topic<swarmnet_msg_WorldUavState>& world_state();
+  const Topic<swarmnet_msg_RadioFrame>& radio_frame();
   const Topic<swarmnet_msg_HitEvent>& hit();
   const Topic<swarmnet_msg_SwarmStatus>& status();
   const Topic<swarmnet_msg_SlotRequest>& slot_request();
@@ -68,6 +71,7 @@ class SwarmTopics {
   std::optional<Topic<swarmnet_msg_UavState>> uav_state_;
   std::optional<Topic<swarmnet_msg_SteeringCommand>> command_;
   std::optional<Topic<swarmnet_msg_WorldUavState>> world_state_;
+  std::optional<Topic<swarmnet_msg_RadioFrame>> radio_frame_;
   std::optional<Topic<swarmnet_msg_HitEvent>> hit_;
   std::optional<Topic<swarmnet_msg_SwarmStatus>> status_;
   std::optional<Topic<swarmnet_msg_SlotRequest>> slot_request_;

@@ -256,6 +256,31 @@ std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
   j["faults"] = std::move(faults);
   j["dropped_samples"] = r.dropped_samples;
 
+  const CommsRecord& c = r.comms;
+  Json radio = Json::object();
+  radio["comms"] = c.mode;
+  radio["model"] = toString(c.radio.model);
+  radio["range"] = number(c.radio.range);
+  radio["loss"] = number(c.radio.loss);
+  radio["latency_ticks"] = c.radio.latency_ticks;
+  radio["seed"] = c.radio.seed;
+  radio["hold_ticks"] = c.radio.hold_ticks;
+  radio["path_loss_exponent"] = number(c.radio.path_loss_exponent);
+  radio["shadowing_db"] = number(c.radio.shadowing_db);
+  auto count = [&](std::uint64_t v) { return c.radio_measured ? Json(v) : Json(nullptr); };
+  radio["offered"] = count(c.offered);
+  radio["heard"] = count(c.heard);
+  radio["lost"] = count(c.lost);
+  radio["late_dropped"] = count(c.late_dropped);
+  radio["obstacles"] = count(c.obstacles);
+  radio["loss_rate"] = c.radio_measured ? number(c.loss_rate) : Json(nullptr);
+  j["radio"] = std::move(radio);
+  Json commands = Json::object();
+  commands["applied"] = c.applied;
+  commands["age_ticks"] = Json{{"median", c.age_median}, {"p99", c.age_p99}, {"max", c.age_max}};
+  commands["ticks_without_fresh"] = Json{{"median", c.stale_median}, {"p99", c.stale_p99}, {"max", c.stale_max}};
+  j["commands"] = std::move(commands);
+
   j["success"] = r.success;
   j["end_reason"] = r.end_reason;
   j["warnings"] = r.warnings;

@@ -25,6 +25,9 @@ struct Neighbour {
   std::uint32_t id = 0;
   Vec2 position = Vec2::Zero(); ///< [m]
   Vec2 velocity = Vec2::Zero(); ///< [m/s]
+  /// A silent airframe (its agent is gone, it hovers): kept clear of by separation, never flocked
+  /// with (the neighbour term leaves it out).
+  bool obstacle = false;
 };
 
 struct BehaviorTerms {

@@ -126,6 +126,21 @@ struct TimelineSample {
 };
 
 /// Everything report.json holds.
+/// How the agents heard each other, and how fresh the applied commands were (report.json `radio`
+/// and `commands`).
+struct CommsRecord {
+  std::string mode = "radio";       ///< "radio" (world::Radio) or "direct" (the agents' own states on the bus)
+  RadioParams radio;                ///< the scenario's radio (the perfect one under direct)
+  bool radio_measured = false;      ///< the counts below are the world's radio's (false: direct)
+  std::uint64_t offered = 0, heard = 0, lost = 0, late_dropped = 0, obstacles = 0;
+  double loss_rate = 0.0;           ///< lost / offered
+  /// Over every (step, flying UAV): the applied command's age [ticks] and the ticks without a
+  /// fresh command (CommandTiming); quantiles of whole ticks.
+  std::uint64_t applied = 0;
+  std::uint64_t age_median = 0, age_p99 = 0, age_max = 0;
+  std::uint64_t stale_median = 0, stale_p99 = 0, stale_max = 0;
+};
+
 struct RunReport {
   std::string scenario;
   std::string scenario_source;
@@ -149,6 +164,7 @@ struct RunReport {
   std::vector<HitRecord> hits;
   std::vector<FaultRecord> faults;
   std::uint64_t dropped_samples = 0; ///< bad samples on the wire that the world dropped
+  CommsRecord comms;
   bool success = false;
   std::string end_reason;
   std::vector<std::string> warnings;
@@ -200,7 +216,11 @@ struct SceneGeometry {
 ///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s}],
 ///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
 ///   faults [{kind, uav_id, t_injected, t_detected, detection_delay_s, outcome}],
-///   dropped_samples, success, end_reason, warnings [string...].
+///   dropped_samples,
+///   radio {comms, model, range, loss, latency_ticks, seed, hold_ticks, path_loss_exponent, shadowing_db,
+///          offered, heard, lost, late_dropped, obstacles, loss_rate} (the counts null under comms direct),
+///   commands {applied, age_ticks {median, p99, max}, ticks_without_fresh {median, p99, max}},
+///   success, end_reason, warnings [string...].
 /// Null: an empty metric series' min/mean/final, an infinite min_separation or
 /// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected /
 /// detection_delay_s, a replan's route_version 0 and negative t_flown / tick_flown /

@@ -17,6 +17,7 @@ struct WorldOptions {
   std::string scenario_path;
   dds::DomainOptions dds;
   std::optional<ClockMode> clock;   ///< overrides the scenario's clock
+  CommsMode comms = CommsMode::Radio; ///< how the agents hear their neighbours (--comms; the mission carries it)
   std::string out_dir;              ///< where report, CSV and SVGs go (empty: none)
   double start_timeout_s = 30.0;    ///< [s] wait this long for every agent (and the route)
   double lease_s = 1.0;             ///< [s] liveliness lease of the world's readers and writers
