@@ -3,9 +3,14 @@
 # tick costs as the swarm grows, beside Cyclone's own ddsperf round trip measured in the same run.
 #   bench/scale.sh [--sizes "10 30 100 300"] [--big 1000x10] [--seed S] [--build-dir DIR] [--out DIR]
 #                  [--mode lockstep] [--realtime-at 100] [--time-limit S] [--start-timeout S]
+#                  [--comms "radio direct"] [--direct-max N]
 # Per run: wall time per simulated second, µs per tick, CPU per tick (user+sys of everything
 # run_swarm.sh started), peak RSS of the agent and world processes, samples delivered per tick,
-# the outcome, and tick / DDS round trip; in realtime mode also the ticks the clock slipped.
+# the outcome, and tick / DDS round trip; in realtime mode also the ticks the clock slipped; the
+# UDP datagrams delivered per process per tick during the flight (nstat UdpInDatagrams from the
+# world's "starting" to its verdict, over the agent processes + world + planner) and the start-up
+# time (world up to "starting"). Each size is flown in each comms mode of --comms (radio: the world
+# is the radio; direct: the agents read each other's states), direct only up to --direct-max UAVs.
 # Writes OUT/scale.tsv, OUT/scale.svg (log-log µs per tick against N), OUT/scale.txt (the table)
 # and OUT/runs/<run>/ (scenario, report.json, logs, RSS samples; no trajectories).
 # SCALE_LEGACY=1: for trees whose run_swarm.sh has no --time-limit / --agents-per-process yet;
@@ -27,6 +32,8 @@ usage: bench/scale.sh [options]
   --realtime-at N       also fly N UAVs in realtime mode and count clock slips (default 100; 0 skips)
   --time-limit S        wall seconds after which the world ends a run (default 900)
   --start-timeout S     seconds the world waits for its agents (default 30 + processes / 2)
+  --comms "M ..."       comms modes to fly each size in: radio, direct (default "radio direct")
+  --direct-max N        fly comms direct only up to N UAVs (default 100: beyond, it does not finish)
 Env: SCALE_LEGACY=1 for a run_swarm.sh without --time-limit/--agents-per-process (skips --big).
 USAGE
 }
@@ -34,7 +41,7 @@ die() { echo "scale.sh: error: $*" >&2; exit 2; }
 need() { if [ "$3" -lt 2 ] || [[ "$4" == --* ]]; then echo "scale.sh: error: $1 needs $2" >&2; usage >&2; exit 2; fi; }
 
 sizes="10 30 100 300" big=1000x10 seed=1 build="$root/build" out="" mode=lockstep rt_at=100
-time_limit=900 start_timeout=auto
+time_limit=900 start_timeout=auto comms_list="radio direct" direct_max=100
 while [ $# -gt 0 ]; do
   case "$1" in
     --sizes) need "$1" "a list of sizes" $# "${2-}"; sizes=$2; shift 2 ;;
@@ -46,6 +53,8 @@ while [ $# -gt 0 ]; do
     --realtime-at) need "$1" "a size or 0" $# "${2-}"; rt_at=$2; shift 2 ;;
     --time-limit) need "$1" "seconds" $# "${2-}"; time_limit=$2; shift 2 ;;
     --start-timeout) need "$1" "seconds" $# "${2-}"; start_timeout=$2; shift 2 ;;
+    --comms) need "$1" "a list of comms modes" $# "${2-}"; comms_list=$2; shift 2 ;;
+    --direct-max) need "$1" "a size" $# "${2-}"; direct_max=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "scale.sh: error: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -60,6 +69,9 @@ esac
 [[ "$seed" =~ ^[0-9]+$ ]] || die "--seed must be a non-negative number, got '$seed'"
 case "$mode" in lockstep|realtime) ;; *) die "--mode must be lockstep or realtime, got '$mode'" ;; esac
 [ "$rt_at" = none ] && rt_at=0
+for c in $comms_list; do case "$c" in radio|direct) ;; *) die "--comms: '$c' is not radio or direct" ;; esac; done
+[[ "$direct_max" =~ ^[0-9]+$ ]] || die "--direct-max must be a size, got '$direct_max'"
+command -v nstat >/dev/null || die "nstat is missing (package iproute2)"
 [[ "$rt_at" =~ ^[0-9]+$ ]] || die "--realtime-at must be a size or 0, got '$rt_at'"
 [[ "$time_limit" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--time-limit must be seconds, got '$time_limit'"
 [[ "$start_timeout" == auto || "$start_timeout" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--start-timeout must be seconds, got '$start_timeout'"
@@ -142,7 +154,7 @@ timed() {
 }
 
 tsv="$out/scale.tsv"
-cols="label kind mode uavs agents_per_proc agent_procs ticks dt mission_time_s wall_time_s wall_per_sim_s us_per_tick cpu_s cpu_s_per_tick run_wall_s agent_rss_median_mib agent_rss_max_mib world_rss_mib samples_per_tick samples_per_agent_tick rtt_us tick_per_rtt success collisions threat_entries_total end_reason slips slip_fraction slip_s ticks_lost ticks_lost_fraction rc"
+cols="label kind mode comms uavs agents_per_proc agent_procs ticks dt mission_time_s wall_time_s wall_per_sim_s us_per_tick cpu_s cpu_s_per_tick run_wall_s agent_rss_median_mib agent_rss_max_mib world_rss_mib samples_per_tick samples_per_agent_tick rtt_us tick_per_rtt success collisions threat_entries_total end_reason slips slip_fraction slip_s ticks_lost ticks_lost_fraction udp_in_per_proc_tick start_s rc"
 echo "$cols" | tr ' ' '\t' >"$tsv"
 failed=()
 
@@ -153,9 +165,19 @@ cp "$work/ping.log" "$out/ddsperf-ping.log"
 if [ -z "$rtt_us" ]; then echo "bench: no ddsperf round trip measured; tick/RTT will be n/a" >&2; cat "$work/ping.log" >&2; rtt_us=n/a
 else echo "bench: ddsperf round trip $rtt_us us"; fi
 
-# run_one LABEL KIND N MODE AGENTS_PER_PROCESS: flies one scenario and appends its row to the TSV.
+# udp_watch WORLDLOG OUTFILE: nstat's UdpInDatagrams from the world's "starting" to its verdict
+# (the flight alone: discovery and shutdown are not ticks), written as one number to OUTFILE.
+udp_watch() {
+  local log=$1 res=$2
+  until grep -q "agents are up\|start timeout" "$log" 2>/dev/null; do [ -e "$res.stop" ] && return 0; sleep 0.1; done
+  nstat -n >/dev/null 2>&1
+  until grep -q "mission SUCCEEDED\|mission FAILED" "$log" 2>/dev/null; do [ -e "$res.stop" ] && break; sleep 0.1; done
+  nstat 2>/dev/null | awk '$1 == "UdpInDatagrams" { print $2 }' >"$res"
+}
+
+# run_one LABEL KIND N MODE AGENTS_PER_PROCESS COMMS: flies one scenario and appends its row to the TSV.
 run_one() {
-  local label=$1 kind=$2 n=$3 rmode=$4 apk=$5
+  local label=$1 kind=$2 n=$3 rmode=$4 apk=$5 comms=${6:-radio}
   local scen="$work/scenario-n$n.yaml" rd="$work/$label" keep="$out/runs/$label"
   if [ ! -f "$scen" ]; then
     "$bin/swarm-scenario" --seed "$seed" --uavs "$n" --threats 10 --out "$scen" >"$work/gen-n$n.log" 2>&1 ||
@@ -167,7 +189,7 @@ run_one() {
   st=$start_timeout
   [ "$st" = auto ] && st=$((30 + procs / 2))
   local args=("$scen" --out "$rd" --build-dir "$build" --no-build --log-level info --mode "$rmode"
-              --domain "$domain" --start-timeout "$st")
+              --domain "$domain" --start-timeout "$st" --comms "$comms")
   if [ "$legacy" != 1 ]; then
     args+=(--time-limit "$time_limit")
     [ "$apk" -gt 1 ] && args+=(--agents-per-process "$apk")
@@ -178,8 +200,18 @@ run_one() {
   : >"$rss"
   sample_rss "$rss" "$stop" &
   sampler=$!
+  rm -f "$work/$label.udp" "$work/$label.udp.stop"; mkdir -p "$rd/logs"; : >"$rd/logs/world.log"
+  udp_watch "$rd/logs/world.log" "$work/$label.udp" &
+  local watcher=$!
   timed "$work/$label.time" "$root/scripts/run_swarm.sh" "${args[@]}" >"$keep/run_swarm.log" 2>&1 || rc=$?
-  touch "$stop"; wait "$sampler" 2>/dev/null || true; sampler=""
+  touch "$stop" "$work/$label.udp.stop"; wait "$sampler" 2>/dev/null || true; sampler=""; wait "$watcher" 2>/dev/null || true
+  local udp start_s
+  udp=$(cat "$work/$label.udp" 2>/dev/null || echo n/a); [ -n "$udp" ] || udp=n/a
+  # Start-up: the world's first log line to its "starting" (every agent up with the route).
+  start_s=$(awk 'function sec(l) { return substr(l, 2, 2) * 3600 + substr(l, 5, 2) * 60 + substr(l, 8, 6) }
+                 NR == 1 { t0 = sec($0) } /agents are up|start timeout/ { t = sec($0) - t0; if (t < 0) t += 86400; printf "%.1f", t; exit }' \
+            "$rd/logs/world.log" 2>/dev/null || true)
+  [ -n "$start_s" ] || start_s=n/a
   cp "$scen" "$keep/scenario.yaml"
   [ -d "$rd/logs" ] && cp -r "$rd/logs" "$keep/"
   if [ ! -f "$rd/report.json" ]; then
@@ -206,15 +238,15 @@ run_one() {
   if [ ${#logs[@]} -gt 0 ]; then
     samples=$(awk 'index($0, "samples taken:") {
         s = substr($0, index($0, "samples taken:")); lines++
-        split("peers world status", k, " ")
-        for (i = 1; i <= 3; i++) if (match(s, k[i] "[^0-9,]*[0-9]+")) { v = substr(s, RSTART, RLENGTH); gsub(/[^0-9]/, "", v); sum += v }
+        split("peers world frames status", k, " ")
+        for (i = 1; i <= 4; i++) if (match(s, k[i] "[^0-9,]*[0-9]+")) { v = substr(s, RSTART, RLENGTH); gsub(/[^0-9]/, "", v); sum += v }
       } END { if (lines > 0) print sum; else print "n/a" }' "${logs[@]}")
   fi
   # Realtime clock slips of the world: "realtime clock slipped 0.123 s behind ...".
   local slips
   slips=$(awk 'index($0, "realtime clock slipped") { n++; if (match($0, /slipped [0-9.]+/)) s += substr($0, RSTART + 8, RLENGTH - 8) }
                END { printf "%d %.3f\n", n, s }' "$rd/logs/world.log" 2>/dev/null || echo "0 0")
-  awk -v label="$label" -v kind="$kind" -v mode="$rmode" -v n="$n" -v apk="$apk" -v dt="$dt" -v sim="$sim" -v wall="$wall" \
+  awk -v label="$label" -v kind="$kind" -v mode="$rmode" -v comms="$comms" -v udp="$udp" -v start_s="$start_s" -v n="$n" -v apk="$apk" -v dt="$dt" -v sim="$sim" -v wall="$wall" \
       -v cpu="$cpu" -v agents="$agents" -v world="$world_kb" -v samples="$samples" -v rtt="$rtt_us" -v succ="$succ" \
       -v coll="$coll" -v entries="$entries" -v reason="$reason" -v slips="$slips" -v rc="$rc" 'BEGIN {
     OFS = "\t"; na = "n/a"
@@ -230,26 +262,34 @@ run_one() {
     slipf = (mode == "realtime" && ticks > 0) ? sprintf("%.5f", sl[1] / ticks) : na
     lost = (mode == "realtime" && dt > 0) ? sprintf("%.1f", sl[2] / dt) : na
     lostf = (mode == "realtime" && ticks > 0) ? sprintf("%.5f", sl[2] / dt / ticks) : na
-    print label, kind, mode, n, apk, (a[3] > 0 ? a[3] : na), ticks, dt, sprintf("%.3f", sim), sprintf("%.3f", wall), wps,
+    upt = (udp != na && ticks > 0 && a[3] > 0) ? sprintf("%.2f", udp / ticks / (a[3] + 2)) : na
+    print label, kind, mode, comms, n, apk, (a[3] > 0 ? a[3] : na), ticks, dt, sprintf("%.3f", sim), sprintf("%.3f", wall), wps,
           (us >= 0 ? sprintf("%.1f", us) : na), sprintf("%.2f", cpus), cpt, c[1], a[1], a[2], world, spt, spat, rtt, ratio,
-          succ, coll, entries, reason, (mode == "realtime" ? sl[1] : na), slipf, (mode == "realtime" ? sl[2] : na), lost, lostf, rc
+          succ, coll, entries, reason, (mode == "realtime" ? sl[1] : na), slipf, (mode == "realtime" ? sl[2] : na), lost, lostf, upt, start_s, rc
   }' >>"$tsv"
-  tail -1 "$tsv" | awk -F '\t' '{ printf "bench: %s: %d ticks, %s us/tick, CPU %s s/tick, %s (%s)\n", $1, $7, $12, $14, ($23 == "true" ? "success" : "FAILED"), $26 }'
+  tail -1 "$tsv" | awk -F '\t' 'NR == 1 { }
+    { printf "bench: %s: %d ticks, %s us/tick, CPU %s s/tick, %s UDP in per process per tick, start-up %s s, %s (%s)\n",
+             $1, $8, $13, $15, $(NF - 2), $(NF - 1), ($24 == "true" ? "success" : "FAILED"), $27 }'
 }
 
-for n in "${size_list[@]}"; do run_one "n$n-$mode" sweep "$n" "$mode" 1; done
-if [ "$big_n" -gt 0 ]; then run_one "n${big_n}x${big_p}-$mode" big "$big_n" "$mode" $(( (big_n + big_p - 1) / big_p )); fi
+for c in $comms_list; do
+  for n in "${size_list[@]}"; do
+    if [ "$c" = direct ] && [ "$n" -gt "$direct_max" ]; then echo "bench: n$n-$mode-direct skipped (--direct-max $direct_max)"; continue; fi
+    run_one "n$n-$mode-$c" sweep "$n" "$mode" 1 "$c"
+  done
+  if [ "$big_n" -gt 0 ]; then run_one "n${big_n}x${big_p}-$mode-$c" big "$big_n" "$mode" $(( (big_n + big_p - 1) / big_p )) "$c"; fi
+done
 if [ "$rt_at" -gt 0 ] && [ "$mode" = realtime ] && [[ " ${size_list[*]} " == *" $rt_at "* ]]; then
   echo "bench: n$rt_at-realtime is already one of the size runs"
 elif [ "$rt_at" -gt 0 ]; then
   rt_apk=1
   [ "$rt_at" = "$big_n" ] && rt_apk=$(( (big_n + big_p - 1) / big_p ))
-  run_one "n$rt_at-realtime" realtime "$rt_at" realtime "$rt_apk"
+  run_one "n$rt_at-realtime-radio" realtime "$rt_at" realtime "$rt_apk" radio
 fi
 
 # --- The table, the growth exponent, the picture.
 exponent=$(awk -F '\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-  $c["kind"] == "sweep" && $c["us_per_tick"] != "n/a" {
+  $c["kind"] == "sweep" && $c["comms"] == "radio" && $c["us_per_tick"] != "n/a" {
     n = $c["uavs"]; t = $c["us_per_tick"]; if (n == 10) t10 = t; if (n == 100) t100 = t
     x = log(n); y = log(t); k++; sx += x; sy += y; sxx += x * x; sxy += x * y }
   END {
@@ -263,15 +303,15 @@ read -r exp_10_100 exp_fit exp_points <<<"$exponent"
     { r[NR] = $0 }
     END {
       printf "\nscale benchmark, %d cores, ddsperf round trip %s us\n", cores, rtt
-      printf "%-18s %5s %5s %6s %8s %9s %8s %13s %6s %9s %8s %7s %4s %7s  %s\n", "run", "N", "procs", "ticks", "wall/sim",
-             "us/tick", "CPU ms/t", "agent MiB m/M", "world", "samp/tick", "tick/RTT", "success", "coll", "entries", "end"
+      printf "%-24s %5s %5s %6s %8s %9s %8s %13s %6s %9s %8s %8s %7s %7s %4s %7s  %s\n", "run", "N", "procs", "ticks", "wall/sim",
+             "us/tick", "CPU ms/t", "agent MiB m/M", "world", "samp/tick", "tick/RTT", "UDP/p/t", "start s", "success", "coll", "entries", "end"
       for (j = 2; j <= NR; j++) {
         split(r[j], v, "\t")
         cpu = (v[c["cpu_s_per_tick"]] == "n/a") ? "n/a" : sprintf("%.2f", v[c["cpu_s_per_tick"]] * 1000)
-        printf "%-18s %5s %5s %6s %8s %9s %8s %13s %6s %9s %8s %7s %4s %7s  %s\n", v[c["label"]], v[c["uavs"]],
+        printf "%-24s %5s %5s %6s %8s %9s %8s %13s %6s %9s %8s %8s %7s %7s %4s %7s  %s\n", v[c["label"]], v[c["uavs"]],
                v[c["agent_procs"]], v[c["ticks"]], v[c["wall_per_sim_s"]], v[c["us_per_tick"]], cpu,
                v[c["agent_rss_median_mib"]] "/" v[c["agent_rss_max_mib"]], v[c["world_rss_mib"]], v[c["samples_per_tick"]],
-               v[c["tick_per_rtt"]], v[c["success"]], v[c["collisions"]], v[c["threat_entries_total"]], v[c["end_reason"]]
+               v[c["tick_per_rtt"]], v[c["udp_in_per_proc_tick"]], v[c["start_s"]], v[c["success"]], v[c["collisions"]], v[c["threat_entries_total"]], v[c["end_reason"]]
       }
       for (j = 2; j <= NR; j++) {
         split(r[j], v, "\t")
@@ -280,7 +320,7 @@ read -r exp_10_100 exp_fit exp_points <<<"$exponent"
                  v[c["slips"]], v[c["ticks"]], v[c["slip_fraction"]] * 100, v[c["slip_s"]], v[c["ticks_lost"]], v[c["ticks_lost_fraction"]] * 100
       }
     }' "$tsv"
-  echo "growth exponent of us/tick in N: 10 -> 100: $exp_10_100; least squares over $exp_points size(s): $exp_fit"
+  echo "growth exponent of us/tick in N (comms radio, one process per UAV): 10 -> 100: $exp_10_100; least squares over $exp_points size(s): $exp_fit"
   echo "(procs: agent processes seen; agent MiB m/M: median/max of their peak RSS; CPU: user+sys of every process per tick)"
 } | tee "$out/scale.txt"
 
@@ -300,6 +340,7 @@ awk -F '\t' -v date="$(date +%F)" -v mode="$mode" -v cores="$(nproc)" -v rtt="$r
   NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
   ($c["kind"] == "sweep" || $c["kind"] == "big") && $c["us_per_tick"] != "n/a" {
     k++; N[k] = $c["uavs"] + 0; U[k] = $c["us_per_tick"] + 0; K[k] = $c["kind"]; P[k] = $c["agent_procs"]; A[k] = $c["agents_per_proc"]
+    if ($c["comms"] == "direct") K[k] = K[k] "-direct"
   }
   END {
     W = 820; H = 580; L = 90; R = 30; T = 70; B = 70; PW = W - L - R; PH = H - T - B
@@ -359,11 +400,14 @@ awk -F '\t' -v date="$(date +%F)" -v mode="$mode" -v cores="$(nproc)" -v rtt="$r
     line = ""
     for (i = 1; i <= k; i++) if (K[o[i]] == "sweep") line = line sprintf("%.1f,%.1f ", px(N[o[i]]), py(U[o[i]]))
     if (line != "") printf "<polyline points=\"%s\" fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"1.5\"/>\n", line
+    line = ""
+    for (i = 1; i <= k; i++) if (K[o[i]] == "sweep-direct") line = line sprintf("%.1f,%.1f ", px(N[o[i]]), py(U[o[i]]))
+    if (line != "") printf "<polyline points=\"%s\" fill=\"none\" stroke=\"#999\" stroke-width=\"1.5\"/>\n", line
     for (i = 1; i <= k; i++) {
       x = px(N[i]); y = py(U[i])
-      if (K[i] == "sweep") {
-        printf "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"#1f77b4\"/>\n", x, y
-        lab = sprintf("N=%d: %s", N[i], dur(U[i]))
+      if (K[i] == "sweep" || K[i] == "sweep-direct") {
+        printf "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/>\n", x, y, (K[i] == "sweep" ? "#1f77b4" : "#999")
+        lab = sprintf("N=%d%s: %s", N[i], (K[i] == "sweep" ? "" : " direct"), dur(U[i]))
       } else {
         printf "<rect x=\"%.1f\" y=\"%.1f\" width=\"10\" height=\"10\" fill=\"#ff7f0e\"/>\n", x - 5, y - 5
         lab = sprintf("N=%d in %s procs: %s", N[i], P[i], dur(U[i]))
@@ -374,8 +418,8 @@ awk -F '\t' -v date="$(date +%F)" -v mode="$mode" -v cores="$(nproc)" -v rtt="$r
     # Legend.
     nbig = 0; for (i = 1; i <= k; i++) if (K[i] == "big") { nbig = 1; bigk = A[i] }
     lx = L + 14; ly = T + 14; lh = 18
-    printf "<rect x=\"%d\" y=\"%d\" width=\"300\" height=\"%d\" fill=\"white\" fill-opacity=\"0.9\" stroke=\"#999\"/>\n", lx - 6, ly - 4, (4 + nbig) * lh + 4
-    printf "<circle cx=\"%d\" cy=\"%d\" r=\"5\" fill=\"#1f77b4\"/><text x=\"%d\" y=\"%d\">one process per UAV</text>\n", lx + 10, ly + 8, lx + 30, ly + 12
+    printf "<rect x=\"%d\" y=\"%d\" width=\"380\" height=\"%d\" fill=\"white\" fill-opacity=\"0.9\" stroke=\"#999\"/>\n", lx - 6, ly - 4, (4 + nbig) * lh + 4
+    printf "<circle cx=\"%d\" cy=\"%d\" r=\"5\" fill=\"#1f77b4\"/><text x=\"%d\" y=\"%d\">one process per UAV, comms radio (grey: direct)</text>\n", lx + 10, ly + 8, lx + 30, ly + 12
     if (nbig) { ly += lh; printf "<rect x=\"%d\" y=\"%d\" width=\"10\" height=\"10\" fill=\"#ff7f0e\"/><text x=\"%d\" y=\"%d\">%s UAVs per process</text>\n", lx + 5, ly + 3, lx + 30, ly + 12, bigk }
     ly -= lh
     printf "<line x1=\"%d\" y1=\"%d\" x2=\"%d\" y2=\"%d\" stroke=\"#888\" stroke-width=\"1.5\" stroke-dasharray=\"2,4\"/><text x=\"%d\" y=\"%d\">slope 1 (time &#8733; N) through N=%d</text>\n", lx, ly + 2 * lh + 8, lx + 22, ly + 2 * lh + 8, lx + 30, ly + 2 * lh + 12, x0
