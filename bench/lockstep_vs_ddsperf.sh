@@ -50,5 +50,5 @@ awk -v wall="$total_wall" -v sim="$total_sim" -v dt="$dt" -v rtt="$rtt_us" -v co
   printf "%-44s %12.1f\n", "lock-step time per tick [us]", tick_us
   printf "%-44s %12.1f\n", "ddsperf round trip, mean [us]", rtt
   printf "%-44s %12.1f\n", "ratio: tick / round trip", tick_us / rtt
-  printf "(10 UAVs in %d agent process(es) + world + planner on %d cores; one tick = world->agents, agents->agents, agents->world)\n", int((10 + k - 1) / k), cores
+  printf "(10 UAVs in %d agent process(es) + world + planner on %d cores; comms radio: one tick = world->agents (radio frames), agents->world (commands))\n", int((10 + k - 1) / k), cores
 }'

@@ -10,6 +10,11 @@ usage() {
 usage: scripts/run_swarm.sh SCENARIO [options]
   --out DIR              output folder (default: runs/<scenario>)
   --mode MODE            lockstep or realtime (default: the scenario's clock)
+  --discovery MODE       how the processes find each other: all (every participant discovers every
+                         other, by multicast) or star (agents announce themselves to the world and
+                         the planner only, by unicast, and discover no other agent: O(N) discovery
+                         instead of O(N^2); monitors then see no agent's own state). Default: star
+                         with comms radio and more than 50 agent processes, else all
   --comms MODE           radio (default: the world hands each UAV what its radio heard, the
                          scenario's radio model) or direct (each agent reads the others' states)
   --domain N             DDS domain id (default: a free one, leased for this run)
@@ -47,7 +52,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/scripts/lib.sh"
 
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
-scenario="" out="" mode="" comms="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
+scenario="" out="" mode="" comms="" discovery="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
 order=normal planner=1 replan=1 secure=0 secure_dir="" loss="" grace="" faults=() per_process=1 cells=0 time_limit= view=""
 # need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
 need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
@@ -56,6 +61,7 @@ while [ $# -gt 0 ]; do
     --out) need "$1" "a folder" $# "${2-}"; out=$2; shift 2 ;;
     --mode) need "$1" "lockstep or realtime" $# "${2-}"; mode=$2; shift 2 ;;
     --comms) need "$1" "radio or direct" $# "${2-}"; comms=$2; shift 2 ;;
+    --discovery) need "$1" "all or star" $# "${2-}"; discovery=$2; shift 2 ;;
     --domain) need "$1" "a number" $# "${2-}"; domain=$2; shift 2 ;;
     --build-dir) need "$1" "a folder" $# "${2-}"; build=$2; shift 2 ;;
     --no-build) no_build=1; shift ;;
@@ -88,6 +94,8 @@ done
 [ -f "$scenario" ] || die "$scenario: no such scenario file"
 case "$mode" in ""|lockstep|realtime) ;; *) die "--mode must be lockstep or realtime, got '$mode'" ;; esac
 case "$comms" in ""|radio|direct) ;; *) die "--comms must be radio or direct, got '$comms'" ;; esac
+case "$discovery" in ""|all|star) ;; *) die "--discovery must be all or star, got '$discovery'" ;; esac
+[ "$discovery" = star ] && [ "$comms" = direct ] && die "--discovery star: under --comms direct the agents must discover each other"
 case "$order" in normal|reverse) ;; *) die "--start-order must be normal or reverse, got '$order'" ;; esac
 case "$level" in trace|debug|info|warn|error|critical|off) ;; *) die "--log-level must be trace, debug, info, warn, error, critical or off, got '$level'" ;; esac
 case "$cost" in ""|safe|paper) ;; *) die "--cost must be safe or paper, got '$cost'" ;; esac
@@ -157,8 +165,41 @@ if [ "$secure" -eq 1 ]; then
   [ -f "$secure_dir/world.xml" ] || die "--secure $secure_dir: no world.xml there (make it with scripts/make_security.sh)"
 fi
 # uri ROLE: the CYCLONEDDS_URI of a process of that role.
+# Star discovery: the world and the planner take participant indices 0 and 1 (their unicast
+# discovery ports are then known: 7410 + 250 domain + 2 index, Cyclone's default port mapping); an
+# agent sends no multicast at all and lists those two as its peers. The world and the planner
+# answer each agent's announcement and add it to the addresses they announce themselves to
+# (Cyclone's SPDP response), so each agent is discovered by them alone: 2 N discovery
+# exchanges instead of N^2 (300 agents: ~90 000 participant pairs, each with its endpoints).
+if [ -z "$discovery" ]; then
+  discovery=all
+  [ "$comms" != direct ] && [ $(( (uavs + per_process - 1) / per_process )) -gt 50 ] && discovery=star
+fi
+if [ "$discovery" = star ]; then
+  hub_port() { echo $((7410 + 250 * domain + 2 * $1)); }
+  for role_index in world:0 planner:1; do
+    cat >"$out/discovery-${role_index%%:*}.xml" <<XML
+<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
+  <Discovery><ParticipantIndex>${role_index##*:}</ParticipantIndex></Discovery>
+</Domain></CycloneDDS>
+XML
+  done
+  cat >"$out/discovery-agent.xml" <<XML
+<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
+  <General><AllowMulticast>false</AllowMulticast></General>
+  <Discovery>
+    <ParticipantIndex>none</ParticipantIndex>
+    <Peers><Peer Address="127.0.0.1:$(hub_port 0)"/><Peer Address="127.0.0.1:$(hub_port 1)"/></Peers>
+  </Discovery>
+</Domain></CycloneDDS>
+XML
+fi
 uri() {
-  if [ "$secure" -eq 1 ]; then echo "$base_uri,file://$secure_dir/$1.xml"; else echo "$base_uri"; fi
+  local u=$base_uri
+  if [ "$discovery" = star ]; then
+    case "$1" in world|planner) u+=",file://$out/discovery-$1.xml" ;; agent-*) u+=",file://$out/discovery-agent.xml" ;; esac
+  fi
+  if [ "$secure" -eq 1 ]; then echo "$u,file://$secure_dir/$1.xml"; else echo "$u"; fi
 }
 
 jobs_pids=()   # fault injectors and restart jobs of this shell
@@ -168,7 +209,8 @@ cleanup() {
   for p in "${jobs_pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
   for f in "$out"/pids/*.pid; do
     [ -f "$f" ] || continue
-    p=$(cat "$f")
+    # read, not $(cat): no fork per file (hundreds of agents on a starved host took minutes here)
+    read -r p <"$f" || continue
     kill -0 "$p" 2>/dev/null && alive+=("$p")
   done
   if [ ${#alive[@]} -gt 0 ]; then

@@ -46,6 +46,7 @@ struct WorldState {
   std::vector<std::uint32_t> reach;
   std::uint32_t picture_version = 0; ///< the threat picture to fly this tick on (0: the newest held)
   std::uint32_t route_version = 0;   ///< the route to fly this tick on (0: the newest held)
+  bool run_finished = false;         ///< radio frames: the world's last frame of the run
 };
 
 WorldState fromMsg(const swarmnet_msg_RadioFrame& m) {
@@ -59,6 +60,7 @@ WorldState fromMsg(const swarmnet_msg_RadioFrame& m) {
   w.status = m.status;
   w.picture_version = m.picture_version;
   w.route_version = m.route_version;
+  w.run_finished = m.run_finished;
   return w;
 }
 
@@ -197,6 +199,15 @@ struct Shared {
     dds::ReadCondition c;
   };
   std::unique_ptr<RadioIn> radio;
+  /// The swarm status: comms direct only (the tick barrier reads each tick's active ids, and the
+  /// end of the run). Under comms radio the frames say all an agent needs, so no status packet, nor
+  /// its acknowledgement, costs an agent process anything.
+  struct StatusIn {
+    explicit StatusIn(Shared& s) : r(s.pp, s.topics.status(), qos::status()), c(r.get()) {}
+    dds::Reader<swarmnet_msg_SwarmStatus> r;
+    dds::ReadCondition c;
+  };
+  std::unique_ptr<StatusIn> status_in;
   /// Frames that came before their UAV's grant was taken (kept, as `unclaimed`, with their list).
   std::map<std::uint32_t, std::pair<WorldState, std::vector<HeardTable::Heard>>> unclaimed_frames;
   /// The newest world state of each id not (yet) held here, with its info: the first state of a
@@ -253,6 +264,13 @@ struct Shared {
     } else if (!direct && world) {
       ws.detach(world->c.get());
       world.reset();
+    }
+    if (direct && !status_in) {
+      status_in = std::make_unique<StatusIn>(*this);
+      ws.attach(status_in->c.get(), 2);
+    } else if (!direct && status_in) {
+      ws.detach(status_in->c.get());
+      status_in.reset();
     }
   }
   /// Sends what the batch holds (batched only).
@@ -604,48 +622,48 @@ struct Pilot {
     }
   }
 
-  /// A sample of the world's state of this UAV (the process's reader hands it over by id).
-  void onWorldSample(const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
-    if (!info.valid_data) {
-      if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished && m.id == id) {
-        // Only the world's own writer can say the world is gone (its liveliness lost, or it
-        // left); a dispose from any other writer is a rogue sample.
-        if (info.publication_handle != 0 && world_writer != 0 && info.publication_handle != world_writer) {
-          dropSample("world state: a dispose of UAV " + std::to_string(m.id) + " from a writer that is not the world's");
-        } else {
-          worldGone();
-        }
-      }
+  /// An instance of UAV `uav` of a world topic is no longer alive. Only the world's own writer
+  /// (`world`, of the newest valid sample) can say the world is gone (its liveliness lost, or it
+  /// left); a dispose from any other writer is a rogue sample.
+  void onInstanceChange(std::uint32_t uav, const dds_sample_info_t& info, dds_instance_handle_t world, const char* what) {
+    if (info.instance_state == DDS_IST_ALIVE || !mission || !flying || finished || uav != id) {
       return;
     }
-    std::string why;
-    if (!checkWorldState(m, mission ? uavCount() : UINT32_MAX, mission ? mission->behavior.max_speed : 1e300, &why)) {
-      dropSample("world state: " + why);
-      return;
+    if (info.publication_handle != 0 && world != 0 && info.publication_handle != world) {
+      dropSample(std::string(what) + ": a dispose of UAV " + std::to_string(uav) + " from a writer that is not the world's");
+    } else {
+      worldGone();
     }
-    world_writer = info.publication_handle;
-    onWorldState(fromMsg(m));
   }
 
-  /// A radio frame of this UAV (comms radio): its fix and what it heard, checked here.
-  void onFrameSample(const swarmnet_msg_RadioFrame& m, const dds_sample_info_t& info) {
+  /// A sample of one of the world's per-UAV topics (its state, or its radio frame), handed over by
+  /// id: an instance change may say the world is gone; a valid one is checked by `check(m, why)`
+  /// (a drop with the reason otherwise), its writer noted as the world's, then given to `take(m)`.
+  template <typename M, typename Check, typename Take>
+  void onWorldTopic(const M& m, const dds_sample_info_t& info, dds_instance_handle_t& writer, const char* what,
+                    Check check, Take take) {
     if (!info.valid_data) {
-      if (info.instance_state != DDS_IST_ALIVE && mission && flying && !finished && m.id == id) {
-        if (info.publication_handle != 0 && frame_writer != 0 && info.publication_handle != frame_writer) {
-          dropSample("radio frame: a dispose of UAV " + std::to_string(m.id) + " from a writer that is not the world's");
-        } else {
-          worldGone();
-        }
-      }
+      onInstanceChange(m.id, info, writer, what);
       return;
     }
     std::string why;
-    if (!checkRadioFrame(m, mission ? uavCount() : UINT32_MAX, mission ? mission->behavior.max_speed : 1e300, &why)) {
-      dropSample("radio frame: " + why);
+    if (!check(m, mission ? uavCount() : UINT32_MAX, mission ? mission->behavior.max_speed : 1e300, &why)) {
+      dropSample(std::string(what) + ": " + why);
       return;
     }
-    frame_writer = info.publication_handle;
-    onFrame(fromMsg(m), heardOf(m));
+    writer = info.publication_handle;
+    take(m);
+  }
+
+  /// The world's state of this UAV (comms direct).
+  void onWorldSample(const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
+    onWorldTopic(m, info, world_writer, "world state", checkWorldState, [this](const auto& s) { onWorldState(fromMsg(s)); });
+  }
+
+  /// A radio frame of this UAV (comms radio): its fix and what it heard.
+  void onFrameSample(const swarmnet_msg_RadioFrame& m, const dds_sample_info_t& info) {
+    onWorldTopic(m, info, frame_writer, "radio frame", checkRadioFrame,
+                 [this](const auto& f) { onFrame(fromMsg(f), heardOf(f)); });
   }
 
   /// A (checked) frame: the own fix as a world state, the heard states into the table.
@@ -653,7 +671,14 @@ struct Pilot {
     if (!mission || !radio) {
       return; // before the start: the world offers the tick again until answered
     }
-    if (w.id != id || w.run_id != run_id || (w.status != swarmnet_msg_UAV_ACTIVE && w.status != swarmnet_msg_UAV_ARRIVED)) {
+    if (w.id != id || w.run_id != run_id) {
+      return;
+    }
+    if (w.run_finished) {
+      finished = true; // the world's last frame: under comms radio no status says so
+      return;
+    }
+    if (w.status != swarmnet_msg_UAV_ACTIVE && w.status != swarmnet_msg_UAV_ARRIVED) {
       return;
     }
     if (static_cast<std::int64_t>(w.tick) > last_commanded && !heard.onFrame(w.tick, h)) {
@@ -898,16 +923,14 @@ struct AgentApp::Impl {
         sh(opt, std::move(l)),
         r_mission(sh.pp, sh.topics.mission(), qos::mission()),
         r_route(sh.pp, sh.topics.route(), qos::route()),
-        r_status(sh.pp, sh.topics.status(), qos::status()),
         r_grant(sh.pp, sh.topics.slot_grant(), qos::grant()),
         r_picture(sh.pp, sh.topics.picture(), qos::picture()),
         c_mission(r_mission.get()),
         c_route(r_route.get()),
-        c_status(r_status.get()),
         c_grant(r_grant.get()),
         c_picture(r_picture.get()) {
     sh.ws.attach(sh.g_stop.get(), kStop);
-    for (auto e : {c_mission.get(), c_route.get(), c_status.get(), c_grant.get(), c_picture.get()}) {
+    for (auto e : {c_mission.get(), c_route.get(), c_grant.get(), c_picture.get()}) {
       sh.ws.attach(e, kData);
     }
     const std::vector<std::uint32_t> wanted = opt.ids.empty() ? std::vector<std::uint32_t>{opt.id} : opt.ids;
@@ -961,16 +984,18 @@ struct AgentApp::Impl {
     if (sh.radio) {
       sh.ws.detach(sh.radio->c.get());
     }
+    if (sh.status_in) {
+      sh.ws.detach(sh.status_in->c.get());
+    }
   }
 
   AgentOptions opt;
   Shared sh;
   dds::Reader<swarmnet_msg_Mission> r_mission;
   dds::Reader<swarmnet_msg_Route> r_route;
-  dds::Reader<swarmnet_msg_SwarmStatus> r_status;
   dds::Reader<swarmnet_msg_SlotGrant> r_grant;
   dds::Reader<swarmnet_msg_ThreatPicture> r_picture;
-  dds::ReadCondition c_mission, c_route, c_status, c_grant, c_picture;
+  dds::ReadCondition c_mission, c_route, c_grant, c_picture;
   std::vector<std::unique_ptr<Pilot>> pilots;
 
   void poll() {
@@ -1035,20 +1060,22 @@ struct AgentApp::Impl {
         p->onPicture(*pic);
       }
     });
-    sh.status_samples += r_status.take([&](const swarmnet_msg_SwarmStatus& m, const dds_sample_info_t& info) {
-      if (!info.valid_data) {
-        if (info.instance_state != DDS_IST_ALIVE) {
-          for (const auto& p : pilots) {
-            p->onStatusGone();
+    if (sh.status_in) {
+      sh.status_samples += sh.status_in->r.take([&](const swarmnet_msg_SwarmStatus& m, const dds_sample_info_t& info) {
+        if (!info.valid_data) {
+          if (info.instance_state != DDS_IST_ALIVE) {
+            for (const auto& p : pilots) {
+              p->onStatusGone();
+            }
           }
+          return;
         }
-        return;
-      }
-      const std::vector<std::uint32_t> active(m.active_ids._buffer, m.active_ids._buffer + m.active_ids._length);
-      for (const auto& p : pilots) {
-        p->onStatus(m, active);
-      }
-    });
+        const std::vector<std::uint32_t> active(m.active_ids._buffer, m.active_ids._buffer + m.active_ids._length);
+        for (const auto& p : pilots) {
+          p->onStatus(m, active);
+        }
+      });
+    }
     if (sh.world) {
       sh.world_samples += sh.world->r.take([&](const swarmnet_msg_WorldUavState& m, const dds_sample_info_t& info) {
         if (const auto it = by_id.find(m.id); it != by_id.end()) {

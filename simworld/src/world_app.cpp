@@ -153,6 +153,7 @@ struct WorldApp::Impl {
   std::vector<swarmnet_msg_HeardState> heard_buf;
   CommandTiming timing;
   bool radioComms() const { return scenario.comms == CommsMode::Radio; }
+  bool run_finished = false; ///< the run has ended: the last frames say so
   std::optional<RouteData> route;         ///< the route the agents are told to fly: the newest picture's
   std::optional<SwarmPicture> told;       ///< the newest threat picture published
   std::vector<RouteVersionRecord> routes; ///< every route version received, in order
@@ -444,9 +445,10 @@ struct WorldApp::Impl {
     for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
       if (sim.flying(id)) {
         publishState(id);
-        if (radioComms()) {
-          publishFrame(id);
-        }
+      }
+      // The last frames go to every agent that holds a slot, a lost UAV's too: they end its run.
+      if (radioComms() && (sim.flying(id) || run_finished)) {
+        publishFrame(id);
       }
     }
   }
@@ -474,30 +476,38 @@ struct WorldApp::Impl {
   /// Comms radio: UAV id's frame of this tick (its fix and what it heard) to the process flying it.
   void publishFrame(std::uint32_t id) {
     const std::uint64_t process = agents[id - 1].process;
-    if (process == 0 || !agentUp(id)) {
-      return;
+    if (process == 0 || (!agentUp(id) && !run_finished)) {
+      return; // (the last frame also goes to the newest process that held the slot)
     }
     RadioOut& out = radioOut(process);
-    const auto& b = sim.body(id);
     swarmnet_msg_RadioFrame f{};
-    f.id = id;
-    f.run_id = run_id;
-    f.tick = sim.tick();
-    f.t = sim.time();
-    f.x = b.position.x();
-    f.y = b.position.y();
-    f.vx = b.velocity.x();
-    f.vy = b.velocity.y();
-    f.status = toMsg(sim.status(id));
-    f.picture_version = told ? told->version : 0;
-    f.route_version = route ? route->version : 0;
+    fillFix(f, id);
     heard_buf.clear();
     for (const Radio::Heard& h : radio.heard(id)) {
       heard_buf.push_back(swarmnet_msg_HeardState{h.id, h.tick, h.position.x(), h.position.y(), h.velocity.x(),
                                                   h.velocity.y(), h.obstacle});
     }
     f.heard = {static_cast<uint32_t>(heard_buf.size()), static_cast<uint32_t>(heard_buf.size()), heard_buf.data(), false};
+    f.run_finished = run_finished;
     out.wr.write(f);
+  }
+
+  /// The fields a world state and a radio frame share: UAV id's fix of this tick, its status, and
+  /// the picture and route to fly the tick on.
+  template <typename M>
+  void fillFix(M& m, std::uint32_t id) const {
+    const auto& b = sim.body(id);
+    m.id = id;
+    m.run_id = run_id;
+    m.tick = sim.tick();
+    m.t = sim.time();
+    m.x = b.position.x();
+    m.y = b.position.y();
+    m.vx = b.velocity.x();
+    m.vy = b.velocity.y();
+    m.status = toMsg(sim.status(id));
+    m.picture_version = told ? told->version : 0;
+    m.route_version = route ? route->version : 0;
   }
 
   /// The radio frames' writer of an agent process, made on first use.
@@ -533,19 +543,8 @@ struct WorldApp::Impl {
   /// The world's state of one UAV (also of a lost one: its status then says so, and the
   /// transient-local history an agent that joins later receives is not mistaken for a live tick).
   void publishState(std::uint32_t id) {
-    const auto& b = sim.body(id);
     swarmnet_msg_WorldUavState s{};
-    s.id = id;
-    s.run_id = run_id;
-    s.tick = sim.tick();
-    s.t = sim.time();
-    s.x = b.position.x();
-    s.y = b.position.y();
-    s.vx = b.velocity.x();
-    s.vy = b.velocity.y();
-    s.status = toMsg(sim.status(id));
-    s.picture_version = told ? told->version : 0;
-    s.route_version = route ? route->version : 0;
+    fillFix(s, id);
     std::vector<std::uint32_t>* r = nullptr;
     if (reach_tick == sim.tick() && sim.flying(id) && id <= reach.size()) {
       r = &reach[id - 1];
@@ -905,6 +904,7 @@ struct WorldApp::Impl {
     } else if (interrupted) {
       end_reason = "interrupted";
     }
+    run_finished = true;
     publishStates();
     RunReport report = sim.report();
     report.wall_time_s = std::chrono::duration<double>(Clock::now() - flight_start).count();
