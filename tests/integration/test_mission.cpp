@@ -567,7 +567,7 @@ TEST_CASE("100 UAVs in lock-step: in 10 processes the mission succeeds, byte for
 }
 
 TEST_CASE("100 UAV processes on this machine: no wedge, the run ends with the world's report", "[integration][scale]") {
-  // One process per UAV on 2 cores (docs/performance.md: with the world as the radio about 3x real
+  // One process per UAV on 2 cores (docs/performance.md: with the world as the radio about 5x real
   // time once flying); what is held here is that it flies to the end, and that an overloaded host
   // neither wedges the swarm nor loses the report: the time limit would end the run.
   DomainLease domain;
