@@ -49,9 +49,7 @@ struct WorldState {
   bool run_finished = false;         ///< radio frames: the world's last frame of the run
 };
 
-/// The fields a world state and a radio frame share (the world fills both alike: fillFix).
-template <typename M>
-WorldState fixOf(const M& m) {
+WorldState fromMsg(const swarmnet_msg_RadioFrame& m) {
   WorldState w;
   w.id = m.id;
   w.run_id = m.run_id;
@@ -62,18 +60,7 @@ WorldState fixOf(const M& m) {
   w.status = m.status;
   w.picture_version = m.picture_version;
   w.route_version = m.route_version;
-  return w;
-}
-
-WorldState fromMsg(const swarmnet_msg_RadioFrame& m) {
-  WorldState w = fixOf(m);
   w.run_finished = m.run_finished;
-  return w;
-}
-
-WorldState fromMsg(const swarmnet_msg_WorldUavState& m) {
-  WorldState w = fixOf(m);
-  w.reach.assign(m.reach_ids._buffer, m.reach_ids._buffer + m.reach_ids._length);
   return w;
 }
 
@@ -85,6 +72,21 @@ std::vector<HeardTable::Heard> heardOf(const swarmnet_msg_RadioFrame& m) {
     out.push_back(HeardTable::Heard{h.id, h.tick, {h.x, h.y}, {h.vx, h.vy}, h.obstacle});
   }
   return out;
+}
+
+WorldState fromMsg(const swarmnet_msg_WorldUavState& m) {
+  WorldState w;
+  w.id = m.id;
+  w.run_id = m.run_id;
+  w.tick = m.tick;
+  w.t = m.t;
+  w.position = {m.x, m.y};
+  w.velocity = {m.vx, m.vy};
+  w.status = m.status;
+  w.reach.assign(m.reach_ids._buffer, m.reach_ids._buffer + m.reach_ids._length);
+  w.picture_version = m.picture_version;
+  w.route_version = m.route_version;
+  return w;
 }
 } // namespace
 
