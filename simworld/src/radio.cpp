@@ -73,6 +73,17 @@ Radio::Radio(const RadioParams& params, double reach) : params_(params), reach_(
   in_flight_tick_.assign(in_flight_.size(), kEmptySlot);
 }
 
+void Radio::record(CommsRecord& c) const {
+  c.radio = params_;
+  c.radio_measured = true;
+  c.offered = stats_.offered;
+  c.heard = stats_.heard;
+  c.lost = stats_.lost;
+  c.late_dropped = stats_.late_dropped;
+  c.obstacles = stats_.obstacles;
+  c.loss_rate = stats_.lossRate();
+}
+
 double Radio::arrivalProbability(double d) const {
   if (!(d <= max_range_)) {
     return 0.0; // beyond the last distance tried (or NaN)

@@ -559,14 +559,10 @@ struct WorldApp::Impl {
   void fillComms(CommsRecord& c) const {
     c.mode = toString(scenario.comms);
     c.radio = scenario.radio;
-    c.radio_measured = radioComms();
+    if (radioComms()) {
+      radio.record(c);
+    }
     const Radio::Stats& st = radio.stats();
-    c.offered = st.offered;
-    c.heard = st.heard;
-    c.lost = st.lost;
-    c.late_dropped = st.late_dropped;
-    c.obstacles = st.obstacles;
-    c.loss_rate = st.lossRate();
     c.applied = timing.age().count();
     c.age_median = timing.age().quantile(0.5);
     c.age_p99 = timing.age().quantile(0.99);

@@ -160,14 +160,7 @@ OfflineRun flyOffline(const Scenario& scenario) {
   out.report.routes = routes;
   out.report.replans = replans;
   out.report.comms.mode = "radio";
-  out.report.comms.radio = s.radio;
-  out.report.comms.radio_measured = true;
-  out.report.comms.offered = radio.stats().offered;
-  out.report.comms.heard = radio.stats().heard;
-  out.report.comms.lost = radio.stats().lost;
-  out.report.comms.late_dropped = radio.stats().late_dropped;
-  out.report.comms.obstacles = radio.stats().obstacles;
-  out.report.comms.loss_rate = radio.stats().lossRate();
+  radio.record(out.report.comms);
   out.report.comms.applied = applied; // lock-step in one process: every command fresh, of age 0
   out.samples = sim.samples();
   out.scene.threats = s.threats;

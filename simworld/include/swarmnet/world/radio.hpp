@@ -28,6 +28,7 @@
 // tick, within `reach`, never lost, never late.
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
+#include "swarmnet/world/report.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -85,6 +86,9 @@ class Radio {
 
   /// The uniform draw in [0, 1) of (seed, tick, sender, receiver): splitmix64 of the four.
   static double draw(std::uint64_t seed, std::uint64_t tick, std::uint32_t sender, std::uint32_t receiver);
+
+  /// The report's radio part (report.json `radio`): this radio's parameters and counts, measured.
+  void record(CommsRecord& c) const;
 
  private:
   /// What an id is in the update being run (role_).
