@@ -71,6 +71,16 @@ TEST_CASE("frames: a tick's fixes become one frame when the next tick starts or 
   REQUIRE(v.newestFrame()->uavs.size() == 2);
   CHECK(v.newestFrame()->uavs[1].status == UavMark::Lost);
   CHECK(v.newestFrame()->uavs[1].x == 0.1);
+  // Its fix of that tick comes after all (the frame was forced early): the frame shows it as it is.
+  const auto seq = v.frameSeq();
+  v.addFix(2, 0.2, UavFix{2, 0.2, 10.0, 1.0, 0.0, UavMark::Arrived});
+  CHECK(v.frameSeq() == seq + 1);
+  REQUIRE(v.newestFrame()->tick == 2);
+  REQUIRE(v.newestFrame()->uavs.size() == 2);
+  CHECK(v.newestFrame()->uavs[1].id == 2);
+  CHECK(v.newestFrame()->uavs[1].status == UavMark::Arrived);
+  CHECK(v.newestFrame()->uavs[1].x == 0.2);
+  CHECK(v.newestFrame()->uavs[0].x == 0.2); // UAV 1 as it was
 }
 
 TEST_CASE("threats over time: the page's corners give the picture's centres at every time", "[view]") {

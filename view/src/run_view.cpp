@@ -143,6 +143,18 @@ void RunView::addFix(std::uint64_t tick, double t, const UavFix& fix) {
   }
   const bool committed = !frames_.empty();
   if (committed && !assembling_ && tick <= frames_.back().tick) {
+    if (tick == frames_.back().tick) {
+      // The newest tick's word after its frame was forced out (a slow poll, or the run's end):
+      // it amends that frame, so a UAV drawn lost for want of its fix is drawn as it is.
+      auto& uavs = frames_.back().uavs;
+      const auto at = std::lower_bound(uavs.begin(), uavs.end(), fix.id, [](const UavFix& u, std::uint32_t id) { return u.id < id; });
+      if (at != uavs.end() && at->id == fix.id) {
+        *at = fix;
+      } else {
+        uavs.insert(at, fix);
+      }
+      ++frame_seq_;
+    }
     return; // an older tick's word: kept in last_ for the next frame
   }
   if (assembling_ && tick < asm_tick_) {
