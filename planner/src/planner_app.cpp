@@ -1,6 +1,7 @@
 #include "swarmnet/planner/planner_app.hpp"
 
 #include "swarmnet/convert.hpp"
+#include "swarmnet/interest.hpp"
 #include "swarmnet/planner/route_planner.hpp"
 #include "swarmnet/qos.hpp"
 #include "swarmnet/topics.hpp"
@@ -25,8 +26,8 @@ struct PlannerApp::Impl {
         topics(pp, qos::kDefaultLease),
         w_route(pp, topics.route(), qos::route()),
         r_mission(pp, topics.mission(), qos::mission()),
-        status_topic(endOfRun(pp)),
-        r_status(pp, status_topic, qos::status()),
+        sub_end(pp, dds::Qos().partition({interest::kRunEndPartition})),
+        r_status(sub_end, topics.status(), qos::status()),
         r_picture(pp, topics.picture(), qos::picture()),
         c_mission(r_mission.get()),
         c_status(r_status.get()),
@@ -45,19 +46,9 @@ struct PlannerApp::Impl {
   dds::SwarmTopics topics;
   dds::Writer<swarmnet_msg_Route> w_route;
   dds::Reader<swarmnet_msg_Mission> r_mission;
-  /// The swarm status, behind a filter that keeps only the status that ends a run: the world writes
-  /// one a tick, and the planner needs only the last (the others are dropped on Cyclone's receive
-  /// thread and wake nothing).
-  static dds::Topic<swarmnet_msg_SwarmStatus> endOfRun(const dds::Participant& pp) {
-    dds::Topic<swarmnet_msg_SwarmStatus> t(pp, qos::status());
-    t.setFilter(
-        [](const void* sample, void*) {
-          return static_cast<const swarmnet_msg_SwarmStatus*>(sample)->phase == swarmnet_msg_RUN_FINISHED;
-        },
-        nullptr);
-    return t;
-  }
-  dds::Topic<swarmnet_msg_SwarmStatus> status_topic;
+  /// The status that ends a run, in its own partition: the world writes a status every tick, and
+  /// the planner needs only the last (a filter would drop the others only after each had come in).
+  dds::Subscriber sub_end;
   dds::Reader<swarmnet_msg_SwarmStatus> r_status;
   dds::Reader<swarmnet_msg_ThreatPicture> r_picture;
   dds::ReadCondition c_mission, c_status, c_picture;

@@ -95,6 +95,8 @@ struct WorldApp::Impl {
         w_world(pub_world, topics.world_state(), qos::state(lease)),
         w_hit(pp, topics.hit(), qos::event()),
         w_status(pp, topics.status(), qos::status()),
+        pub_end(pp, dds::Qos().partition({interest::kRunEndPartition})),
+        w_status_end(pub_end, topics.status(), qos::status()),
         w_grant(pp, topics.slot_grant(), qos::grant()),
         w_picture(pp, topics.picture(), qos::picture()),
         r_route(pp, topics.route(), qos::route()),
@@ -134,6 +136,8 @@ struct WorldApp::Impl {
   dds::Writer<swarmnet_msg_WorldUavState> w_world;
   dds::Writer<swarmnet_msg_HitEvent> w_hit;
   dds::Writer<swarmnet_msg_SwarmStatus> w_status;
+  dds::Publisher pub_end; ///< partition swarmnet.run_end: the status that ends the run, again
+  dds::Writer<swarmnet_msg_SwarmStatus> w_status_end;
   dds::Writer<swarmnet_msg_SlotGrant> w_grant;
   dds::Writer<swarmnet_msg_ThreatPicture> w_picture;
   dds::Reader<swarmnet_msg_Route> r_route;
@@ -413,6 +417,7 @@ struct WorldApp::Impl {
     }
     w_hit.flush();
     w_status.flush();
+    w_status_end.flush();
     w_grant.flush();
     w_picture.flush();
   }
@@ -456,6 +461,9 @@ struct WorldApp::Impl {
     setMetrics(st, sim.latestSample());
     st.active_ids = {static_cast<uint32_t>(ids.size()), static_cast<uint32_t>(ids.size()), ids.data(), false};
     w_status.write(st);
+    if (phase == swarmnet_msg_RUN_FINISHED) {
+      w_status_end.write(st);
+    }
     status_dirty = false;
   }
 

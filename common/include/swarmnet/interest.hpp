@@ -62,6 +62,11 @@ inline const char* kWorldPartition = "swarmnet.world";
 /// The DDS partition of one agent process's radio frames (idl/RadioFrame.idl):
 /// "swarmnet.radio.<nonce as 16 lower-case hex digits>".
 std::string radioPartition(std::uint64_t process_nonce);
+/// The DDS partition of the status that ends a run, a copy of the last swarm status, for the
+/// readers that need no other (the planner). The world writes a status every tick in the default
+/// partition for monitors; without this partition the planner would receive each of them (a content
+/// filter drops them only after they arrived: a packet and a wake-up a tick).
+inline const char* kRunEndPartition = "swarmnet.run_end";
 /// The one partition of every UAV state when cells are off.
 inline const char* kOnePartition = "swarmnet.states";
 
