@@ -385,13 +385,87 @@ struct WorldApp::Impl {
         replans.back().record.tick_flown < 0) {
       noteFlown(); // realtime: the latency ends with the command that completes the set, not at the next step
     }
-    if (got_command && running && scenario.clock == ClockMode::Lockstep && commands_missing == 0) {
-      g_commands.set(true);
+    if (got_command && running && scenario.clock == ClockMode::Lockstep && commands_missing == 0 && auto_advance) {
+      advanceChain();
     }
   }
-  /// Lock-step: the flying UAVs whose command for the current tick is not in (collectCommands
-  /// counts them; takeCommands counts down).
+  /// Lock-step: the flying UAVs whose command for the current tick is not in (countMissing counts
+  /// them; takeCommands counts down).
   std::size_t commands_missing = SIZE_MAX;
+  /// Lock-step: the ticks advance where their commands complete (advanceChain), which is most often
+  /// on Cyclone's receive thread as the last command comes in. Off while the run's thread must act
+  /// (a replan to wait for, the run's end, a signal) and outside the flight.
+  bool auto_advance = false;
+  bool replan_due = false; ///< lock-step: a new threat picture was published; the next tick waits for its route
+  std::string end_reason;  ///< why the flight ended (empty while it goes on)
+  double next_progress = 0.0; ///< [s] the next progress line's mission time
+
+  /// Lock-step: how many flying UAVs' commands for the current tick are not in.
+  std::size_t countMissing() const {
+    const auto tick = static_cast<std::int64_t>(sim.tick());
+    std::size_t n = 0;
+    for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
+      n += sim.flying(id) && cmd_tick[id - 1] != tick ? 1 : 0;
+    }
+    return n;
+  }
+
+  /// Lock-step, under `mu`, on whichever thread found the tick's commands complete: steps and
+  /// offers the next tick for as long as nothing needs the run's thread. When something does (the
+  /// run ended, a replan is due), hands over to it (g_commands). Without this the receive thread
+  /// woke the run's thread once a tick: a hand-off of about 20 us at 10 processes on this VM.
+  void advanceChain() {
+    while (auto_advance && commands_missing == 0) {
+      if (!advanceTick()) {
+        auto_advance = false;
+        g_commands.set(true);
+        break;
+      }
+      commands_missing = countMissing();
+    }
+    flush();
+  }
+
+  /// Lock-step: the tick whose commands are in is flown, and the next one offered. False when the
+  /// run's thread must act: the run ended (end_reason), or a new picture waits for its route.
+  bool advanceTick() {
+    noteFlown();
+    end_reason = stepTick();
+    if (!end_reason.empty()) {
+      return false;
+    }
+    applyJoins();
+    if (publishPicture()) {
+      replan_due = true;
+      return false;
+    }
+    publishTick();
+    return true;
+  }
+
+  /// The current tick flown on the commands the world holds, logged, and the run's end checked:
+  /// why the flight ends, or empty.
+  std::string stepTick() {
+    for (const std::uint32_t id : sim.flyingIds()) {
+      timing.onApplied(sim.tick(), id, cmd_tick[id - 1]);
+    }
+    publishHits(sim.step());
+    if (sim.time() + 1e-9 >= next_progress) {
+      log->info("t = {:5.1f} s | arrived {}/{} | lost {} | threat entries {} | collisions {}", sim.time(),
+                sim.arrivedCount(), sim.uavCount(), sim.lostCount(), sim.threatEntries(), sim.collisions());
+      next_progress += opt.progress_interval_s;
+    }
+    if (sim.flyingIds().empty()) {
+      return "every agent is gone";
+    }
+    if (sim.finished()) {
+      return sim.lostCount() == 0 ? "all arrived" : "every UAV still flying arrived";
+    }
+    if (sim.timeUp()) {
+      return "time limit";
+    }
+    return {};
+  }
 
   /// False when the run must end: a signal, or the wall time limit (which says so).
   bool waitAndPoll(dds_duration_t timeout, ShutdownSignal& shutdown) {
@@ -839,23 +913,61 @@ struct WorldApp::Impl {
     return true;
   }
 
-  /// Lock-step: waits until every flying UAV's command for the current tick is in.
+  /// Lock-step: the flight. The ticks advance where their commands complete (advanceChain); this
+  /// thread offers the first tick, watches over stalls, signals and the wall time, and waits for the
+  /// route of each new threat picture. False when interrupted.
+  bool flyLockstep(ShutdownSignal& shutdown) {
+    applyJoins();
+    replan_due = publishPicture();
+    for (;;) {
+      if (replan_due) {
+        replan_due = false;
+        if (!waitForReplan(shutdown)) {
+          return false;
+        }
+      }
+      publishTick();
+      commands_missing = countMissing();
+      auto_advance = true;
+      const bool going = collectCommands(shutdown);
+      auto_advance = false;
+      if (!going) {
+        return false;
+      }
+      if (!end_reason.empty()) {
+        return true;
+      }
+    }
+  }
+
+  /// Lock-step: waits while the ticks advance, until the run's thread must act (auto_advance off:
+  /// the run ended, or a replan is due). A tick that stalls is offered again each second. False when
+  /// interrupted.
   bool collectCommands(ShutdownSignal& shutdown) {
-    const auto tick = static_cast<std::int64_t>(sim.tick());
+    auto tick = static_cast<std::int64_t>(sim.tick());
     auto next_report = Clock::now() + std::chrono::seconds(2);
     auto next_offer = Clock::now() + std::chrono::seconds(1);
     for (;;) {
-      std::vector<std::uint32_t> missing;
-      for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-        if (sim.flying(id) && cmd_tick[id - 1] != tick) {
-          missing.push_back(id);
-        }
-      }
-      commands_missing = missing.size();
-      if (missing.empty()) {
+      if (!auto_advance) {
         return true;
       }
+      if (static_cast<std::int64_t>(sim.tick()) != tick) {
+        tick = static_cast<std::int64_t>(sim.tick());
+        next_report = Clock::now() + std::chrono::seconds(2);
+        next_offer = Clock::now() + std::chrono::seconds(1);
+      }
+      commands_missing = countMissing(); // a UAV lost meanwhile is no longer waited for
+      if (commands_missing == 0) {
+        advanceChain();
+        continue;
+      }
       if (Clock::now() >= next_report) {
+        std::vector<std::uint32_t> missing;
+        for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
+          if (sim.flying(id) && cmd_tick[id - 1] != tick) {
+            missing.push_back(id);
+          }
+        }
         log->warn("tick {} waits for the commands of UAVs {}", tick, fmt::join(missing, ", "));
         next_report = Clock::now() + std::chrono::seconds(2);
       }
@@ -895,7 +1007,6 @@ struct WorldApp::Impl {
     }
     publishMission();
     publishPicture(); // version 1: the threats at the start
-    std::string end_reason;
     bool interrupted = !waitForAgents(shutdown);
     const auto flight_start = Clock::now();
     if (!interrupted && sim.flyingIds().empty()) {
@@ -904,58 +1015,34 @@ struct WorldApp::Impl {
     running = true;
     slots.setRunning(true);
     const bool lockstep = scenario.clock == ClockMode::Lockstep;
-    double next_progress = 0.0;
+    next_progress = 0.0;
     auto next_tick_time = Clock::now();
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scenario.world.dt));
-    while (!interrupted && end_reason.empty()) {
+    if (lockstep && !interrupted && end_reason.empty()) {
+      interrupted = !flyLockstep(shutdown);
+    }
+    while (!lockstep && !interrupted && end_reason.empty()) {
       applyJoins();
-      if (publishPicture() && lockstep) {
-        interrupted = !waitForReplan(shutdown);
-        if (interrupted) {
-          break;
-        }
-      }
+      publishPicture();
       publishTick();
-      if (lockstep) {
-        interrupted = !collectCommands(shutdown);
-        noteFlown();
-      } else {
-        next_tick_time += period;
-        const auto now = Clock::now();
-        if (now > next_tick_time + period) {
-          // The host stalled: do not run the missed ticks back to back on stale commands; the
-          // simulated clock slips instead, and says so.
-          log->warn("realtime clock slipped {:.3f} s behind the wall clock (the host stalled)",
-                    std::chrono::duration<double>(now - next_tick_time).count());
-          next_tick_time = now;
-        }
-        interrupted = !waitAndPoll(0, shutdown); // always read the newest commands before a step
-        for (auto t = Clock::now(); t < next_tick_time && !interrupted; t = Clock::now()) {
-          interrupted = !waitAndPoll(std::chrono::duration_cast<std::chrono::nanoseconds>(next_tick_time - t).count(), shutdown);
-        }
+      next_tick_time += period;
+      const auto now = Clock::now();
+      if (now > next_tick_time + period) {
+        // The host stalled: do not run the missed ticks back to back on stale commands; the
+        // simulated clock slips instead, and says so.
+        log->warn("realtime clock slipped {:.3f} s behind the wall clock (the host stalled)",
+                  std::chrono::duration<double>(now - next_tick_time).count());
+        next_tick_time = now;
+      }
+      interrupted = !waitAndPoll(0, shutdown); // always read the newest commands before a step
+      for (auto t = Clock::now(); t < next_tick_time && !interrupted; t = Clock::now()) {
+        interrupted = !waitAndPoll(std::chrono::duration_cast<std::chrono::nanoseconds>(next_tick_time - t).count(), shutdown);
       }
       if (interrupted) {
         break;
       }
-      if (!lockstep) {
-        noteFlown();
-      }
-      for (const std::uint32_t id : sim.flyingIds()) {
-        timing.onApplied(sim.tick(), id, cmd_tick[id - 1]);
-      }
-      publishHits(sim.step());
-      if (sim.time() + 1e-9 >= next_progress) {
-        log->info("t = {:5.1f} s | arrived {}/{} | lost {} | threat entries {} | collisions {}", sim.time(),
-                  sim.arrivedCount(), sim.uavCount(), sim.lostCount(), sim.threatEntries(), sim.collisions());
-        next_progress += opt.progress_interval_s;
-      }
-      if (sim.flyingIds().empty()) {
-        end_reason = "every agent is gone";
-      } else if (sim.finished()) {
-        end_reason = sim.lostCount() == 0 ? "all arrived" : "every UAV still flying arrived";
-      } else if (sim.timeUp()) {
-        end_reason = "time limit";
-      }
+      noteFlown();
+      end_reason = stepTick();
     }
     if (wall_limit_hit) {
       end_reason = fmt::format("wall time limit ({:g} s)", opt.wall_limit_s);
