@@ -25,30 +25,37 @@ trap 'rm -rf "$work"' EXIT
 # json_number FILE KEY: a top-level number of the pretty-printed report.
 json_number() { sed -n "s/^  \"$2\": \([-0-9.eE+]*\),\{0,1\}$/\1/p" "$1" | head -1; }
 
-echo "bench: paper scenario, lock-step, $runs runs, $per_process UAV(s) per agent process (domain $domain)"
-total_wall=0 total_sim=0
+echo "bench: paper scenario, lock-step, $runs runs, $per_process UAV(s) per agent process (domain $domain);"
+echo "       each run followed by its own 5 s ddsperf ping/pong on loopback (this VM's speed drifts by the minute)"
+dt=$(sed -n 's/^ *dt: *\([0-9.]*\).*/\1/p' "$root/scenarios/paper2012.yaml" | head -1)
+: >"$work/pairs"
 for ((i = 1; i <= runs; i++)); do
   "$root/scripts/run_swarm.sh" "$root/scenarios/paper2012.yaml" --out "$work/run$i" --build-dir "$build" --no-build \
     --domain "$domain" --log-level warn --agents-per-process "$per_process" >"$work/run$i.log" 2>&1 || true
   [ -f "$work/run$i/report.json" ] || { cat "$work/run$i.log"; exit 1; }
   wall=$(json_number "$work/run$i/report.json" wall_time_s)
   sim=$(json_number "$work/run$i/report.json" mission_time_s)
-  printf '  run %d: %.2f s simulated in %.3f s wall\n' "$i" "$sim" "$wall"
-  total_wall=$(awk -v a="$total_wall" -v b="$wall" 'BEGIN{print a+b}')
-  total_sim=$(awk -v a="$total_sim" -v b="$sim" 'BEGIN{print a+b}')
+  rtt_us=$(swarmnet_ddsperf_rtt "$domain" "$work")
+  [ -n "$rtt_us" ] || { echo "bench: no ddsperf round trip measured"; cat "$work/ping.log"; exit 1; }
+  echo "$wall $sim $rtt_us" >>"$work/pairs"
+  awk -v wall="$wall" -v sim="$sim" -v dt="$dt" -v rtt="$rtt_us" -v i="$i" 'BEGIN {
+    tick = wall / (sim / dt) * 1e6
+    printf "  run %d: %.2f s simulated in %.3f s wall: %.1f us a tick, round trip %.1f us, ratio %.1f\n", i, sim, wall, tick, rtt, tick / rtt }'
 done
-dt=$(sed -n 's/^ *dt: *\([0-9.]*\).*/\1/p' "$root/scenarios/paper2012.yaml" | head -1)
 
-echo "bench: ddsperf ping/pong on loopback, 5 s"
-rtt_us=$(swarmnet_ddsperf_rtt "$domain" "$work")
-[ -n "$rtt_us" ] || { echo "bench: no ddsperf round trip measured"; cat "$work/ping.log"; exit 1; }
-
-awk -v wall="$total_wall" -v sim="$total_sim" -v dt="$dt" -v rtt="$rtt_us" -v cores="$(nproc)" -v k="$per_process" 'BEGIN {
-  ticks = sim / dt; tick_us = wall / ticks * 1e6
-  printf "\n%-44s %12s\n", "measure", "value"
-  printf "%-44s %12.1f\n", "lock-step speed [simulated s / wall s]", sim / wall
-  printf "%-44s %12.1f\n", "lock-step time per tick [us]", tick_us
-  printf "%-44s %12.1f\n", "ddsperf round trip, mean [us]", rtt
-  printf "%-44s %12.1f\n", "ratio: tick / round trip", tick_us / rtt
-  printf "(10 UAVs in %d agent process(es) + world + planner on %d cores; comms radio: one tick = world->agents (radio frames), agents->world (commands))\n", int((10 + k - 1) / k), cores
-}'
+awk -v dt="$dt" -v cores="$(nproc)" -v k="$per_process" '
+  { wall += $1; sim += $2; rtt += $3; n++; r[n] = ($1 / ($2 / dt) * 1e6) / $3 }
+  END {
+    # the median of the per-run ratios (each run beside its own round trip)
+    for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (r[j] < r[i]) { t = r[i]; r[i] = r[j]; r[j] = t }
+    med = n % 2 ? r[(n + 1) / 2] : (r[n / 2] + r[n / 2 + 1]) / 2
+    tick_us = wall / (sim / dt) * 1e6
+    printf "\n%-44s %12s\n", "measure", "value"
+    printf "%-44s %12.1f\n", "lock-step speed [simulated s / wall s]", sim / wall
+    printf "%-44s %12.1f\n", "lock-step time per tick [us]", tick_us
+    printf "%-44s %12.1f\n", "ddsperf round trip, mean [us]", rtt / n
+    printf "%-44s %12.1f\n", "ratio: tick / round trip (pooled)", tick_us / (rtt / n)
+    printf "%-44s %12.1f\n", "ratio: median of the runs", med
+    printf "%-44s %5.1f-%.1f\n", "ratio: range of the runs", r[1], r[n]
+    printf "(10 UAVs in %d agent process(es) + world + planner on %d cores; comms radio: one tick = world->agents (radio frames), agents->world (commands))\n", int((10 + k - 1) / k), cores
+  }' "$work/pairs"
