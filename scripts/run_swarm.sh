@@ -32,6 +32,7 @@ usage: scripts/run_swarm.sh SCENARIO [options]
   --kill WHO@T           kill -9 WHO at simulated time T; WHO is a UAV id, 'planner' or 'world' (repeatable)
   --restart WHO@T        start WHO again at simulated time T; WHO is a UAV id or 'planner' (repeatable)
   --pause ID@T           SIGSTOP agent ID at T: it falls silent as behind a network partition (repeatable)
+  --crash ID@T           kill -SEGV agent ID at T and tell nobody: a crash as the launcher sees one (repeatable)
   --resume ID@T          SIGCONT agent ID at T: the partition heals (repeatable)
   --grace S              simulated seconds a lost UAV's airframe waits for a restarted agent (default 5)
   --loss PERMILLE        Cyclone transmit-loss injection (Internal/Test/XmitLossiness), packets per 1000
@@ -77,7 +78,7 @@ while [ $# -gt 0 ]; do
     --secure)
       secure=1
       if [ $# -ge 2 ] && [[ "$2" != --* ]] && [ -d "$2" ]; then secure_dir=$2; shift 2; else shift; fi ;;
-    --kill|--restart|--pause|--resume) need "$1" "WHO@T" $# "${2-}"; faults+=("${1#--} $2"); shift 2 ;;
+    --kill|--restart|--pause|--resume|--crash) need "$1" "WHO@T" $# "${2-}"; faults+=("${1#--} $2"); shift 2 ;;
     --loss) need "$1" "packets per 1000" $# "${2-}"; loss=$2; shift 2 ;;
     --grace) need "$1" "seconds" $# "${2-}"; grace=$2; shift 2 ;;
     --log-level) need "$1" "a level" $# "${2-}"; level=$2; shift 2 ;;
@@ -131,7 +132,7 @@ done
 name=$(basename "$scenario" .yaml)
 [ -n "$out" ] || out="$root/runs/$name"
 mkdir -p "$out/logs" "$out/pids"
-rm -f "$out/report.json" "$out"/pids/*.pid "$out"/logs/*.log
+rm -f "$out/report.json" "$out/processes.json" "$out"/pids/*.pid "$out"/logs/*.log "$out"/logs/processes.jsonl
 # The scenario is checked (and its UAVs counted) before anything starts.
 uavs=$("$bin/swarm-world" --check --scenario "$scenario" 2>"$out/logs/validate.log") || {
   cat "$out/logs/validate.log" >&2; exit 2; }
@@ -203,6 +204,40 @@ uri() {
 }
 
 jobs_pids=()   # fault injectors and restart jobs of this shell
+# How every process ended: one JSON line each in logs/processes.jsonl, gathered into processes.json
+# at the end. An agent that died of a signal of its own (a crash, not a kill) is told to the world at
+# once (swarm-fault --now --kind crash), so the report names the crash as the reason of the loss.
+declare -A proc_name proc_uavs proc_done
+crashed=()
+track() { proc_name[$1]=$2; proc_uavs[$1]=$3; }
+is_crash_signal() { case "$1" in 3|4|5|6|7|8|11|31) return 0 ;; *) return 1 ;; esac; }
+note_end() {
+  local pid=$1 st=$2 name=${proc_name[$1]:-} uavs=${proc_uavs[$1]:-} how code=null sig=null core=null u
+  [ -n "$name" ] && [ -z "${proc_done[$pid]:-}" ] || return 0
+  proc_done[$pid]=1
+  if [ "$st" -gt 128 ] && [ "$st" -lt 160 ]; then
+    sig="\"SIG$(kill -l $((st - 128)))\""
+    if is_crash_signal $((st - 128)); then how="crashed (${sig//\"/})"; else how="killed (${sig//\"/})"; fi
+  else
+    code=$st how="exited $st"
+  fi
+  for c in "core.$pid" core; do
+    if [ -f "$c" ] && [ "$c" -nt "$out/pids/$name.$pid.pid" ]; then core="\"$(cd "$(dirname "$c")" && pwd)/$(basename "$c")\""; break; fi
+  done
+  printf '{"name": "%s", "pid": %s, "uavs": [%s], "exit_code": %s, "signal": %s, "how": "%s", "core": %s}\n' \
+    "$name" "$pid" "${uavs// /, }" "$code" "$sig" "$how" "$core" >>"$out/logs/processes.jsonl"
+  if [[ "$how" == crashed* ]]; then
+    crashed+=("$name: $how")
+    echo "run_swarm.sh: $name${uavs:+ (UAV ${uavs// /, })} $how${core/#null/}" >&2
+    if [[ "$name" == agent-* ]] && [ -n "${world:-}" ] && kill -0 "$world" 2>/dev/null; then
+      for u in $uavs; do
+        CYCLONEDDS_URI=$(uri fault) "$bin/swarm-fault" --now --kind crash --uav "$u" --detail "${sig//\"/}" "${common[@]}" \
+          2>>"$out/logs/faults.log" &
+        jobs_pids+=($!)
+      done
+    fi
+  fi
+}
 # Every process started writes its PID into $out/pids, so that restarted ones are stopped too.
 cleanup() {
   local p alive=()
@@ -224,6 +259,11 @@ cleanup() {
     done
     kill -KILL "${alive[@]}" 2>/dev/null
   fi
+  for p in "${!proc_name[@]}"; do
+    [ -n "${proc_done[$p]:-}" ] && continue
+    wait "$p" 2>/dev/null
+    note_end "$p" $?
+  done
   wait 2>/dev/null
 }
 interrupted() { echo "run_swarm.sh: interrupted, stopping every process" >&2; cleanup; exit 130; }
@@ -250,17 +290,20 @@ planner_args=()
 start_world() {
   CYCLONEDDS_URI=$(uri world) "$bin/swarm-world" "${world_args[@]}" "${common[@]}" 2> >(tee "$out/logs/world.log" >&2) &
   world=$!
+  track "$world" world ""
   echo "$world" >"$out/pids/world.pid"
 }
 # <name>.pid: the newest process of that name (what a fault acts on); <name>.<pid>.pid: every one.
 start_planner() {
   CYCLONEDDS_URI=$(uri planner) "$bin/swarm-planner" "${planner_args[@]}" "${common[@]}" 2>>"$out/logs/planner.log" &
+  track $! planner ""
   echo $! >"$out/pids/planner.$!.pid"
   echo $! >"$out/pids/planner.pid"
 }
 start_agent() {
   CYCLONEDDS_URI=$(uri "agent-$1") nice -n "$agent_nice" "$bin/swarm-agent" --id "$1" "${agent_args[@]}" "${common[@]}" \
     2>>"$out/logs/agent-$1.log" &
+  track $! "agent-$1" "$1"
   echo $! >"$out/pids/agent-$1.$!.pid"
   echo $! >"$out/pids/agent-$1.pid"
 }
@@ -271,6 +314,7 @@ start_agents() {
   if [ "$a" -eq "$b" ] && [ "$per_process" -eq 1 ]; then start_agent "$a"; return; fi
   CYCLONEDDS_URI=$(uri "agent-$a") nice -n "$agent_nice" "$bin/swarm-agent" --ids "$a-$b" "${agent_args[@]}" "${common[@]}" \
     2>>"$out/logs/agent-$a-$b.log" &
+  track $! "agent-$a-$b" "$(seq -s ' ' "$a" "$b")"
   echo $! >"$out/pids/agent-$a-$b.$!.pid"
   for ((id = a; id <= b; id++)); do echo $! >"$out/pids/agent-$id.pid"; done
 }
@@ -323,16 +367,24 @@ for f in "${faults[@]}"; do
   elif [ "$who" = planner ]; then pidfile="$out/pids/planner.pid" kind=$what-planner uav=0
   else pidfile="$out/pids/agent-$who.pid" kind=$what uav=$who
   fi
-  if [ "$what" = kill ] || [ "$what" = pause ] || [ "$what" = resume ]; then
-    case "$what" in kill) sig=9 ;; pause) sig=19 ;; resume) sig=18 ;; esac
-    CYCLONEDDS_URI=$(uri fault) "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" --pid-file "$pidfile" --signal "$sig" "${common[@]}" \
-      2>>"$out/logs/faults.log" &
+  if [ "$what" = kill ] || [ "$what" = pause ] || [ "$what" = resume ] || [ "$what" = crash ]; then
+    case "$what" in kill) sig=9 ;; pause) sig=19 ;; resume) sig=18 ;; crash) sig=11 ;; esac
+    silent=(); [ "$what" = crash ] && silent=(--no-event)
+    CYCLONEDDS_URI=$(uri fault) "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" --pid-file "$pidfile" --signal "$sig" \
+      "${silent[@]}" "${common[@]}" 2>>"$out/logs/faults.log" &
     jobs_pids+=($!)
   else
     (
       CYCLONEDDS_URI=$(uri fault) "$bin/swarm-fault" --at "$at" --kind "$kind" --uav "$uav" "${common[@]}" 2>>"$out/logs/faults.log" || exit 0
       if [ "$who" = planner ]; then start_planner; else start_agent "$who"; fi
-      wait
+      started=$!
+      # Stopped with the run (cleanup signals this job): the process is stopped, and its end noted.
+      trap 'kill -TERM "$started" 2>/dev/null' TERM
+      while :; do
+        wait "$started"; st=$?
+        kill -0 "$started" 2>/dev/null || break
+      done
+      note_end "$started" "$st"
     ) &
     jobs_pids+=($!)
   fi
@@ -347,13 +399,41 @@ if [ -n "$time_limit" ]; then
     kill -TERM "$world" 2>/dev/null ) &
   jobs_pids+=($!)
 fi
-wait "$world"
-rc=$?
+# Reap every child as it ends (how each ended goes to processes.json; a crash is told to the world
+# at once), until the world has.
+rc=
+while [ -z "$rc" ]; do
+  ended=
+  wait -n -p ended
+  st=$?
+  if [ -z "$ended" ]; then
+    wait "$world"; rc=$?  # no child left to wait for (cannot happen while the world runs)
+  elif [ "$ended" = "$world" ]; then
+    rc=$st
+    note_end "$ended" "$st"
+  else
+    note_end "$ended" "$st"
+  fi
+done
 cleanup
+# Processes that a restart job started and that outlived it: stopped by cleanup, their exit status
+# went to that job.
+for f in "$out"/pids/*.*.pid; do
+  [ -f "$f" ] || continue
+  p=${f%.pid}; p=${p##*.}; n=$(basename "$f"); n=${n%.*.pid}
+  if [ -z "${proc_done[$p]:-}" ] && ! grep -q "\"pid\": $p," "$out/logs/processes.jsonl" 2>/dev/null; then
+    printf '{"name": "%s", "pid": %s, "uavs": [], "exit_code": null, "signal": null, "how": "stopped by the launcher", "core": null}\n' \
+      "$n" "$p" >>"$out/logs/processes.jsonl"
+  fi
+done
+{ echo "["; sed '$!s/$/,/' "$out/logs/processes.jsonl" 2>/dev/null | sed 's/^/  /'; echo "]"; } >"$out/processes.json"
 trap - EXIT
 if [ -f "$out/report.json" ]; then
   echo "swarm: report $out/report.html ($out/report.json), trajectories $out/trajectories.csv, pictures $out/trajectories.svg $out/snapshots.svg"
 fi
+echo "swarm: processes: $(sed -n 's/.*"how": "\([a-z]*\).*/\1/p' "$out/logs/processes.jsonl" 2>/dev/null | sort | uniq -c |
+  awk '{ printf "%s%d %s", (NR > 1 ? ", " : ""), $1, $2 }') ($out/processes.json)"
+for c in "${crashed[@]}"; do echo "swarm: CRASHED: $c"; done
 case $rc in
   0) echo "swarm: mission succeeded" ;;
   1) echo "swarm: mission FAILED (see $out/report.json)" ;;

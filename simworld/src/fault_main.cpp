@@ -1,6 +1,8 @@
 // swarm-fault: injects one fault at a given simulated time. It waits for the world's status to
 // reach --at, tells the world (FaultEvent, so the report lists it), then sends --signal to --pid
 // (or to the PID in --pid-file) if one is given. Used by scripts/run_swarm.sh --kill/--restart.
+// --now tells the world at once (the launcher's word that an agent crashed: --kind crash);
+// --no-event signals without telling the world (a crash staged by a test).
 #include "swarmnet/cli.hpp"
 #include "swarmnet/logging.hpp"
 #include "swarmnet/qos.hpp"
@@ -14,13 +16,16 @@
 namespace {
 
 struct FaultOptions {
-  double at = 0.0;           // [s] simulated time
+  double at = -1.0;          // [s] simulated time (< 0: not given)
   std::string kind = "kill";
   std::uint32_t uav = 0;
   long pid = 0;
   std::string pid_file;
   int signal = SIGKILL;
   double timeout = 300.0;    // [s] wall time to wait for the run to reach `at`
+  bool now = false;          // tell the world at once, whatever the run's time
+  bool no_event = false;     // signal only, tell nobody
+  std::string detail;        // FaultEvent.detail
 };
 
 long readPid(const std::string& path) {
@@ -51,9 +56,12 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
     }
   });
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.timeout);
+  // --now: the newest status says the run's time, if one comes within a second (transient-local);
+  // the event is written either way.
+  const auto now_until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   double t = -1.0;
   bool finished = false;
-  while (t < o.at && !finished && !shutdown.requested()) {
+  while ((o.now ? t < 0.0 && std::chrono::steady_clock::now() < now_until : t < o.at) && !finished && !shutdown.requested()) {
     if (std::chrono::steady_clock::now() > deadline) {
       log.error("the run did not reach t = {:.2f} s within {:.0f} s", o.at, o.timeout);
       return 1;
@@ -63,7 +71,7 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
       if (!info.valid_data) {
         return;
       }
-      if (s.phase == swarmnet_msg_RUN_RUNNING) {
+      if (s.phase == swarmnet_msg_RUN_RUNNING || o.now) {
         t = std::max(t, s.t);
       } else if (s.phase == swarmnet_msg_RUN_FINISHED) {
         finished = true;
@@ -73,19 +81,25 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
   if (shutdown.requested()) {
     return 130;
   }
-  if (finished && t < o.at) {
+  if (o.now) {
+    t = std::max(t, 0.0);
+  } else if (finished && t < o.at) {
     log.error("the run finished before t = {:.2f} s: no {} injected", o.at, o.kind);
     return 1;
   }
-  swarmnet_msg_FaultEvent e{};
-  std::string kind = o.kind;
-  e.kind = kind.data();
-  e.uav_id = o.uav;
-  e.t = t;
-  e.wall_time_ns =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  w_fault.write(e);
-  dds_wait_for_acks(w_fault.get(), DDS_SECS(2)); // the world has it before the fault lands
+  if (!o.no_event) {
+    swarmnet_msg_FaultEvent e{};
+    std::string kind = o.kind;
+    std::string detail = o.detail;
+    e.kind = kind.data();
+    e.detail = detail.data();
+    e.uav_id = o.uav;
+    e.t = t;
+    e.wall_time_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    w_fault.write(e);
+    dds_wait_for_acks(w_fault.get(), DDS_SECS(2)); // the world has it before the fault lands
+  }
   const long pid = !o.pid_file.empty() ? readPid(o.pid_file) : o.pid;
   if (pid > 0) {
     if (::kill(static_cast<pid_t>(pid), o.signal) != 0) {
@@ -104,13 +118,17 @@ int main(int argc, char** argv) {
   return swarmnet::cli::guarded("swarm-fault", [&] {
     namespace po = boost::program_options;
     swarmnet::cli::CommonOptions common;
-    const char* synopsis = "--at T [--kind K] [--uav ID] [--pid P|--pid-file F] [--domain N]";
+    const char* synopsis = "--at T|--now [--kind K] [--uav ID] [--detail S] [--pid P|--pid-file F] [--no-event] [--domain N]";
     FaultOptions o;
     po::options_description desc("swarm-fault options");
     desc.add_options()
-        ("at", po::value<double>(&o.at)->required(), "[s] simulated time at which to inject")
+        ("at", po::value<double>(&o.at), "[s] simulated time at which to inject")
+        ("now", po::bool_switch(&o.now), "tell the world at once, whatever the run's time (instead of --at)")
         ("kind", po::value<std::string>(&o.kind)->default_value("kill"),
-         "what is injected: kill, restart, kill-planner, restart-planner, kill-world (recorded in the report)")
+         "what is injected: kill, restart, kill-planner, restart-planner, kill-world, pause, resume; "
+         "crash: the launcher saw an agent die of its own signal (recorded in the report)")
+        ("detail", po::value<std::string>(&o.detail)->default_value(""), "what else the report should say (a crash's signal name)")
+        ("no-event", po::bool_switch(&o.no_event), "send the signal only: tell nobody (a crash staged by a test)")
         ("uav", po::value<std::uint32_t>(&o.uav)->default_value(0), "UAV concerned (0: none)")
         ("pid", po::value<long>(&o.pid), "process to signal")
         ("pid-file", po::value<std::string>(&o.pid_file), "file holding the PID of the process to signal (read at injection)")
@@ -122,8 +140,17 @@ int main(int argc, char** argv) {
         rc >= 0) {
       return rc;
     }
+    if (o.now == (o.at != -1.0)) {
+      return swarmnet::cli::usageError("swarm-fault", synopsis, "give exactly one of --at T and --now");
+    }
+    if (o.now) {
+      o.at = 0.0;
+    }
     if (!(o.at >= 0.0) || !(o.timeout > 0.0)) {
       return swarmnet::cli::usageError("swarm-fault", synopsis, "--at must be >= 0 and --timeout > 0");
+    }
+    if (o.detail.size() > 64) {
+      return swarmnet::cli::usageError("swarm-fault", synopsis, "--detail: at most 64 characters");
     }
     auto log = swarmnet::makeLogger("fault", common.log_level);
     return run(o, common.dds, shutdown, *log);

@@ -81,6 +81,7 @@ struct WorldApp::Impl {
   struct InjectedFault {
     FaultRecord record;
     std::int64_t wall_time_ns = 0;
+    std::string detail; ///< a crash's signal name
   };
 
   Impl(WorldOptions o, Scenario s, std::shared_ptr<spdlog::logger> l)
@@ -113,6 +114,7 @@ struct WorldApp::Impl {
         run_id(newRunId()),
         agents(scenario.uavs.size()),
         cmd_tick(scenario.uavs.size(), -1),
+        loss_reason(scenario.uavs.size()),
         cmd_picture(scenario.uavs.size(), 0),
         cmd_route(scenario.uavs.size(), 0),
         radio(scenario.radio, interest::hearingRange(scenario.behavior)),
@@ -153,6 +155,7 @@ struct WorldApp::Impl {
   std::uint64_t run_id;
   std::vector<AgentView> agents;
   std::vector<std::int64_t> cmd_tick;
+  std::vector<std::string> loss_reason; ///< per UAV: why it is lost or absent (the report's loss_reason)
   std::vector<std::uint32_t> cmd_picture; ///< [id - 1] the picture of the UAV's newest command
   std::vector<std::uint32_t> cmd_route;   ///< [id - 1] the route of the UAV's newest command
   Radio radio;                            ///< comms radio: who hears whom each tick
@@ -195,6 +198,22 @@ struct WorldApp::Impl {
     return nullptr;
   }
 
+  /// The launcher saw the agent of f's UAV die of a signal of its own. Seen before its lease ran out,
+  /// the loss (agentGone) names the crash; seen after, the loss is named again here.
+  void noteCrash(InjectedFault& f) {
+    const std::uint32_t id = f.record.uav_id;
+    log->warn("UAV {}: its agent crashed ({}), the launcher says", id, f.detail);
+    f.record.outcome = "agent crashed (" + f.detail + ")";
+    if (id < 1 || id > sim.uavCount()) {
+      return;
+    }
+    if (sim.status(id) == UavStatus::Lost && loss_reason[id - 1].rfind("agent crashed", 0) != 0) {
+      loss_reason[id - 1] = "agent crashed (" + f.detail + ")";
+      f.record.t_detected = sim.lostTime(id);
+      f.record.outcome = "lost at t = " + fmt::format("{:.2f}", sim.lostTime(id)) + " s: its agent crashed (" + f.detail + ")";
+    }
+  }
+
   /// UAV id's slot is held and its holder's agent has sent a state: the agent is up.
   bool agentUp(std::uint32_t id) const {
     const std::uint64_t holder = slots.holder(id);
@@ -213,9 +232,15 @@ struct WorldApp::Impl {
       publishState(id);
       log->warn("UAV {} lost at t = {:.2f} s: its agent {}; the airframe holds for {:.1f} s", id, sim.time(), how,
                 sim.gracePeriod());
+      loss_reason[id - 1] = std::string("agent ") + how;
       InjectedFault* f = openFault("kill", id);
       if (f == nullptr) {
         f = openFault("pause", id);
+      }
+      if (f == nullptr) {
+        if ((f = openFault("crash", id)) != nullptr) {
+          loss_reason[id - 1] = "agent crashed (" + f->detail + ")";
+        }
       }
       if (f != nullptr) {
         f->record.t_detected = sim.time();
@@ -334,15 +359,20 @@ struct WorldApp::Impl {
       f.record.t_injected = m.t;
       f.record.outcome = "not detected";
       f.wall_time_ns = m.wall_time_ns;
-      log->info("fault injected: {} UAV {} at t = {:.2f} s", f.record.kind, m.uav_id, m.t);
+      f.detail = m.detail != nullptr ? std::string(m.detail).substr(0, 64) : "";
+      if (f.record.kind == "crash") {
+        noteCrash(f);
+      } else {
+        log->info("fault injected: {} UAV {} at t = {:.2f} s", f.record.kind, m.uav_id, m.t);
+      }
       faults.push_back(std::move(f));
     });
     takeCommands();
   }
 
   /// The agents' commands, checked. Runs on Cyclone's receive thread as they come (on_commands,
-  /// under `mu`), and in poll. In lock-step, the one that completes the tick's set wakes the world
-  /// (g_commands): one wake-up a tick, not one a command.
+  /// under `mu`), and in poll. In lock-step, the one that completes the tick's set advances the
+  /// world there (advanceChain).
   void takeCommands() {
     const auto n = sim.uavCount();
     bool got_command = false;
@@ -907,7 +937,9 @@ struct WorldApp::Impl {
         sim.activate(id);
       } else {
         sim.markAbsent(id);
-        log->warn("UAV {}: its agent never came; reported absent", id);
+        const InjectedFault* crash = openFault("crash", id);
+        loss_reason[id - 1] = crash != nullptr ? "its agent crashed (" + crash->detail + ") before the start" : "its agent never came";
+        log->warn("UAV {}: {}; reported absent", id, loss_reason[id - 1]);
       }
     }
     return true;
@@ -1054,6 +1086,11 @@ struct WorldApp::Impl {
     run_finished = true;
     publishStates();
     RunReport report = sim.report();
+    for (UavRecord& u : report.uavs) {
+      if ((u.status == "lost" || u.status == "absent") && u.id >= 1 && u.id <= loss_reason.size()) {
+        u.loss_reason = loss_reason[u.id - 1];
+      }
+    }
     report.wall_time_s = std::chrono::duration<double>(Clock::now() - flight_start).count();
     report.end_reason = end_reason;
     for (const auto& f : faults) {

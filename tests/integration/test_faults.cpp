@@ -83,7 +83,68 @@ TEST_CASE("kill -9 of one agent: lost within the bound, the rest arrive", "[faul
   const auto res = runSwarm(kPaper, out, domain.id(), "--kill 3@4");
   INFO(res.output);
   REQUIRE(res.exit_code == 0);
-  checkLost(readJson(out + "/report.json"), {{3, 4.0}});
+  const auto r = readJson(out + "/report.json");
+  checkLost(r, {{3, 4.0}});
+  CHECK(uav(r, 3)["loss_reason"] == "agent is gone (left, or its lease ran out)");
+  // The launcher says how each process ended: UAV 3's agent killed, every other one exited 0.
+  const auto procs = readJson(out + "/processes.json");
+  REQUIRE(procs.size() == 12); // world, planner, 10 agents
+  for (const auto& p : procs) {
+    INFO(p.dump());
+    if (p["name"] == "agent-3") {
+      CHECK(p["how"] == "killed (SIGKILL)");
+      CHECK(p["signal"] == "SIGKILL");
+    } else {
+      CHECK(p["how"] == "exited 0");
+    }
+  }
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
+TEST_CASE("an agent that crashes (kill -SEGV, told to nobody) is reported lost with the crash as its reason",
+          "[fault][crash]") {
+  DomainLease domain;
+  const auto out = freshDir("fault-crash");
+  // Realtime: the crash is seen by the launcher as it reaps the agent, which tells the world; in
+  // realtime the run goes on long enough after the loss for any order of the two words.
+  const auto res = runSwarm(kPaper, out, domain.id(), "--crash 3@4 --mode realtime");
+  INFO(res.output);
+  REQUIRE(res.exit_code == 0);
+  const auto r = readJson(out + "/report.json");
+  CHECK(r["arrived_count"] == 9);
+  CHECK(r["collisions"] == 0);
+  CHECK(r["threat_entries_total"] == 0);
+  const auto& u3 = uav(r, 3);
+  CHECK(u3["status"] == "lost");
+  CHECK(u3["loss_reason"] == "agent crashed (SIGSEGV)");
+  REQUIRE(u3["lost_time_s"].is_number());
+  CHECK(u3["lost_time_s"].get<double>() >= 4.0);
+  const auto crash = faultsOf(r, "crash", 3);
+  REQUIRE(crash.size() == 1); // seen, not injected: no other fault is listed
+  CHECK(r["faults"].size() == 1);
+  CHECK(crash[0]["t_detected"].get<double>() == u3["lost_time_s"].get<double>());
+  CHECK(crash[0]["outcome"].get<std::string>().find("crash") != std::string::npos);
+  for (int id = 1; id <= 10; ++id) {
+    if (id != 3) {
+      CHECK(uav(r, id)["loss_reason"].is_null());
+    }
+  }
+  CHECK(readFile(out + "/report.html").find("agent crashed (SIGSEGV)") != std::string::npos);
+  const auto procs = readJson(out + "/processes.json");
+  REQUIRE(procs.size() == 12);
+  int crashed = 0;
+  for (const auto& p : procs) {
+    if (p["how"] != "exited 0") {
+      INFO(p.dump());
+      CHECK(p["name"] == "agent-3");
+      CHECK(p["how"] == "crashed (SIGSEGV)");
+      CHECK(p["exit_code"].is_null());
+      CHECK(p["uavs"] == nlohmann::json::array({3}));
+      ++crashed;
+    }
+  }
+  CHECK(crashed == 1);
+  CHECK(res.output.find("swarm: CRASHED: agent-3: crashed (SIGSEGV)") != std::string::npos);
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
@@ -133,6 +194,15 @@ TEST_CASE("an agent restarted within the grace period takes its UAV back", "[fau
   const auto second = log.rfind("flying from tick ");
   REQUIRE(second != std::string::npos);
   CHECK(std::stoi(log.substr(second + 17)) > 80); // after t = 4 s
+  // Both of UAV 4's agents are in the launcher's record: the killed one and the restarted one.
+  int agent4 = 0;
+  for (const auto& p : readJson(out + "/processes.json")) {
+    if (p["name"] == "agent-4") {
+      ++agent4;
+      CHECK((p["how"] == "killed (SIGKILL)" || p["how"] == "exited 0"));
+    }
+  }
+  CHECK(agent4 == 2);
   CHECK(processesOnDomain(domain.id()).empty());
 }
 

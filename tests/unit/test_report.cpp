@@ -51,8 +51,8 @@ RunReport sampleReport() {
   r.route.k = 0.5;
   r.route.mode = "safe";
   r.route.version = 1;
-  r.uavs.push_back({1, "arrived", true, 14.5, 220.0, 1, -1.0});
-  r.uavs.push_back({2, "lost", false, -1.0, 80.0, 0, 6.0});
+  r.uavs.push_back({1, "arrived", true, 14.5, 220.0, 1, -1.0, ""});
+  r.uavs.push_back({2, "lost", false, -1.0, 80.0, 0, 6.0, "agent crashed (SIGSEGV)"});
   r.hits.push_back({"threat_entry", 1, 1, 0.0, Vec2(-50.0, -80.0), 15.0});
   r.faults.push_back({"silence", 2, 5.0, -1.0, -1.0, "lost"});
   r.dropped_samples = 3;
@@ -337,7 +337,7 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
   REQUIRE(j["uavs"].size() == 2);
   const json& u1 = j["uavs"][0];
   for (const char* field : {"id", "status", "arrived", "arrival_time_s", "path_length",
-                            "threat_entries", "lost_time_s"}) {
+                            "threat_entries", "lost_time_s", "loss_reason"}) {
     CHECK(u1.contains(field));
   }
   CHECK(u1["id"] == 1);
@@ -345,10 +345,12 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
   CHECK(u1["arrived"] == true);
   CHECK(u1["arrival_time_s"].get<double>() == 14.5);
   CHECK(u1["lost_time_s"].is_null());
+  CHECK(u1["loss_reason"].is_null());
   const json& u2 = j["uavs"][1];
   CHECK(u2["arrived"] == false);
   CHECK(u2["arrival_time_s"].is_null()); // never arrived
   CHECK(u2["lost_time_s"].get<double>() == 6.0);
+  CHECK(u2["loss_reason"] == "agent crashed (SIGSEGV)");
 
   REQUIRE(j["hits"].size() == 1);
   const json& h = j["hits"][0];
@@ -394,7 +396,7 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
 TEST_CASE("reportJson writes null for values that do not exist", "[report]") {
   RunReport r; // nothing measured, no route
   r.mission_time_s = std::numeric_limits<double>::quiet_NaN();
-  r.uavs.push_back({1, "active", false, -1.0, std::numeric_limits<double>::infinity(), 0, -1.0});
+  r.uavs.push_back({1, "active", false, -1.0, std::numeric_limits<double>::infinity(), 0, -1.0, ""});
   const std::string text = reportJson(r);
   CHECK_FALSE(hasNonFiniteText(text));
   const json j = json::parse(text);

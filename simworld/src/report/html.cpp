@@ -425,10 +425,10 @@ std::string uavTable(const RunReport& r) {
   for (const UavRecord& u : r.uavs) {
     rows.push_back(cells({uavLabel(u.id), "<span class=\"st-" + esc(u.status) + "\">" + esc(u.status) + "</span>",
                           timeOr(u.arrival_time_s), num(u.path_length, 1), std::to_string(u.threat_entries),
-                          timeOr(u.lost_time_s)},
+                          timeOr(u.lost_time_s), u.loss_reason.empty() ? "&#8211;" : esc(u.loss_reason)},
                          "data-uav=\"" + std::to_string(u.id) + "\""));
   }
-  return table("uavs", {"UAV", "status", "arrival [s]", "path length [m]", "threat entries", "lost at [s]"}, rows);
+  return table("uavs", {"UAV", "status", "arrival [s]", "path length [m]", "threat entries", "lost at [s]", "why"}, rows);
 }
 
 std::string eventTables(const RunReport& r) {

@@ -225,6 +225,7 @@ std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
     ju["path_length"] = number(u.path_length);
     ju["threat_entries"] = u.threat_entries;
     ju["lost_time_s"] = timeOrNull(u.lost_time_s);
+    ju["loss_reason"] = u.loss_reason.empty() ? Json(nullptr) : Json(u.loss_reason);
     uavs.push_back(std::move(ju));
   }
   j["uavs"] = std::move(uavs);

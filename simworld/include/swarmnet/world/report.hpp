@@ -50,6 +50,9 @@ struct UavRecord {
   double path_length = 0.0;          ///< [m] length flown
   std::uint32_t threat_entries = 0;
   double lost_time_s = -1.0;         ///< [s] < 0: never lost (JSON null)
+  /// Why a lost or absent UAV is: "agent gone (left, or its lease ran out)", "agent crashed
+  /// (SIGSEGV)", "its agent never came", ... (empty otherwise: JSON null).
+  std::string loss_reason;
 };
 
 /// An injected fault (for later fault-injection runs; the list may be empty).
@@ -213,7 +216,7 @@ struct SceneGeometry {
 ///   routes [{version, picture_version, reason, t, tick, length, cost, waypoints [[x, y]...]}],
 ///   replans [{picture_version, reason, t, tick, route_version, t_flown, tick_flown,
 ///             latency_ticks, latency_wall_ms}],
-///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s}],
+///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s, loss_reason}],
 ///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
 ///   faults [{kind, uav_id, t_injected, t_detected, detection_delay_s, outcome}],
 ///   dropped_samples,
