@@ -3,15 +3,16 @@
 # swarmnet_root: the repository root.
 swarmnet_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 
-# swarmnet_build DIR: configure (once) and build the tree into DIR.
+# swarmnet_build DIR [CMAKE_ARGS...]: configure (once, with CMAKE_ARGS) and build the tree into DIR.
 swarmnet_build() {
   local root build
   root=$(swarmnet_root)
   build=$1
+  shift
   if [ ! -f "$build/CMakeCache.txt" ]; then
     local gen=()
     command -v ninja >/dev/null 2>&1 && gen=(-G Ninja)
-    cmake -S "$root" -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null || return 1
+    cmake -S "$root" -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null || return 1
   fi
   cmake --build "$build" --parallel "$(nproc)" >/dev/null || { cmake --build "$build" 2>&1 | tail -30; return 1; }
 }

@@ -88,6 +88,18 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
     return 1;
   }
   if (!o.no_event) {
+    // The event must reach the world: write it once a reader (the world's) is matched, or its
+    // transient-local copy would go with this process before the world matched it (wait_for_acks
+    // returns at once with no reader).
+    dds::check(dds_set_status_mask(w_fault.get(), DDS_PUBLICATION_MATCHED_STATUS), "dds_set_status_mask");
+    ws.attach(w_fault.get(), 3);
+    const auto match_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (w_fault.matchedReaders() == 0 && !shutdown.requested() && std::chrono::steady_clock::now() < match_deadline) {
+      ws.wait(DDS_MSECS(100));
+    }
+    if (w_fault.matchedReaders() == 0) {
+      log.warn("no reader of the fault events (is the world up?): the {} of UAV {} is told to nobody", o.kind, o.uav);
+    }
     swarmnet_msg_FaultEvent e{};
     std::string kind = o.kind;
     std::string detail = o.detail;

@@ -22,23 +22,43 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
 
   get_filename_component(SWARMNET_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
   set(sanitizers -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_executable(fuzz_scenario
-    fuzz_scenario.cpp
-    ${SWARMNET_ROOT}/common/src/scenario.cpp
-    ${SWARMNET_ROOT}/common/src/geometry.cpp
-    ${SWARMNET_ROOT}/common/src/logging.cpp)
-  target_include_directories(fuzz_scenario PRIVATE ${SWARMNET_ROOT}/common/include)
-  target_compile_options(fuzz_scenario PRIVATE -g -O1 ${sanitizers})
-  target_link_options(fuzz_scenario PRIVATE ${sanitizers})
-  target_link_libraries(fuzz_scenario PRIVATE Eigen3::Eigen spdlog::spdlog yaml-cpp)
+  # fuzz_target(NAME FUZZ_SOURCE COMMON_SOURCES... [LIBS libs...]): a libFuzzer target built from the
+  # project's own sources under common/src, with every sanitizer on.
+  function(fuzz_target name main)
+    cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
+    list(TRANSFORM F_SOURCES PREPEND ${SWARMNET_ROOT}/common/src/)
+    add_executable(${name} ${main} ${F_SOURCES})
+    target_include_directories(${name} PRIVATE ${SWARMNET_ROOT}/common/include)
+    target_compile_options(${name} PRIVATE -g -O1 ${sanitizers})
+    target_link_options(${name} PRIVATE ${sanitizers})
+    target_link_libraries(${name} PRIVATE ${F_LIBS} Eigen3::Eigen spdlog::spdlog yaml-cpp)
+  endfunction()
+
+  fuzz_target(fuzz_scenario fuzz_scenario.cpp SOURCES scenario.cpp geometry.cpp logging.cpp)
+
+  # fuzz_wire: the checks on received samples (common/src/convert.cpp), on the generated C types of
+  # idl/ (idlc, as in the main build; the generated .c compiled as C, once).
+  enable_language(C)
+  find_package(CycloneDDS REQUIRED)
+  file(GLOB idl_files ${SWARMNET_ROOT}/idl/*.idl)
+  idlc_generate(TARGET fuzz_idl_gen FILES ${idl_files} INCLUDES ${SWARMNET_ROOT}/idl)
+  add_library(fuzz_msgs STATIC)
+  target_link_libraries(fuzz_msgs PRIVATE fuzz_idl_gen)
+  target_include_directories(fuzz_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+  target_link_libraries(fuzz_msgs PUBLIC CycloneDDS::ddsc)
+  fuzz_target(fuzz_wire fuzz_wire.cpp SOURCES convert.cpp scenario.cpp swarm_picture.cpp geometry.cpp logging.cpp
+              LIBS fuzz_msgs)
   return()
 endif()
 
-# Inside the main build: one CTest test that builds (with clang) and runs the fuzzer.
+# Inside the main build: one CTest test per target, each building (with clang) and running it.
 add_test(NAME fuzz_scenario
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz-build)
-set_tests_properties(fuzz_scenario PROPERTIES
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz-build fuzz_scenario)
+add_test(NAME fuzz_wire
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz-build fuzz_wire)
+set_tests_properties(fuzz_scenario fuzz_wire PROPERTIES
   LABELS fuzz
   TIMEOUT 300
-  # CPU-bound for a minute: keep it off the cores of the timing-sensitive realtime/fault tests.
+  # CPU-bound for a minute: keep it off the cores of the timing-sensitive realtime/fault tests
+  # (and off each other's build folder).
   RUN_SERIAL TRUE)

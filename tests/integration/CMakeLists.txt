@@ -1,4 +1,5 @@
 # Integration tests: the real processes, launched by scripts/run_swarm.sh, asserted from their outputs.
+# Label "sanitize": the ones scripts/test.sh runs again in the ASan+UBSan build tree.
 
 # catch_discover_tests(PROPERTIES LABELS "a;b") loses the list: set the labels and timeout on the
 # discovered tests afterwards, from a file CTest includes once discovery has run.
@@ -18,7 +19,7 @@ target_compile_definitions(swarmnet_harness PUBLIC
 add_executable(integration_mission test_mission.cpp)
 target_link_libraries(integration_mission PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_mission swarm-world swarm-planner swarm-agent swarm-sim swarm-scenario)
-swarmnet_integration_tests(integration_mission "integration" 300)
+swarmnet_integration_tests(integration_mission "integration;sanitize" 300)
 # The 100-process test loads both cores by design: it runs alone, so that a timing-sensitive test
 # beside it (a lock-step layout's agents hold 1 s leases) is not starved into losing a UAV.
 set(serial "${CMAKE_CURRENT_BINARY_DIR}/integration_mission_serial.cmake")
@@ -29,30 +30,30 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${serial}")
 add_executable(integration_bad_input test_bad_input.cpp)
 target_link_libraries(integration_bad_input PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_bad_input swarm-world swarm-planner swarm-agent)
-swarmnet_integration_tests(integration_bad_input "integration;fault" 300)
+swarmnet_integration_tests(integration_bad_input "integration;fault;sanitize" 300)
 
 # Bad samples on the wire, from the test's own rogue DDS writers, during a real mission.
 add_executable(integration_rogue test_rogue.cpp)
 target_link_libraries(integration_rogue PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
 add_dependencies(integration_rogue swarm-world swarm-planner swarm-agent)
-swarmnet_integration_tests(integration_rogue "integration;fault" 300)
+swarmnet_integration_tests(integration_rogue "integration;fault;sanitize" 300)
 
 # The DDS layer's threading: listeners that run the app's code under the app's lock.
 add_executable(integration_dds test_dds_layer.cpp)
 target_link_libraries(integration_dds PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
-swarmnet_integration_tests(integration_dds "integration" 120)
+swarmnet_integration_tests(integration_dds "integration;sanitize" 120)
 
 # Scripted faults: kill, restart, planner and world loss, lossy network.
 add_executable(integration_faults test_faults.cpp)
 target_link_libraries(integration_faults PRIVATE swarmnet_harness swarmnet_catch_main swarmnet_dds)
 add_dependencies(integration_faults swarm-world swarm-planner swarm-agent swarm-fault)
-swarmnet_integration_tests(integration_faults "integration;fault" 600)
+swarmnet_integration_tests(integration_faults "integration;fault;sanitize" 600)
 
 # scripts/campaign.sh: generated scenarios (swarm-scenario) flown one by one, collected by swarm-campaign.
 add_executable(integration_campaign test_campaign.cpp)
 target_link_libraries(integration_campaign PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_campaign swarm-world swarm-planner swarm-agent swarm-fault swarm-scenario swarm-campaign)
-swarmnet_integration_tests(integration_campaign "integration" 900)
+swarmnet_integration_tests(integration_campaign "integration;sanitize" 900)
 
 # DDS Security (scripts/make_security.sh, run_swarm.sh --secure): what a participant without
 # credentials, or with another role's, can and cannot do; the wire (tcpdump, when root).
