@@ -212,14 +212,15 @@ crashed=()
 track() { proc_name[$1]=$2; proc_uavs[$1]=$3; }
 is_crash_signal() { case "$1" in 3|4|5|6|7|8|11|31) return 0 ;; *) return 1 ;; esac; }
 note_end() {
-  local pid=$1 st=$2 name=${proc_name[$1]:-} uavs=${proc_uavs[$1]:-} how code=null sig=null core=null u
+  local pid=$1 st=$2 name=${proc_name[$1]:-} uavs=${proc_uavs[$1]:-} how code=$2 signame="" sig=null core=null u
   [ -n "$name" ] && [ -z "${proc_done[$pid]:-}" ] || return 0
   proc_done[$pid]=1
   if [ "$st" -gt 128 ] && [ "$st" -lt 160 ]; then
-    sig="\"SIG$(kill -l $((st - 128)))\""
-    if is_crash_signal $((st - 128)); then how="crashed (${sig//\"/})"; else how="killed (${sig//\"/})"; fi
+    signame="SIG$(kill -l $((st - 128)))" code=null
+    sig="\"$signame\""
+    if is_crash_signal $((st - 128)); then how="crashed ($signame)"; else how="killed ($signame)"; fi
   else
-    code=$st how="exited $st"
+    how="exited $st"
   fi
   for c in "core.$pid" core; do
     if [ -f "$c" ] && [ "$c" -nt "$out/pids/$name.$pid.pid" ]; then core="\"$(cd "$(dirname "$c")" && pwd)/$(basename "$c")\""; break; fi
@@ -231,7 +232,7 @@ note_end() {
     echo "run_swarm.sh: $name${uavs:+ (UAV ${uavs// /, })} $how${core/#null/}" >&2
     if [[ "$name" == agent-* ]] && [ -n "${world:-}" ] && kill -0 "$world" 2>/dev/null; then
       for u in $uavs; do
-        CYCLONEDDS_URI=$(uri fault) "$bin/swarm-fault" --now --kind crash --uav "$u" --detail "${sig//\"/}" "${common[@]}" \
+        CYCLONEDDS_URI=$(uri fault) "$bin/swarm-fault" --now --kind crash --uav "$u" --detail "$signame" "${common[@]}" \
           2>>"$out/logs/faults.log" &
         jobs_pids+=($!)
       done
@@ -407,13 +408,10 @@ while [ -z "$rc" ]; do
   wait -n -p ended
   st=$?
   if [ -z "$ended" ]; then
-    wait "$world"; rc=$?  # no child left to wait for (cannot happen while the world runs)
-  elif [ "$ended" = "$world" ]; then
-    rc=$st
-    note_end "$ended" "$st"
-  else
-    note_end "$ended" "$st"
+    wait "$world"; st=$? ended=$world  # no child left to wait for (cannot happen while the world runs)
   fi
+  note_end "$ended" "$st"
+  [ "$ended" = "$world" ] && rc=$st
 done
 cleanup
 # Processes that a restart job started and that outlived it: stopped by cleanup, their exit status

@@ -198,19 +198,22 @@ struct WorldApp::Impl {
     return nullptr;
   }
 
+  /// A UAV's loss reason when its agent died of signal `signal` ("SIGSEGV").
+  static std::string crashedReason(const std::string& signal) { return "agent crashed (" + signal + ")"; }
+
   /// The launcher saw the agent of f's UAV die of a signal of its own. Seen before its lease ran out,
   /// the loss (agentGone) names the crash; seen after, the loss is named again here.
   void noteCrash(InjectedFault& f) {
     const std::uint32_t id = f.record.uav_id;
     log->warn("UAV {}: its agent crashed ({}), the launcher says", id, f.detail);
-    f.record.outcome = "agent crashed (" + f.detail + ")";
+    f.record.outcome = crashedReason(f.detail);
     if (id < 1 || id > sim.uavCount()) {
       return;
     }
-    if (sim.status(id) == UavStatus::Lost && loss_reason[id - 1].rfind("agent crashed", 0) != 0) {
-      loss_reason[id - 1] = "agent crashed (" + f.detail + ")";
+    if (sim.status(id) == UavStatus::Lost && loss_reason[id - 1] != crashedReason(f.detail)) {
+      loss_reason[id - 1] = crashedReason(f.detail);
       f.record.t_detected = sim.lostTime(id);
-      f.record.outcome = "lost at t = " + fmt::format("{:.2f}", sim.lostTime(id)) + " s: its agent crashed (" + f.detail + ")";
+      f.record.outcome = "lost at t = " + fmt::format("{:.2f}", sim.lostTime(id)) + " s: its " + crashedReason(f.detail);
     }
   }
 
@@ -239,7 +242,7 @@ struct WorldApp::Impl {
       }
       if (f == nullptr) {
         if ((f = openFault("crash", id)) != nullptr) {
-          loss_reason[id - 1] = "agent crashed (" + f->detail + ")";
+          loss_reason[id - 1] = crashedReason(f->detail);
         }
       }
       if (f != nullptr) {
@@ -430,12 +433,15 @@ struct WorldApp::Impl {
   std::string end_reason;  ///< why the flight ended (empty while it goes on)
   double next_progress = 0.0; ///< [s] the next progress line's mission time
 
+  /// Lock-step: UAV id flies and its command for the current tick is not in.
+  bool awaited(std::uint32_t id) const {
+    return sim.flying(id) && cmd_tick[id - 1] != static_cast<std::int64_t>(sim.tick());
+  }
   /// Lock-step: how many flying UAVs' commands for the current tick are not in.
   std::size_t countMissing() const {
-    const auto tick = static_cast<std::int64_t>(sim.tick());
     std::size_t n = 0;
     for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-      n += sim.flying(id) && cmd_tick[id - 1] != tick ? 1 : 0;
+      n += awaited(id) ? 1 : 0;
     }
     return n;
   }
@@ -996,7 +1002,7 @@ struct WorldApp::Impl {
       if (Clock::now() >= next_report) {
         std::vector<std::uint32_t> missing;
         for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-          if (sim.flying(id) && cmd_tick[id - 1] != tick) {
+          if (awaited(id)) {
             missing.push_back(id);
           }
         }
