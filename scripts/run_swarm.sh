@@ -34,6 +34,10 @@ usage: scripts/run_swarm.sh SCENARIO [options]
   --pause ID@T           SIGSTOP agent ID at T: it falls silent as behind a network partition (repeatable)
   --crash ID@T           kill -SEGV agent ID at T and tell nobody: a crash as the launcher sees one (repeatable)
   --resume ID@T          SIGCONT agent ID at T: the partition heals (repeatable)
+  --storm K[:S[:SEED]]   a start-up storm: kill -9 K distinct random agents at random wall instants
+                         within the first S seconds (default 5) after the agents are started, each
+                         started again at once, while the slots are being claimed (SEED: the draw,
+                         default 1); the kills go to OUT/storm.json (needs --agents-per-process 1)
   --grace S              simulated seconds a lost UAV's airframe waits for a restarted agent (default 5)
   --loss PERMILLE        Cyclone transmit-loss injection (Internal/Test/XmitLossiness), packets per 1000
   --log-level LEVEL      log level of every process (default info)
@@ -55,6 +59,7 @@ source "$root/scripts/lib.sh"
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
 scenario="" out="" mode="" comms="" discovery="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
 order=normal planner=1 replan=1 secure=0 secure_dir="" loss="" grace="" faults=() per_process=1 cells=0 time_limit= view=""
+storm=""
 # need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
 need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -79,6 +84,7 @@ while [ $# -gt 0 ]; do
       secure=1
       if [ $# -ge 2 ] && [[ "$2" != --* ]] && [ -d "$2" ]; then secure_dir=$2; shift 2; else shift; fi ;;
     --kill|--restart|--pause|--resume|--crash) need "$1" "WHO@T" $# "${2-}"; faults+=("${1#--} $2"); shift 2 ;;
+    --storm) need "$1" "K[:S[:SEED]]" $# "${2-}"; storm=$2; shift 2 ;;
     --loss) need "$1" "packets per 1000" $# "${2-}"; loss=$2; shift 2 ;;
     --grace) need "$1" "seconds" $# "${2-}"; grace=$2; shift 2 ;;
     --log-level) need "$1" "a level" $# "${2-}"; level=$2; shift 2 ;;
@@ -107,6 +113,12 @@ if [ -n "$loss" ] && ! [[ "$loss" =~ ^[0-9]+$ && "$loss" -le 1000 ]]; then die "
 if [ -n "$time_limit" ] && ! [[ "$time_limit" =~ ^[0-9]+$ && "$time_limit" -ge 1 ]]; then
   die "--time-limit must be a whole number of seconds >= 1, got '$time_limit'"
 fi
+if [ -n "$storm" ]; then
+  [[ "$storm" =~ ^([1-9][0-9]*)(:([0-9]+([.][0-9]+)?)(:([0-9]+))?)?$ ]] ||
+    die "--storm takes K[:S[:SEED]] (K agents >= 1, S seconds, SEED a whole number), got '$storm'"
+  storm_count=${BASH_REMATCH[1]} storm_seconds=${BASH_REMATCH[3]:-5} storm_seed=${BASH_REMATCH[6]:-1}
+  [ "$per_process" -eq 1 ] || die "--storm restarts single agents: it needs --agents-per-process 1"
+fi
 for f in "${faults[@]}"; do
   what=${f%% *} spec=${f#* }
   who=${spec%@*} at=${spec#*@}
@@ -132,7 +144,7 @@ done
 name=$(basename "$scenario" .yaml)
 [ -n "$out" ] || out="$root/runs/$name"
 mkdir -p "$out/logs" "$out/pids"
-rm -f "$out/report.json" "$out/processes.json" "$out"/pids/*.pid "$out"/logs/*.log "$out"/logs/processes.jsonl
+rm -f "$out/report.json" "$out/processes.json" "$out/storm.json" "$out"/pids/*.pid "$out"/logs/*.log "$out"/logs/*.jsonl
 # The scenario is checked (and its UAVs counted) before anything starts.
 uavs=$("$bin/swarm-world" --check --scenario "$scenario" 2>"$out/logs/validate.log") || {
   cat "$out/logs/validate.log" >&2; exit 2; }
@@ -140,6 +152,7 @@ for f in "${faults[@]}"; do
   who=${f#* }; who=${who%@*}
   if [[ "$who" =~ ^[0-9]+$ ]] && [ "$who" -gt "$uavs" ]; then die "fault '$f': the scenario has UAVs 1..$uavs"; fi
 done
+if [ -n "$storm" ] && [ "$storm_count" -gt "$uavs" ]; then die "--storm $storm: the scenario has $uavs UAVs, fewer than $storm_count"; fi
 
 if [ -n "$loss" ]; then
   cat >"$out/cyclonedds-lossy.xml" <<XML
@@ -391,6 +404,48 @@ for f in "${faults[@]}"; do
   fi
 done
 
+# --storm: one job kills K distinct random agents (kill -9) at random instants of the first S wall
+# seconds, starts each again at once, then waits for the agents it started (their ends noted as the
+# main loop notes its own), forwarding the launcher's TERM to them.
+storm_job() {
+  local picks=() times=() i j id t p now started=() st ended storm_ms
+  storm_ms=$(awk -v s="$storm_seconds" 'BEGIN { printf "%d", s * 1000 }')
+  RANDOM=$storm_seed
+  local pool=($(seq 1 "$uavs"))
+  for ((i = 0; i < storm_count; i++)); do
+    j=$((RANDOM % ${#pool[@]}))
+    picks+=("${pool[$j]}")
+    pool=("${pool[@]:0:$j}" "${pool[@]:$((j + 1))}")
+    times+=("$(( (RANDOM * 32768 + RANDOM) % (storm_ms + 1) ))") # [ms] after the agents are started
+  done
+  trap 'for p in "${started[@]}"; do kill -TERM "$p" 2>/dev/null; done' TERM
+  local t0=${EPOCHREALTIME/./}
+  for t in $(for ((i = 0; i < storm_count; i++)); do echo "${times[$i]} ${picks[$i]}"; done | sort -n | tr ' ' ':'); do
+    id=${t#*:} t=${t%%:*}
+    now=$(( (${EPOCHREALTIME/./} - t0) / 1000 ))
+    [ "$t" -gt "$now" ] && sleep "$(printf '%d.%03d' $(((t - now) / 1000)) $(((t - now) % 1000)))"
+    read -r p <"$out/pids/agent-$id.pid" 2>/dev/null || continue
+    kill -KILL "$p" 2>/dev/null || continue
+    printf '{"uav": %s, "pid": %s, "at_s": %d.%03d}\n' "$id" "$p" $((t / 1000)) $((t % 1000)) >>"$out/logs/storm.jsonl"
+    start_agent "$id"
+    started+=($!)
+  done
+  while :; do
+    ended=
+    wait -n -p ended "${started[@]}" 2>/dev/null
+    st=$?
+    if [ -z "$ended" ]; then
+      [ "$st" -gt 128 ] && continue # the launcher's TERM (forwarded by the trap): wait on
+      break                         # no agent of this job left
+    fi
+    note_end "$ended" "$st"
+  done
+}
+if [ -n "$storm" ]; then
+  storm_job &
+  jobs_pids+=($!)
+fi
+
 if [ -n "$time_limit" ]; then
   # The world ends the run itself at the limit; this is for a world that cannot.
   ( trap 'kill "$nap" 2>/dev/null; exit 0' TERM
@@ -425,6 +480,10 @@ for f in "$out"/pids/*.*.pid; do
   fi
 done
 { echo "["; sed '$!s/$/,/' "$out/logs/processes.jsonl" 2>/dev/null | sed 's/^/  /'; echo "]"; } >"$out/processes.json"
+if [ -n "$storm" ]; then
+  { echo "["; sed '$!s/$/,/' "$out/logs/storm.jsonl" 2>/dev/null | sed 's/^/  /'; echo "]"; } >"$out/storm.json"
+  echo "swarm: storm: $(grep -c . "$out/logs/storm.jsonl" 2>/dev/null || echo 0) agents killed and started again ($out/storm.json)"
+fi
 trap - EXIT
 if [ -f "$out/report.json" ]; then
   echo "swarm: report $out/report.html ($out/report.json), trajectories $out/trajectories.csv, pictures $out/trajectories.svg $out/snapshots.svg"

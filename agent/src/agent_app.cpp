@@ -526,7 +526,7 @@ struct Pilot {
   void onGrant(const swarmnet_msg_SlotGrant& g, double lease_s) {
     if (g.granted) {
       if (id != g.id || grant_run_id != g.run_id) {
-        s.log->info("UAV {} granted by the world (run {:#018x})", g.id, g.run_id);
+        s.log->info("UAV {} granted by the world (run {:#018x}) to agent {:#018x}", g.id, g.run_id, nonce);
       }
       id = g.id;
       grant_run_id = g.run_id;
@@ -555,6 +555,15 @@ struct Pilot {
   /// Flies the offered mission once the world that published it has granted a slot.
   void maybeStart() {
     if (!offered || id == 0 || grant_run_id != offered_run_id || offered_run_id == run_id) {
+      return;
+    }
+    if (id > offered->uavs.size()) {
+      // A grant checked before its mission came (checkSlotGrant with the count unknown), for a UAV
+      // the mission does not have: not this agent's to fly; it asks again.
+      s.dropped.drop("slot grant of UAV " + std::to_string(id) + ", which the mission (UAVs 1.." +
+                     std::to_string(offered->uavs.size()) + ") does not have");
+      id = 0;
+      grant_run_id = 0;
       return;
     }
     mission = std::move(offered);
@@ -1021,9 +1030,19 @@ struct AgentApp::Impl {
         return;
       }
       for (const auto& p : pilots) {
-        if (g.agent_nonce == p->nonce) {
-          p->onGrant(g, opt.lease_s);
+        if (g.agent_nonce != p->nonce) {
+          continue;
         }
+        // A grant is checked against the mission of its run when this agent has it (else any id >= 1:
+        // maybeStart checks the id against the mission before it flies it).
+        const std::uint32_t n = p->offered && p->offered_run_id == g.run_id ? static_cast<std::uint32_t>(p->offered->uavs.size())
+                                : p->mission && p->run_id == g.run_id    ? static_cast<std::uint32_t>(p->mission->uavs.size())
+                                                                         : UINT32_MAX;
+        if (std::string why; !checkSlotGrant(g, n, &why)) {
+          sh.dropped.drop(why);
+          continue;
+        }
+        p->onGrant(g, opt.lease_s);
       }
     });
     for (const auto& p : pilots) {

@@ -309,4 +309,45 @@ bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count
   return true;
 }
 
+bool checkSlotRequest(const swarmnet_msg_SlotRequest& r, std::string* why) {
+  if (r.agent_nonce == 0) {
+    *why = "slot request with agent nonce 0 (no agent), for UAV id " + std::to_string(r.requested_id);
+    return false;
+  }
+  return true;
+}
+
+bool checkSlotGrant(const swarmnet_msg_SlotGrant& g, std::uint32_t uav_count, std::string* why) {
+  if (g.run_id == 0) {
+    *why = "slot grant of run 0 (no world's run)";
+    return false;
+  }
+  if (g.granted) {
+    if (g.id < 1 || g.id > uav_count) {
+      *why = "slot grant of unknown UAV id " + std::to_string(g.id) +
+             (uav_count != UINT32_MAX ? " (the mission has UAVs 1.." + std::to_string(uav_count) + ")" : "");
+      return false;
+    }
+    if (g.refusal != swarmnet_msg_SLOT_GRANTED) {
+      *why = "slot grant of UAV " + std::to_string(g.id) + " with a refusal code (" + std::to_string(static_cast<int>(g.refusal)) + ")";
+      return false;
+    }
+    return true;
+  }
+  if (g.id != 0) {
+    *why = "slot refusal naming UAV id " + std::to_string(g.id);
+    return false;
+  }
+  switch (g.refusal) {
+    case swarmnet_msg_SLOT_UNKNOWN_ID:
+    case swarmnet_msg_SLOT_HELD:
+    case swarmnet_msg_SLOT_OUT_OF_MISSION:
+    case swarmnet_msg_SLOT_NONE_FREE:
+      return true;
+    default:
+      *why = "slot refusal with code " + std::to_string(static_cast<int>(g.refusal)) + " (not a refusal)";
+      return false;
+  }
+}
+
 } // namespace swarmnet

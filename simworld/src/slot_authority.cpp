@@ -2,10 +2,12 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include <stdexcept>
+
 namespace swarmnet::world {
 
 SlotAuthority::SlotAuthority(const SimWorld& sim)
-    : sim_(sim), holder_(sim.uavCount(), 0), join_pending_(sim.uavCount(), 0) {}
+    : sim_(sim), holder_(sim.uavCount(), 0), join_pending_(sim.uavCount(), 0), open_tenure_(sim.uavCount(), 0) {}
 
 std::optional<std::uint32_t> SlotAuthority::slotOf(std::uint64_t nonce) const {
   const auto it = slot_of_.find(nonce);
@@ -34,7 +36,10 @@ SlotAuthority::Decision SlotAuthority::refuse(std::uint64_t nonce, Refusal why, 
   return d;
 }
 
-SlotAuthority::Decision SlotAuthority::request(const Request& r) {
+SlotAuthority::Decision SlotAuthority::request(const Request& r, double now) {
+  if (r.nonce == 0) {
+    throw std::invalid_argument("slot request with agent nonce 0 (no agent)");
+  }
   const std::uint32_t n = sim_.uavCount();
   Decision d;
   d.nonce = r.nonce;
@@ -77,6 +82,8 @@ SlotAuthority::Decision SlotAuthority::request(const Request& r) {
   }
   holder_[id - 1] = r.nonce;
   slot_of_[r.nonce] = id;
+  open_tenure_[id - 1] = tenures_.size();
+  tenures_.push_back(Tenure{id, r.nonce, now, -1.0});
   if (running_) {
     join_pending_[id - 1] = 1; // flies from the next tick on
   }
@@ -84,7 +91,7 @@ SlotAuthority::Decision SlotAuthority::request(const Request& r) {
   return d;
 }
 
-std::optional<SlotAuthority::Loss> SlotAuthority::holderLost(std::uint64_t nonce) {
+std::optional<SlotAuthority::Loss> SlotAuthority::holderLost(std::uint64_t nonce, double now) {
   const auto it = slot_of_.find(nonce);
   if (it == slot_of_.end()) {
     return std::nullopt;
@@ -96,6 +103,7 @@ std::optional<SlotAuthority::Loss> SlotAuthority::holderLost(std::uint64_t nonce
   }
   holder_[id - 1] = 0;
   join_pending_[id - 1] = 0;
+  tenures_[open_tenure_[id - 1]].released_at = now;
   Loss l;
   l.id = id;
   l.was_flying = running_ && sim_.flying(id);

@@ -184,6 +184,9 @@ struct WorldApp::Impl {
 
   void dropSample(const std::string& why) { dropped.drop(why); }
 
+  const Clock::time_point up_since = Clock::now(); ///< the world's start: the slot tenures' clock
+  double upSeconds() const { return std::chrono::duration<double>(Clock::now() - up_since).count(); }
+
   static std::int64_t wallNowNs() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
   }
@@ -225,7 +228,7 @@ struct WorldApp::Impl {
 
   /// The agent holding `nonce` is gone (liveliness lost, or it left).
   void agentGone(std::uint64_t nonce, const char* how) {
-    const auto loss = slots.holderLost(nonce);
+    const auto loss = slots.holderLost(nonce, upSeconds());
     if (!loss) {
       return;
     }
@@ -276,7 +279,7 @@ struct WorldApp::Impl {
   /// Slot allocation: the world is the one authority on who flies which UAV (SlotAuthority
   /// decides). Returns the UAV granted (0: refused).
   std::uint32_t handleRequest(const SlotAuthority::Request& r) {
-    const SlotAuthority::Decision d = slots.request(r);
+    const SlotAuthority::Decision d = slots.request(r, upSeconds());
     // A repeat (the holder's once-a-second heartbeat) is not answered again: the grant it holds is
     // still the newest sample of its key (reliable, transient-local). Answering every heartbeat was
     // N grants a second to every agent process (the grant topic has every agent as a reader).
@@ -336,6 +339,10 @@ struct WorldApp::Impl {
           agentGone(m.agent_nonce, info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "is gone (left, or its lease ran out)"
                                                                                     : "lost its liveliness");
         }
+        return;
+      }
+      if (std::string why; !checkSlotRequest(m, &why)) {
+        dropSample("slot request: " + why);
         return;
       }
       const std::uint32_t id = handleRequest(SlotAuthority::Request{m.agent_nonce, m.requested_id, m.attempt});
@@ -1112,6 +1119,9 @@ struct WorldApp::Impl {
       report.faults.push_back(rec);
     }
     report.dropped_samples = dropped.count();
+    for (const auto& t : slots.tenures()) {
+      report.slots.push_back(SlotRecord{t.id, t.nonce, t.granted_at, t.released_at});
+    }
     fillComms(report.comms);
     report.routes = routes;
     for (const auto& r : replans) {

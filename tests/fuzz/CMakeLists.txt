@@ -22,13 +22,14 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
 
   get_filename_component(SWARMNET_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
   set(sanitizers -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  # fuzz_target(NAME FUZZ_SOURCE COMMON_SOURCES... [LIBS libs...]): a libFuzzer target built from the
-  # project's own sources under common/src, with every sanitizer on.
+  # fuzz_target(NAME FUZZ_SOURCE SOURCES common/src files... [WORLD_SOURCES simworld/src files...]
+  # [LIBS libs...]): a libFuzzer target built from the project's own sources, with every sanitizer on.
   function(fuzz_target name main)
-    cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(F "" "" "SOURCES;WORLD_SOURCES;LIBS" ${ARGN})
     list(TRANSFORM F_SOURCES PREPEND ${SWARMNET_ROOT}/common/src/)
-    add_executable(${name} ${main} ${F_SOURCES})
-    target_include_directories(${name} PRIVATE ${SWARMNET_ROOT}/common/include)
+    list(TRANSFORM F_WORLD_SOURCES PREPEND ${SWARMNET_ROOT}/simworld/src/)
+    add_executable(${name} ${main} ${F_SOURCES} ${F_WORLD_SOURCES})
+    target_include_directories(${name} PRIVATE ${SWARMNET_ROOT}/common/include ${SWARMNET_ROOT}/simworld/include)
     target_compile_options(${name} PRIVATE -g -O1 ${sanitizers})
     target_link_options(${name} PRIVATE ${sanitizers})
     target_link_libraries(${name} PRIVATE ${F_LIBS} Eigen3::Eigen spdlog::spdlog yaml-cpp)
@@ -48,6 +49,10 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   target_link_libraries(fuzz_msgs PUBLIC CycloneDDS::ddsc)
   fuzz_target(fuzz_wire fuzz_wire.cpp SOURCES convert.cpp scenario.cpp swarm_picture.cpp geometry.cpp logging.cpp
               LIBS fuzz_msgs)
+  # fuzz_slots: the slot protocol's core (world::SlotAuthority on a SimWorld), as the world's glue drives it.
+  fuzz_target(fuzz_slots fuzz_slots.cpp SOURCES convert.cpp scenario.cpp swarm_picture.cpp geometry.cpp logging.cpp
+              WORLD_SOURCES slot_authority.cpp sim_world.cpp dynamics.cpp hazards.cpp metrics.cpp threat_picture.cpp
+              LIBS fuzz_msgs)
   return()
 endif()
 
@@ -56,7 +61,9 @@ add_test(NAME fuzz_scenario
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz-build fuzz_scenario)
 add_test(NAME fuzz_wire
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz-build fuzz_wire)
-set_tests_properties(fuzz_scenario fuzz_wire PROPERTIES
+add_test(NAME fuzz_slots
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_BINARY_DIR}/fuzz-build fuzz_slots)
+set_tests_properties(fuzz_scenario fuzz_wire fuzz_slots PROPERTIES
   LABELS fuzz
   TIMEOUT 300
   # CPU-bound for a minute: keep it off the cores of the timing-sensitive realtime/fault tests

@@ -1,6 +1,7 @@
 // libFuzzer target for the checks every process runs on a received sample before it uses it
 // (common/src/convert.cpp): checkUavState, checkWorldState, checkRadioFrame, checkCommand,
-// pictureFromMsg (the threat picture) and routeFromMsg (the route).
+// checkSlotRequest and checkSlotGrant, pictureFromMsg (the threat picture) and routeFromMsg (the
+// route). (The slot protocol's decisions: fuzz_slots.cpp.)
 //
 // The input is read as a sample of one of those types, field by field (FuzzedDataProvider): any
 // double (NaN, infinities, huge and tiny values included), any id, sequences of any length up to a
@@ -233,16 +234,62 @@ void fuzzRoute(FuzzedDataProvider& in) {
 
 } // namespace
 
+/// Slot requests (the world's check) and grants (the agent's): an accepted request has an agent;
+/// an accepted grant is for an id in 1..N with no refusal code, an accepted refusal names no id and
+/// has one of the refusal codes.
+void fuzzSlot(FuzzedDataProvider& in, std::uint32_t n) {
+  std::string why;
+  if (in.ConsumeBool()) {
+    swarmnet_msg_SlotRequest r{};
+    r.agent_nonce = in.ConsumeBool() ? 0 : in.ConsumeIntegral<std::uint64_t>();
+    r.requested_id = anyId(in, n);
+    r.attempt = in.ConsumeIntegral<std::uint32_t>();
+    r.route_version = in.ConsumeIntegral<std::uint32_t>();
+    r.process_nonce = in.ConsumeIntegral<std::uint64_t>();
+    if (swarmnet::checkSlotRequest(r, &why)) {
+      expect(r.agent_nonce != 0, "slot request accepted with nonce 0");
+    } else {
+      expect(!why.empty(), "slot request dropped without a reason");
+    }
+    return;
+  }
+  swarmnet_msg_SlotGrant g{};
+  g.agent_nonce = in.ConsumeIntegral<std::uint64_t>();
+  g.run_id = in.ConsumeBool() ? 0 : in.ConsumeIntegral<std::uint64_t>();
+  g.id = anyId(in, n);
+  g.granted = in.ConsumeBool();
+  // 0..7: the values the C enum can hold in C++ (its range is that of 3 bits); Cyclone drops a
+  // sample whose enum is beyond the type's last value before it reaches a reader.
+  g.refusal = static_cast<swarmnet_msg_SlotRefusal>(in.ConsumeIntegralInRange<int>(0, 7));
+  std::string reason = in.ConsumeRandomLengthString(64);
+  g.reason = in.ConsumeBool() ? nullptr : reason.data();
+  const std::uint32_t count = in.ConsumeBool() ? n : UINT32_MAX;
+  if (!swarmnet::checkSlotGrant(g, count, &why)) {
+    expect(!why.empty(), "slot grant dropped without a reason");
+    return;
+  }
+  expect(g.run_id != 0, "slot grant accepted of run 0");
+  if (g.granted) {
+    expect(g.id >= 1 && g.id <= count, "slot grant accepted for an id outside 1..N", std::to_string(g.id));
+    expect(g.refusal == swarmnet_msg_SLOT_GRANTED, "slot grant accepted with a refusal code");
+  } else {
+    expect(g.id == 0, "slot refusal accepted naming an id");
+    expect(g.refusal >= swarmnet_msg_SLOT_UNKNOWN_ID && g.refusal <= swarmnet_msg_SLOT_NONE_FREE,
+           "slot refusal accepted with a code that is no refusal");
+  }
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzedDataProvider in(data, size);
   const std::uint32_t n = in.ConsumeIntegralInRange<std::uint32_t>(1, 64);
   const double limit = in.ConsumeFloatingPointInRange<double>(0.1, 50.0);
-  switch (in.ConsumeIntegralInRange<int>(0, 5)) {
+  switch (in.ConsumeIntegralInRange<int>(0, 6)) {
     case 0: fuzzKinematics(in, n, limit); break;
     case 1: fuzzWorldState(in, n, limit); break;
     case 2: fuzzRadioFrame(in, n, limit); break;
     case 3: fuzzCommand(in, n, limit); break;
     case 4: fuzzPicture(in); break;
+    case 5: fuzzSlot(in, n); break;
     default: fuzzRoute(in); break;
   }
   return 0;

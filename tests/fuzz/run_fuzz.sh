@@ -2,9 +2,10 @@
 # Builds a fuzz target with clang (libFuzzer + ASan + UBSan) in its own build folder and runs it
 # for a bounded time. Exit 0 only if the fuzzer ran and found nothing.
 #   tests/fuzz/run_fuzz.sh [BUILD_DIR [TARGET]]   (default: build/fuzz-build fuzz_scenario)
-# TARGET: fuzz_scenario (the scenario loader) or fuzz_wire (the checks on received samples).
+# TARGET: fuzz_scenario (the scenario loader), fuzz_wire (the checks on received samples) or
+# fuzz_slots (the slot protocol's core, driven as the world drives it).
 # Environment: SWARMNET_FUZZ_SECONDS (default 60): how long the fuzzer runs.
-# The CTest tests `fuzz_scenario` and `fuzz_wire` (label fuzz) run this script with <build>/fuzz-build.
+# The CTest tests `fuzz_scenario`, `fuzz_wire` and `fuzz_slots` (label fuzz) run this script with <build>/fuzz-build.
 set -uo pipefail
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -14,7 +15,7 @@ mkdir -p "$dir" && dir=$(cd "$dir" && pwd)
 seconds=${SWARMNET_FUZZ_SECONDS:-60}
 fail() { echo "fuzz: FAIL: $*" >&2; exit 1; }
 
-case "$target" in fuzz_scenario|fuzz_wire) ;; *) fail "TARGET must be fuzz_scenario or fuzz_wire, got '$target'" ;; esac
+case "$target" in fuzz_scenario|fuzz_wire|fuzz_slots) ;; *) fail "TARGET must be fuzz_scenario, fuzz_wire or fuzz_slots, got '$target'" ;; esac
 [[ "$seconds" =~ ^[0-9]+$ && "$seconds" -ge 1 ]] || fail "SWARMNET_FUZZ_SECONDS must be a whole number of seconds >= 1, got '$seconds'"
 command -v clang++ >/dev/null 2>&1 ||
   fail "clang++ is not installed; the fuzzer needs clang and its libFuzzer runtime (scripts/setup.sh installs them: apt-get install clang libclang-rt-14-dev)"
@@ -50,7 +51,7 @@ if [ "$target" = fuzz_scenario ]; then
   done
   dict=(-dict="$root/tests/fuzz/scenario.dict")
 else
-  # fuzz_wire reads its input field by field: a few fixed byte patterns start it off.
+  # fuzz_wire and fuzz_slots read their input field by field: a few fixed byte patterns start them off.
   for i in 0 1 2 3 4 5; do
     printf 'seed %d: 0123456789 abcdefghijklmnopqrstuvwxyz %d ~\377\001\200' "$i" $((i * 7919 + 13)) >"$work/seeds/seed-$i"
   done

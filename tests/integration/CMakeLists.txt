@@ -49,6 +49,16 @@ target_link_libraries(integration_faults PRIVATE swarmnet_harness swarmnet_catch
 add_dependencies(integration_faults swarm-world swarm-planner swarm-agent swarm-fault)
 swarmnet_integration_tests(integration_faults "integration;fault;sanitize" 600)
 
+# The start-up storm: 100 agent processes, 20 of them killed and restarted during the slot claims
+# (run_swarm.sh --storm). Both cores by design: it runs alone (as the 100-process mission test).
+add_executable(integration_storm test_storm.cpp)
+target_link_libraries(integration_storm PRIVATE swarmnet_harness swarmnet_catch_main)
+add_dependencies(integration_storm swarm-world swarm-planner swarm-agent swarm-fault swarm-scenario)
+swarmnet_integration_tests(integration_storm "integration;fault" 600)
+set(storm_serial "${CMAKE_CURRENT_BINARY_DIR}/integration_storm_serial.cmake")
+file(WRITE "${storm_serial}" "foreach(t IN LISTS integration_storm_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES RUN_SERIAL TRUE)\nendforeach()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${storm_serial}")
+
 # scripts/campaign.sh: generated scenarios (swarm-scenario) flown one by one, collected by swarm-campaign.
 add_executable(integration_campaign test_campaign.cpp)
 target_link_libraries(integration_campaign PRIVATE swarmnet_harness swarmnet_catch_main)

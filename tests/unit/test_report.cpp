@@ -55,6 +55,8 @@ RunReport sampleReport() {
   r.uavs.push_back({2, "lost", false, -1.0, 80.0, 0, 6.0, "agent crashed (SIGSEGV)"});
   r.hits.push_back({"threat_entry", 1, 1, 0.0, Vec2(-50.0, -80.0), 15.0});
   r.faults.push_back({"silence", 2, 5.0, -1.0, -1.0, "lost"});
+  r.slots.push_back({2, 0x2a24e7b6fe7c3fc4ull, 0.8125, 4.25});
+  r.slots.push_back({2, 0xabcull, 5.0, -1.0});
   r.dropped_samples = 3;
   r.comms.radio.model = swarmnet::RadioModel::Disc;
   r.comms.radio.range = 30.0;
@@ -278,7 +280,7 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
       "collisions",   "min_separation",       "min_threat_clearance", "metrics",
       "timeline",     "scene",                "route",          "routes",
       "replans",      "uavs",
-      "hits",         "faults",               "dropped_samples", "radio",
+      "hits",         "faults",               "slots",           "dropped_samples", "radio",
       "commands",     "success",              "end_reason",      "warnings"};
   REQUIRE(j.is_object());
   CHECK(j.size() == keys.size());
@@ -365,6 +367,10 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
   CHECK(j["faults"][0]["kind"] == "silence");
   CHECK(j["faults"][0]["t_injected"].get<double>() == 5.0);
   CHECK(j["faults"][0]["detection_delay_s"].is_null());
+  // Slot tenures: the agent's nonce as its logs write it, a slot still held released null.
+  REQUIRE(j["slots"].size() == 2);
+  CHECK(j["slots"][0] == json::parse(R"({"uav": 2, "agent": "0x2a24e7b6fe7c3fc4", "granted_s": 0.8125, "released_s": 4.25})"));
+  CHECK(j["slots"][1] == json::parse(R"({"uav": 2, "agent": "0x0000000000000abc", "granted_s": 5.0, "released_s": null})"));
   CHECK(j["dropped_samples"] == 3);
   // The radio block: the scenario's radio and what the world's radio did (sampleReport: a disc
   // radio, 1000 tries of which 97 lost); the commands' age and staleness quantiles.

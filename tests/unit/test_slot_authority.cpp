@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -219,4 +220,25 @@ TEST_CASE("slot authority: late joins, never-flown slots first", "[slot_authorit
   REQUIRE(l);
   CHECK_FALSE(l->was_flying); // absent, not flying yet
   CHECK(g.slots.takeJoins().empty());
+}
+
+TEST_CASE("slot authority: every tenure is kept with its times; nonce 0 is no agent", "[slot_authority]") {
+  Fixture f;
+  REQUIRE(f.slots.request(Request{0x11, 2, 0}, 1.5).granted);
+  REQUIRE(f.slots.request(Request{0x22, 0, 0}, 2.0).granted);    // UAV 1 (the lowest free)
+  CHECK(f.slots.request(Request{0x11, 2, 0}, 3.0).repeat);       // a heartbeat: no new tenure
+  CHECK_FALSE(f.slots.request(Request{0x33, 2, 0}, 3.5).granted); // held: no tenure
+  REQUIRE(f.slots.holderLost(0x11, 4.25));
+  CHECK_FALSE(f.slots.holderLost(0x11, 5.0));                     // lost once only
+  REQUIRE(f.slots.request(Request{0x33, 2, 0}, 6.0).granted);     // the restarted agent
+  const auto& t = f.slots.tenures();
+  REQUIRE(t.size() == 3);
+  CHECK((t[0].id == 2 && t[0].nonce == 0x11 && t[0].granted_at == 1.5 && t[0].released_at == 4.25));
+  CHECK((t[1].id == 1 && t[1].nonce == 0x22 && t[1].granted_at == 2.0 && t[1].released_at < 0.0));
+  CHECK((t[2].id == 2 && t[2].nonce == 0x33 && t[2].granted_at == 6.0 && t[2].released_at < 0.0));
+
+  // Nonce 0 marks a free slot: a request with it would make a held slot look free.
+  CHECK_THROWS_AS(f.slots.request(Request{0, 3, 0}, 7.0), std::invalid_argument);
+  CHECK(f.slots.holder(3) == 0);
+  CHECK(f.slots.tenures().size() == 3);
 }

@@ -87,5 +87,12 @@ bool checkWorldState(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_coun
 /// without its own, no tick after the frame's, finite and within the speed bound).
 bool checkRadioFrame(const swarmnet_msg_RadioFrame& f, std::uint32_t uav_count, double max_speed, std::string* why);
 bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count, double max_accel, std::string* why);
+/// A slot request (the world's check): a nonzero agent nonce (0 is no agent: it marks a free slot).
+/// Any requested id passes: one outside the mission gets a refusal that says so.
+bool checkSlotRequest(const swarmnet_msg_SlotRequest& r, std::string* why);
+/// A slot grant (the agent's check, before it reads the grant as its own): granted with an id in
+/// 1..uav_count (UINT32_MAX: the mission is not known yet, any id >= 1) and no refusal code, or
+/// refused with id 0 and one of SlotRefusal's codes other than SLOT_GRANTED; a nonzero run.
+bool checkSlotGrant(const swarmnet_msg_SlotGrant& g, std::uint32_t uav_count, std::string* why);
 
 } // namespace swarmnet

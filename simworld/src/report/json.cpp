@@ -2,6 +2,7 @@
 #include "swarmnet/world/report.hpp"
 
 #include <nlohmann/json.hpp>
+#include <spdlog/fmt/fmt.h>
 
 #include <array>
 #include <charconv>
@@ -255,6 +256,17 @@ std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
     faults.push_back(std::move(jf));
   }
   j["faults"] = std::move(faults);
+
+  Json slots = Json::array();
+  for (const SlotRecord& sr : r.slots) {
+    Json js = Json::object();
+    js["uav"] = sr.id;
+    js["agent"] = fmt::format("{:#018x}", sr.agent_nonce);
+    js["granted_s"] = number(sr.granted_s);
+    js["released_s"] = timeOrNull(sr.released_s);
+    slots.push_back(std::move(js));
+  }
+  j["slots"] = std::move(slots);
   j["dropped_samples"] = r.dropped_samples;
 
   const CommsRecord& c = r.comms;

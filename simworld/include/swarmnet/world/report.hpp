@@ -65,6 +65,14 @@ struct FaultRecord {
   std::string outcome;
 };
 
+/// One agent's hold on one UAV slot, as the world granted it (SlotAuthority::Tenure).
+struct SlotRecord {
+  std::uint32_t id = 0;              ///< the UAV
+  std::uint64_t agent_nonce = 0;     ///< the agent (JSON: 16 hex digits, as the agents' logs write it)
+  double granted_s = 0.0;            ///< [s] wall time since the world came up
+  double released_s = -1.0;          ///< [s] when its holder was lost or left (< 0: held at the end, JSON null)
+};
+
 /// The planned swarm route.
 struct RouteRecord {
   std::vector<Vec2> waypoints;       ///< [m] start, Voronoi nodes..., target
@@ -166,6 +174,7 @@ struct RunReport {
   std::vector<UavRecord> uavs;
   std::vector<HitRecord> hits;
   std::vector<FaultRecord> faults;
+  std::vector<SlotRecord> slots;     ///< every slot tenure, in the order of the grants
   std::uint64_t dropped_samples = 0; ///< bad samples on the wire that the world dropped
   CommsRecord comms;
   bool success = false;
@@ -219,6 +228,7 @@ struct SceneGeometry {
 ///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s, loss_reason}],
 ///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
 ///   faults [{kind, uav_id, t_injected, t_detected, detection_delay_s, outcome}],
+///   slots [{uav, agent, granted_s, released_s}] (agent: the nonce as "0x" and 16 hex digits),
 ///   dropped_samples,
 ///   radio {comms, model, range, loss, latency_ticks, seed, hold_ticks, path_loss_exponent, shadowing_db,
 ///          offered, heard, lost, late_dropped, obstacles, loss_rate} (the counts null under comms direct),
@@ -226,7 +236,7 @@ struct SceneGeometry {
 ///   success, end_reason, warnings [string...].
 /// Null: an empty metric series' min/mean/final, an infinite min_separation or
 /// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected /
-/// detection_delay_s, a replan's route_version 0 and negative t_flown / tick_flown /
+/// detection_delay_s, a negative slot released_s, a replan's route_version 0 and negative t_flown / tick_flown /
 /// latency_ticks / latency_wall_ms, and any other non-finite number.
 /// The timeline's arrays have equal lengths: t rounded to the microsecond; the metrics and the
 /// distances to 4 significant digits (kTimelineDigits), null where not measured (connectivity at a

@@ -13,7 +13,10 @@
 //     mission;
 //   - id 0 gets the lowest never-flown free slot, else the lowest reclaimable one, else "no free
 //     slot";
-//   - a grant made while the run is on takes effect at the next tick boundary (takeJoins()).
+//   - a grant made while the run is on takes effect at the next tick boundary (takeJoins());
+//   - nonce 0 is no agent (it marks a free slot): a request with it is a caller's error (the glue
+//     drops such a sample first: checkSlotRequest).
+// Every tenure (who held which UAV, from when to when) is kept for the report: tenures().
 #include "swarmnet/world/sim_world.hpp"
 
 #include <cstdint>
@@ -47,6 +50,14 @@ class SlotAuthority {
     bool automatic = false;   ///< granted: the agent asked for any free slot (id 0)
   };
 
+  /// One agent's hold on one UAV: from its grant to the loss of its holder (report.json `slots`).
+  struct Tenure {
+    std::uint32_t id = 0;
+    std::uint64_t nonce = 0;
+    double granted_at = 0.0;   ///< [s] the caller's clock at the grant
+    double released_at = -1.0; ///< [s] at holderLost (< 0: still held)
+  };
+
   /// The agent that held a slot is gone.
   struct Loss {
     std::uint32_t id = 0;     ///< the UAV it held (now free)
@@ -60,12 +71,16 @@ class SlotAuthority {
   void setRunning(bool running) { running_ = running; }
   bool running() const { return running_; }
 
-  /// Decides on a request; a grant holds the slot for the nonce until holderLost().
-  Decision request(const Request& r);
+  /// Decides on a request; a grant holds the slot for the nonce until holderLost(). `now`: the
+  /// caller's clock [s], kept in the tenure. Throws std::invalid_argument for nonce 0.
+  Decision request(const Request& r, double now = 0.0);
 
   /// The agent `nonce` is gone (its liveliness lost, or it left): the slot it held is free.
   /// nullopt: it held none.
-  std::optional<Loss> holderLost(std::uint64_t nonce);
+  std::optional<Loss> holderLost(std::uint64_t nonce, double now = 0.0);
+
+  /// Every tenure so far, in the order of the grants (a held slot's has released_at < 0).
+  const std::vector<Tenure>& tenures() const { return tenures_; }
 
   /// The nonce of the agent holding UAV `id` (0: free).
   std::uint64_t holder(std::uint32_t id) const { return holder_.at(id - 1); }
@@ -86,6 +101,8 @@ class SlotAuthority {
   std::vector<std::uint64_t> holder_;          ///< [id - 1] nonce of the holder (0: free)
   std::vector<char> join_pending_;             ///< [id - 1] granted while running: joins at the next tick
   std::map<std::uint64_t, std::uint32_t> slot_of_; ///< agent nonce -> UAV id it holds
+  std::vector<Tenure> tenures_;
+  std::vector<std::size_t> open_tenure_;       ///< [id - 1] index in tenures_ of the holder's tenure
 };
 
 } // namespace swarmnet::world
