@@ -132,7 +132,8 @@ struct Shared {
         ws(pp),
         cells(opt.cells),
         filter(opt.filter),
-        process_nonce(newNonce()) {}
+        process_nonce(newNonce()),
+        own(pp, dds::Qos().partition({interest::processPartition(process_nonce)})) {}
   /// Several UAVs in one partition: they share one state writer and one neighbours' reader, and
   /// the process's writes go out in batches (Cyclone's Internal/WriteBatch), flushed once a round:
   /// K states of a tick in one packet instead of K.
@@ -147,9 +148,10 @@ struct Shared {
   dds::WaitSet ws;
   bool cells;  ///< states in per-cell partitions (else all in one)
   bool filter; ///< neighbour states through a content filter around the UAV
-  /// This process (one for all its UAVs): the world writes its UAVs' radio frames in the partition
-  /// named after it (comms radio), so no other process receives them.
+  /// This process (one for all its UAVs): the world writes its slot grants and its UAVs' radio
+  /// frames (comms radio) in the partition named after it, so no other process receives them.
   std::uint64_t process_nonce;
+  dds::Subscriber own; ///< in this process's partition (interest::processPartition)
   /// How the mission says the UAVs hear each other; the readers follow it (setComms).
   std::optional<CommsMode> comms;
   DroppedSamples dropped{log};
@@ -192,10 +194,7 @@ struct Shared {
   /// The radio frames of this process's UAVs (comms radio): its own partition, no filter needed.
   /// No read condition: its samples are taken by a listener (AgentApp::Impl::on_frames).
   struct RadioIn {
-    explicit RadioIn(Shared& s)
-        : sub(s.pp, dds::Qos().partition({interest::radioPartition(s.process_nonce)})),
-          r(sub, s.topics.radio_frame(), qos::state(s.lease)) {}
-    dds::Subscriber sub;
+    explicit RadioIn(Shared& s) : r(s.own, s.topics.radio_frame(), qos::state(s.lease)) {}
     dds::Reader<swarmnet_msg_RadioFrame> r;
   };
   std::unique_ptr<RadioIn> radio;
@@ -932,7 +931,7 @@ struct AgentApp::Impl {
         sh(opt, std::move(l)),
         r_mission(sh.pp, sh.topics.mission(), qos::mission()),
         r_route(sh.pp, sh.topics.route(), qos::route()),
-        r_grant(sh.pp, sh.topics.slot_grant(), qos::grant()),
+        r_grant(sh.own, sh.topics.slot_grant(), qos::grant()), // this process's grants only
         r_picture(sh.pp, sh.topics.picture(), qos::picture()),
         c_mission(r_mission.get()),
         c_route(r_route.get()),

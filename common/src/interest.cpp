@@ -23,7 +23,7 @@ double filterRadius(const BehaviorParams& b, double dt) { return reach(b, dt) + 
 
 double cellSize(double reach) { return 1.5 * reach; }
 
-std::string radioPartition(std::uint64_t process_nonce) {
+std::string processPartition(std::uint64_t process_nonce) {
   char hex[17];
   static const char* digits = "0123456789abcdef";
   for (int i = 15; i >= 0; --i) {
@@ -31,7 +31,7 @@ std::string radioPartition(std::uint64_t process_nonce) {
     process_nonce >>= 4;
   }
   hex[16] = '\0';
-  return std::string("swarmnet.radio.") + hex;
+  return std::string("swarmnet.process.") + hex;
 }
 
 std::string cellPartition(const Cell& c) { return "swarmnet.cell." + std::to_string(c.x) + "." + std::to_string(c.y); }

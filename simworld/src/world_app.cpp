@@ -69,14 +69,29 @@ struct WorldApp::Impl {
     std::uint32_t route_version = 0; ///< route the holder has
     std::uint64_t process = 0;       ///< the holder's agent process: where its radio frames go
   };
-  /// Comms radio: the radio frames of one agent process, in its own partition (RadioFrame.idl).
-  /// Made when the process's first UAV is granted; its one remote reader makes it unicast.
-  struct RadioOut {
-    RadioOut(Impl& w, std::uint64_t process)
-        : pub(w.pp, dds::Qos().partition({interest::radioPartition(process)})),
-          wr(pub, w.topics.radio_frame(), qos::state(w.lease)) {}
+  /// What the world writes to one agent process alone, in its partition (interest::processPartition):
+  /// its slot grants, and under comms radio its UAVs' radio frames. Made at the process's first slot
+  /// request, so that discovery is done before tick 0; the one remote reader of each makes both
+  /// unicast. A grant reaches only the process that asked: with one grant writer for all, every grant
+  /// went to every agent process (at 300 processes, with the grants again after each lapsed lease and
+  /// their repairs, most of the start-up's traffic).
+  struct ProcessOut {
+    ProcessOut(Impl& w, std::uint64_t process)
+        : pub(w.pp, dds::Qos().partition({interest::processPartition(process)})),
+          grant(pub, w.topics.slot_grant(), qos::grant()) {
+      if (w.radioComms()) {
+        frames.emplace(pub, w.topics.radio_frame(), qos::state(w.lease));
+      }
+    }
     dds::Publisher pub;
-    dds::Writer<swarmnet_msg_RadioFrame> wr;
+    dds::Writer<swarmnet_msg_SlotGrant> grant;
+    std::optional<dds::Writer<swarmnet_msg_RadioFrame>> frames; ///< comms radio only
+    void flush() {
+      grant.flush();
+      if (frames) {
+        frames->flush();
+      }
+    }
   };
   struct InjectedFault {
     FaultRecord record;
@@ -98,7 +113,6 @@ struct WorldApp::Impl {
         w_status(pp, topics.status(), qos::status()),
         pub_end(pp, dds::Qos().partition({interest::kRunEndPartition})),
         w_status_end(pub_end, topics.status(), qos::status()),
-        w_grant(pp, topics.slot_grant(), qos::grant()),
         w_picture(pp, topics.picture(), qos::picture()),
         r_route(pp, topics.route(), qos::route()),
         r_cmd(pp, topics.command(), qos::command(lease)),
@@ -140,7 +154,6 @@ struct WorldApp::Impl {
   dds::Writer<swarmnet_msg_SwarmStatus> w_status;
   dds::Publisher pub_end; ///< partition swarmnet.run_end: the status that ends the run, again
   dds::Writer<swarmnet_msg_SwarmStatus> w_status_end;
-  dds::Writer<swarmnet_msg_SlotGrant> w_grant;
   dds::Writer<swarmnet_msg_ThreatPicture> w_picture;
   dds::Reader<swarmnet_msg_Route> r_route;
   dds::Reader<swarmnet_msg_SteeringCommand> r_cmd;
@@ -160,7 +173,7 @@ struct WorldApp::Impl {
   std::vector<std::uint32_t> cmd_route;   ///< [id - 1] the route of the UAV's newest command
   Radio radio;                            ///< comms radio: who hears whom each tick
   std::uint64_t radio_tick = UINT64_MAX;  ///< the tick the radio last decided
-  std::map<std::uint64_t, std::unique_ptr<RadioOut>> radio_out; ///< by agent process
+  std::map<std::uint64_t, std::unique_ptr<ProcessOut>> process_out; ///< by agent process
   std::vector<swarmnet_msg_HeardState> heard_buf;
   CommandTiming timing;
   bool radioComms() const { return scenario.comms == CommsMode::Radio; }
@@ -260,8 +273,9 @@ struct WorldApp::Impl {
     }
   }
 
-  /// Writes a slot decision as a SlotGrant sample (and says why when it is a refusal).
-  void answer(const SlotAuthority::Decision& d) {
+  /// Writes a slot decision as a SlotGrant sample to the agent process that asked (and says why
+  /// when it is a refusal).
+  void answer(const SlotAuthority::Decision& d, std::uint64_t process) {
     swarmnet_msg_SlotGrant g{};
     g.agent_nonce = d.nonce;
     g.run_id = run_id;
@@ -270,7 +284,7 @@ struct WorldApp::Impl {
     g.refusal = toMsg(d.refusal);
     std::string text = d.reason;
     g.reason = const_cast<char*>(text.c_str());
-    w_grant.write(g);
+    processOut(process).grant.write(g);
     if (!d.granted) {
       log->warn("slot request of agent {:#018x} refused: {}", d.nonce, d.reason);
     }
@@ -278,13 +292,13 @@ struct WorldApp::Impl {
 
   /// Slot allocation: the world is the one authority on who flies which UAV (SlotAuthority
   /// decides). Returns the UAV granted (0: refused).
-  std::uint32_t handleRequest(const SlotAuthority::Request& r) {
+  std::uint32_t handleRequest(const SlotAuthority::Request& r, std::uint64_t process) {
     const SlotAuthority::Decision d = slots.request(r, upSeconds());
     // A repeat (the holder's once-a-second heartbeat) is not answered again: the grant it holds is
     // still the newest sample of its key (reliable, transient-local). Answering every heartbeat was
     // N grants a second to every agent process (the grant topic has every agent as a reader).
     if (!(d.granted && d.repeat)) {
-      answer(d);
+      answer(d, process);
     }
     if (d.granted && !d.repeat) {
       log->info("UAV {} granted to agent {:#018x}{}", d.id, d.nonce, d.automatic ? " (auto)" : "");
@@ -345,7 +359,8 @@ struct WorldApp::Impl {
         dropSample("slot request: " + why);
         return;
       }
-      const std::uint32_t id = handleRequest(SlotAuthority::Request{m.agent_nonce, m.requested_id, m.attempt});
+      const std::uint64_t process = m.process_nonce != 0 ? m.process_nonce : m.agent_nonce;
+      const std::uint32_t id = handleRequest(SlotAuthority::Request{m.agent_nonce, m.requested_id, m.attempt}, process);
       if (id != 0 && slots.holder(id) == m.agent_nonce) {
         auto& a = agents[id - 1];
         if (a.nonce != m.agent_nonce && !running) {
@@ -353,10 +368,7 @@ struct WorldApp::Impl {
         }
         a.nonce = m.agent_nonce;
         a.route_version = m.route_version;
-        a.process = m.process_nonce != 0 ? m.process_nonce : m.agent_nonce;
-        if (radioComms()) {
-          radioOut(a.process); // now, not at its first frame: discovery is done before tick 0
-        }
+        a.process = process; // its ProcessOut was made for the answer: discovery is done before tick 0
       }
     });
     r_fault.take([&](const swarmnet_msg_FaultEvent& m, const dds_sample_info_t& info) {
@@ -529,13 +541,12 @@ struct WorldApp::Impl {
   void flush() {
     w_mission.flush();
     w_world.flush();
-    for (auto& [process, out] : radio_out) {
-      out->wr.flush();
+    for (auto& [process, out] : process_out) {
+      out->flush();
     }
     w_hit.flush();
     w_status.flush();
     w_status_end.flush();
-    w_grant.flush();
     w_picture.flush();
   }
   std::optional<Clock::time_point> wall_deadline;
@@ -602,20 +613,20 @@ struct WorldApp::Impl {
       hearTick();
       // Each process's frames are sent as soon as its last one is written: its agents compute
       // while the world writes the others' (K UAVs of a process: one batch, a few packets).
-      RadioOut* batch = nullptr;
+      ProcessOut* batch = nullptr;
       for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
         // The last frames go to every agent that holds a slot, a lost UAV's too: they end its run.
         if (sim.flying(id) || run_finished) {
-          if (RadioOut* out = publishFrame(id); out != nullptr) {
+          if (ProcessOut* out = publishFrame(id); out != nullptr) {
             if (batch != nullptr && out != batch) {
-              batch->wr.flush();
+              batch->frames->flush();
             }
             batch = out;
           }
         }
       }
       if (batch != nullptr) {
-        batch->wr.flush();
+        batch->frames->flush();
       }
     } else {
       updateReach();
@@ -649,12 +660,12 @@ struct WorldApp::Impl {
 
   /// Comms radio: UAV id's frame of this tick (its fix and what it heard) to the process flying it,
   /// written into that process's writer (sent at its flush); the writer, or nullptr when none.
-  RadioOut* publishFrame(std::uint32_t id) {
+  ProcessOut* publishFrame(std::uint32_t id) {
     const std::uint64_t process = agents[id - 1].process;
     if (process == 0 || (!agentUp(id) && !run_finished)) {
       return nullptr; // (the last frame also goes to the newest process that held the slot)
     }
-    RadioOut& out = radioOut(process);
+    ProcessOut& out = processOut(process);
     swarmnet_msg_RadioFrame f{};
     fillFix(f, id);
     heard_buf.clear();
@@ -664,7 +675,7 @@ struct WorldApp::Impl {
     }
     f.heard = {static_cast<uint32_t>(heard_buf.size()), static_cast<uint32_t>(heard_buf.size()), heard_buf.data(), false};
     f.run_finished = run_finished;
-    out.wr.write(f);
+    out.frames->write(f);
     return &out;
 
   }
@@ -687,11 +698,11 @@ struct WorldApp::Impl {
     m.route_version = route ? route->version : 0;
   }
 
-  /// The radio frames' writer of an agent process, made on first use.
-  RadioOut& radioOut(std::uint64_t process) {
-    auto it = radio_out.find(process);
-    if (it == radio_out.end()) {
-      it = radio_out.emplace(process, std::make_unique<RadioOut>(*this, process)).first;
+  /// The writers of an agent process's own partition, made on first use.
+  ProcessOut& processOut(std::uint64_t process) {
+    auto it = process_out.find(process);
+    if (it == process_out.end()) {
+      it = process_out.emplace(process, std::make_unique<ProcessOut>(*this, process)).first;
     }
     return *it->second;
   }
@@ -1141,8 +1152,14 @@ struct WorldApp::Impl {
     publishStatus(swarmnet_msg_RUN_FINISHED, report.success);
     flush();
     // What the reliable writers sent again because a reader missed it: a lossy network shows here.
-    log->info("retransmitted: world states {} bytes, swarm status {} bytes, slot grants {} bytes, mission {} bytes",
-              w_world.retransmittedBytes(), w_status.retransmittedBytes(), w_grant.retransmittedBytes(),
+    std::uint64_t grant_bytes = 0, frame_bytes = 0;
+    for (const auto& [process, out] : process_out) {
+      grant_bytes += out->grant.retransmittedBytes();
+      frame_bytes += out->frames ? out->frames->retransmittedBytes() : 0;
+    }
+    log->info("retransmitted: world states {} bytes, swarm status {} bytes, slot grants {} bytes, radio frames {} bytes, "
+              "mission {} bytes",
+              w_world.retransmittedBytes(), w_status.retransmittedBytes(), grant_bytes, frame_bytes,
               w_mission.retransmittedBytes());
     log->info("mission {} ({}): {}/{} arrived, {} lost, {} threat entries, {} collisions, {:.2f} s simulated in {:.2f} s wall "
               "({:.2f} s in all)",

@@ -578,7 +578,7 @@ TEST_CASE("comms radio: rogue radio frames are dropped by the agents with a warn
   Rogue rogue(domain.id());
   const std::uint64_t run_id = rogue.join(*swarm, launcher_log);
   dds::Topic<swarmnet_msg_RadioFrame> t_frame(rogue.pp, qos::state());
-  dds::Publisher p_frame(rogue.pp, dds::Qos().partition({"swarmnet.radio.*"}));
+  dds::Publisher p_frame(rogue.pp, dds::Qos().partition({"swarmnet.process.*"}));
   dds::Writer<swarmnet_msg_RadioFrame> w_frame(p_frame, t_frame, qos::state());
   const auto start = Clock::now();
   auto next = start;

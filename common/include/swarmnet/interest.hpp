@@ -59,9 +59,10 @@ std::string cellPartition(const Cell& c);
 /// The DDS partition of the world's states of the UAVs: one writer, batched, each agent process
 /// reading its own UAVs' states through a content filter on the id.
 inline const char* kWorldPartition = "swarmnet.world";
-/// The DDS partition of one agent process's radio frames (idl/RadioFrame.idl):
-/// "swarmnet.radio.<nonce as 16 lower-case hex digits>".
-std::string radioPartition(std::uint64_t process_nonce);
+/// The DDS partition of one agent process (its SlotRequest's process_nonce): what the world writes
+/// to that process alone, its UAVs' radio frames (idl/RadioFrame.idl) and its slot grants
+/// (idl/Slot.idl): "swarmnet.process.<nonce as 16 lower-case hex digits>".
+std::string processPartition(std::uint64_t process_nonce);
 /// The DDS partition of the status that ends a run, a copy of the last swarm status, for the
 /// readers that need no other (the planner). The world writes a status every tick in the default
 /// partition for monitors; without this partition the planner would receive each of them (a content
