@@ -9,10 +9,15 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${SWARMNET_BUILD_DIR:-$root/build}
-"$root/scripts/setup.sh"
+"$root/scripts/setup.sh" --tests
 # shellcheck source=lib.sh
 source "$root/scripts/lib.sh"
 echo "test: building in $build"
+# A tree configured by the run set (scripts/paper.sh: no Catch2, no Fast DDS) is configured again
+# now that the test set is installed: the tests and the interop reader come in.
+if [ -f "$build/CMakeCache.txt" ] && [ ! -d "$build/tests" ]; then
+  cmake "$build" >/dev/null
+fi
 swarmnet_build "$build"
 cd "$build"
 ctest --output-on-failure --timeout 600 -j "$(nproc)" "$@"

@@ -2,12 +2,13 @@
 # Label "sanitize": the ones scripts/test.sh runs again in the ASan+UBSan build tree.
 
 # catch_discover_tests(PROPERTIES LABELS "a;b") loses the list: set the labels and timeout on the
-# discovered tests afterwards, from a file CTest includes once discovery has run.
+# discovered tests afterwards, from a file CTest includes once discovery has run. Exit code 77 is
+# "skipped" (harness.hpp skipTest: a tool the test needs is missing here).
 function(swarmnet_integration_tests target labels timeout)
   catch_discover_tests(${target} TEST_LIST ${target}_TESTS)
   set(props "${CMAKE_CURRENT_BINARY_DIR}/${target}_props.cmake")
   file(WRITE "${props}"
-    "foreach(t IN LISTS ${target}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\" TIMEOUT ${timeout})\nendforeach()\n")
+    "foreach(t IN LISTS ${target}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\" TIMEOUT ${timeout} SKIP_RETURN_CODE 77)\nendforeach()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${props}")
 endfunction()
 add_library(swarmnet_harness STATIC harness.cpp)

@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <spawn.h>
 #include <thread>
 #include <cstdio>
@@ -45,6 +46,12 @@ DomainLease::~DomainLease() {
   if (fd_ >= 0) {
     ::close(fd_);
   }
+}
+
+void skipTest(const std::string& why) {
+  std::fprintf(stdout, "SKIPPED: %s\n", why.c_str());
+  std::fflush(stdout);
+  std::exit(kSkipped);
 }
 
 std::string freshDir(const std::string& name) {

@@ -24,6 +24,14 @@ class DomainLease {
   int fd_ = -1;
 };
 
+/// The exit code CTest takes for "skipped" (SKIP_RETURN_CODE on every integration test).
+constexpr int kSkipped = 77;
+/// The test cannot run on this machine (a tool or a privilege it needs is missing): prints
+/// "SKIPPED: why" and ends the test process with kSkipped, so CTest reports the test as skipped, not
+/// passed. Call it before the test starts anything. (CTest runs one test case a process; run by hand,
+/// the binary stops at the first test case that skips.)
+[[noreturn]] void skipTest(const std::string& why);
+
 /// A fresh, empty folder under the build tree's test-output/ for one test.
 std::string freshDir(const std::string& name);
 

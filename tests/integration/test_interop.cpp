@@ -29,13 +29,12 @@ const std::string kReader = SWARMNET_BUILD_DIR "/bin/swarm-interop-fastdds";
 /// the tolerance is only for the last bit of a text conversion.
 constexpr double kTol = 1e-9;
 
-bool readerBuilt() {
-  if (std::filesystem::exists(kReader)) {
-    return true;
+/// Skips the test (reported skipped to CTest) when the Fast DDS reader is not built.
+void needReader() {
+  if (!std::filesystem::exists(kReader)) {
+    skipTest(kReader + " is not built: Fast DDS (libfastrtps-dev, libfastcdr-dev) or fastddsgen is missing "
+             "(scripts/setup.sh --tests installs them; then a new cmake run)");
   }
-  WARN("SKIPPED: " << kReader << " is not built: Fast DDS (libfastrtps-dev, libfastcdr-dev) or fastddsgen "
-                   "is missing (scripts/setup.sh installs them)");
-  return false;
 }
 
 /// The decoded samples, by topic, in arrival order.
@@ -173,9 +172,7 @@ TEST_CASE("every topic type is written as XCDR1 and read as XCDR1 or XCDR2 (Cycl
 
 TEST_CASE("a Fast DDS reader decodes the mission, the route, every UAV's state and the status of a realtime run",
           "[interop]") {
-  if (!readerBuilt()) {
-    return;
-  }
+  needReader();
   DomainLease domain;
   const auto dir = freshDir("interop-fastdds");
   const auto jsonl = dir + "/fastdds.jsonl";
@@ -272,9 +269,7 @@ TEST_CASE("a Fast DDS reader decodes the mission, the route, every UAV's state a
 
 TEST_CASE("swarm-interop-fastdds: bad options get a clear error and exit 2, and with no run it exits 1 at the timeout",
           "[interop][fault]") {
-  if (!readerBuilt()) {
-    return;
-  }
+  needReader();
   DomainLease domain;
   const auto dir = freshDir("interop-options");
   const std::string bin = "'" + kReader + "'";

@@ -210,8 +210,7 @@ TEST_CASE("access control: an agent's identity may write its own topics, not the
 
 TEST_CASE("the wire carries no plaintext of a secure run (tcpdump on loopback)", "[security][wire]") {
   if (geteuid() != 0 || run("command -v tcpdump").exit_code != 0) {
-    WARN("skipped: capturing packets needs root and tcpdump (scripts/setup.sh installs it)");
-    return;
+    skipTest("capturing packets needs root and tcpdump (scripts/setup.sh --tests installs it)");
   }
   DomainLease domain;
   const auto dir = freshDir("security-wire");

@@ -1,6 +1,6 @@
 // swarm-view in a real browser (headless Chromium): the live page of a realtime paper run, the
 // replay of finished runs with the time slider, and requests that must not harm the view or the run.
-// The tests skip with a message where Chromium is absent (scripts/setup.sh installs it).
+// The tests are reported skipped where Chromium is absent (scripts/setup.sh --tests installs it).
 #include "browser.hpp"
 #include "harness.hpp"
 #include "loopback_client.hpp"
@@ -94,8 +94,7 @@ std::string statusLine(int port, const std::string& request) {
 TEST_CASE("the live view draws the realtime paper run as it flies, and bad clients do not harm it", "[view]") {
   const std::string chromium = Browser::find();
   if (chromium.empty()) {
-    WARN("skipped: no Chromium (scripts/setup.sh installs the chromium package; or set SWARMNET_CHROMIUM)");
-    return;
+    skipTest("no Chromium (scripts/setup.sh --tests installs the chromium package; or set SWARMNET_CHROMIUM)");
   }
   DomainLease domain;
   const std::string out = freshDir("view_live");
@@ -175,8 +174,7 @@ TEST_CASE("the live view draws the realtime paper run as it flies, and bad clien
 TEST_CASE("the live view marks a UAV whose agent was killed as lost, where it was last", "[view][fault]") {
   const std::string chromium = Browser::find();
   if (chromium.empty()) {
-    WARN("skipped: no Chromium (scripts/setup.sh installs the chromium package; or set SWARMNET_CHROMIUM)");
-    return;
+    skipTest("no Chromium (scripts/setup.sh --tests installs the chromium package; or set SWARMNET_CHROMIUM)");
   }
   DomainLease domain;
   const std::string out = freshDir("view_lost");
@@ -249,8 +247,7 @@ TEST_CASE("under DDS Security the view reads the run with the monitor's identity
 TEST_CASE("the replay serves a finished run with a time slider, pop-up threat included", "[view]") {
   const std::string chromium = Browser::find();
   if (chromium.empty()) {
-    WARN("skipped: no Chromium (scripts/setup.sh installs the chromium package; or set SWARMNET_CHROMIUM)");
-    return;
+    skipTest("no Chromium (scripts/setup.sh --tests installs the chromium package; or set SWARMNET_CHROMIUM)");
   }
   DomainLease domain;
   const std::string out = freshDir("view_replay");
