@@ -4,11 +4,16 @@
 # catch_discover_tests(PROPERTIES LABELS "a;b") loses the list: set the labels and timeout on the
 # discovered tests afterwards, from a file CTest includes once discovery has run. Exit code 77 is
 # "skipped" (harness.hpp skipTest: a tool the test needs is missing here).
+# swarmnet_integration_tests(TARGET LABELS TIMEOUT [SERIAL]): SERIAL: every test of TARGET runs alone.
 function(swarmnet_integration_tests target labels timeout)
   catch_discover_tests(${target} TEST_LIST ${target}_TESTS)
   set(props "${CMAKE_CURRENT_BINARY_DIR}/${target}_props.cmake")
+  set(serial "")
+  if("SERIAL" IN_LIST ARGN)
+    set(serial " RUN_SERIAL TRUE")
+  endif()
   file(WRITE "${props}"
-    "foreach(t IN LISTS ${target}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\" TIMEOUT ${timeout} SKIP_RETURN_CODE 77)\nendforeach()\n")
+    "foreach(t IN LISTS ${target}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\" TIMEOUT ${timeout} SKIP_RETURN_CODE 77${serial})\nendforeach()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${props}")
 endfunction()
 add_library(swarmnet_harness STATIC harness.cpp)
@@ -55,10 +60,7 @@ swarmnet_integration_tests(integration_faults "integration;fault;sanitize" 600)
 add_executable(integration_storm test_storm.cpp)
 target_link_libraries(integration_storm PRIVATE swarmnet_harness swarmnet_catch_main)
 add_dependencies(integration_storm swarm-world swarm-planner swarm-agent swarm-fault swarm-scenario)
-swarmnet_integration_tests(integration_storm "integration;fault" 600)
-set(storm_serial "${CMAKE_CURRENT_BINARY_DIR}/integration_storm_serial.cmake")
-file(WRITE "${storm_serial}" "foreach(t IN LISTS integration_storm_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES RUN_SERIAL TRUE)\nendforeach()\n")
-set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${storm_serial}")
+swarmnet_integration_tests(integration_storm "integration;fault" 600 SERIAL)
 
 # scripts/campaign.sh: generated scenarios (swarm-scenario) flown one by one, collected by swarm-campaign.
 add_executable(integration_campaign test_campaign.cpp)
