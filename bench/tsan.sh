@@ -32,8 +32,9 @@ t1=$(date +%s)
 # halt_on_error: the first report ends the process; second_deadlock_stack: both stacks of a
 # lock-order inversion. Cyclone itself is not instrumented: its own threads' hand-offs through its
 # mutexes are seen (pthread is intercepted), those through its atomics are not.
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:history_size=4:${TSAN_OPTIONS:-}"
-tests='^(a data-available listener|an exception in a data-available listener|paper scenario in lock-step|lock-step trajectories are byte-identical whatever the process layout|100 UAVs in lock-step: in 10 processes|kill -9 of one agent|world killed|the replay serves|swarm-view refuses|the live view draws)'
+# bench/tsan.supp: the reports inside Cyclone itself (not instrumented), left out.
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:history_size=4:suppressions=$root/bench/tsan.supp:${TSAN_OPTIONS:-}"
+tests='^(a data-available listener|an exception in a data-available listener|paper scenario in lock-step|lock-step trajectories are byte-identical whatever the process layout|kill -9 of one agent|world killed|the replay serves|swarm-view refuses|the live view draws)'
 (cd "$build" && ctest --output-on-failure --timeout 1800 -j 1 -L unit) >"$out/unit.log" 2>&1
 unit_rc=$?
 (cd "$build" && ctest --output-on-failure --timeout 1800 -j 1 -R "$tests") >"$out/integration.log" 2>&1

@@ -1179,7 +1179,7 @@ struct AgentApp::Impl {
   }
 
   int run(ShutdownSignal& shutdown) {
-    shutdown.onSignal([this](int) {
+    const auto hook = shutdown.onSignal([this](int) {
       try {
         sh.g_stop.set(true);
       } catch (...) {

@@ -29,12 +29,18 @@ ShutdownSignal::~ShutdownSignal() {
   }
 }
 
-void ShutdownSignal::onSignal(std::function<void(int)> callback) {
+ShutdownSignal::Hook ShutdownSignal::onSignal(std::function<void(int)> callback) {
   std::lock_guard<std::mutex> lock(mutex_);
   callback_ = std::move(callback);
   if (signal_.load() != 0 && callback_) {
     callback_(signal_.load());
   }
+  return Hook(*this);
+}
+
+void ShutdownSignal::clear() {
+  std::lock_guard<std::mutex> lock(mutex_); // a callback running now ends first
+  callback_ = nullptr;
 }
 
 void ShutdownSignal::run() {

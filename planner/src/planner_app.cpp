@@ -132,7 +132,7 @@ struct PlannerApp::Impl {
   }
 
   int run(ShutdownSignal& shutdown) {
-    shutdown.onSignal([this](int) {
+    const auto hook = shutdown.onSignal([this](int) {
       try {
         g_stop.set(true);
       } catch (...) {

@@ -49,7 +49,7 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
   dds::WaitSet ws(pp);
   ws.attach(c_status.get(), 1);
   ws.attach(g_stop.get(), 2);
-  shutdown.onSignal([&](int) {
+  const auto hook = shutdown.onSignal([&](int) {
     try {
       g_stop.set(true);
     } catch (...) {

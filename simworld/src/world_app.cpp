@@ -1048,7 +1048,7 @@ struct WorldApp::Impl {
     held = &lock;
     on_commands.emplace(r_cmd.get(), mu, [this] { takeCommands(); },
                         [this](const std::exception& e) { log->error("taking the commands: {}", e.what()); });
-    shutdown.onSignal([this](int) {
+    const auto hook = shutdown.onSignal([this](int) {
       try {
         g_stop.set(true);
       } catch (...) {

@@ -305,7 +305,7 @@ struct ViewApp::Impl {
 
   int runLive(ShutdownSignal& shutdown) {
     Bus& b = *bus;
-    shutdown.onSignal([&b](int) { b.g_stop.set(true); });
+    const auto hook = shutdown.onSignal([&b](int) { b.g_stop.set(true); });
     std::thread web([this] { server.run(); });
     for (;;) {
       (void)b.ws.wait(DDS_MSECS(100)); // data or the stop; on a timeout too, a quiet tick is flushed
@@ -323,7 +323,7 @@ struct ViewApp::Impl {
   }
 
   int runReplay(ShutdownSignal& shutdown) {
-    shutdown.onSignal([this](int) { server.stop(); });
+    const auto hook = shutdown.onSignal([this](int) { server.stop(); });
     server.run();
     return 0;
   }

@@ -17,12 +17,35 @@ class ShutdownSignal {
   ShutdownSignal(const ShutdownSignal&) = delete;
   ShutdownSignal& operator=(const ShutdownSignal&) = delete;
 
-  /// `callback` runs on the watcher thread at the signal (at once if one came already).
-  void onSignal(std::function<void(int)> callback);
+  /// Ends a callback's registration when it goes: once ~Hook has returned, the callback neither
+  /// runs nor is running. Keep it no longer than what the callback touches (an app's run()): a
+  /// signal after the app is gone (the launcher's TERM as an agent exits) would otherwise run the
+  /// callback on a destroyed app (ThreadSanitizer found it, bench/tsan.sh).
+  class Hook {
+   public:
+    explicit Hook(ShutdownSignal& s) : s_(&s) {}
+    Hook(Hook&& o) noexcept : s_(o.s_) { o.s_ = nullptr; }
+    Hook(const Hook&) = delete;
+    Hook& operator=(const Hook&) = delete;
+    Hook& operator=(Hook&&) = delete;
+    ~Hook() {
+      if (s_ != nullptr) {
+        s_->clear();
+      }
+    }
+
+   private:
+    ShutdownSignal* s_;
+  };
+
+  /// `callback` runs on the watcher thread at the signal (at once if one came already), until the
+  /// returned Hook goes. One callback at a time: a new one replaces the last.
+  [[nodiscard]] Hook onSignal(std::function<void(int)> callback);
   bool requested() const { return signal_.load() != 0; }
   int signal() const { return signal_.load(); }
 
  private:
+  void clear();
   void run();
   std::atomic<int> signal_{0};
   std::atomic<bool> stop_{false};
