@@ -34,6 +34,8 @@ t1=$(date +%s)
 # mutexes are seen (pthread is intercepted), those through its atomics are not.
 # bench/tsan.supp: the reports inside Cyclone itself (not instrumented), left out.
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:history_size=4:suppressions=$root/bench/tsan.supp:${TSAN_OPTIONS:-}"
+# Reports are gathered from the tests' logs below: the logs of an earlier run must not count.
+rm -rf "$build/test-output"
 tests='^(a data-available listener|an exception in a data-available listener|paper scenario in lock-step|lock-step trajectories are byte-identical whatever the process layout|kill -9 of one agent|world killed|the replay serves|swarm-view refuses|the live view draws)'
 (cd "$build" && ctest --output-on-failure --timeout 1800 -j 1 -L unit) >"$out/unit.log" 2>&1
 unit_rc=$?

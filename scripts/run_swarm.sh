@@ -479,9 +479,11 @@ for f in "$out"/pids/*.*.pid; do
       "$n" "$p" >>"$out/logs/processes.jsonl"
   fi
 done
-{ echo "["; sed '$!s/$/,/' "$out/logs/processes.jsonl" 2>/dev/null | sed 's/^/  /'; echo "]"; } >"$out/processes.json"
+# jsonl_array IN OUT: the JSON lines of IN as one JSON array in OUT.
+jsonl_array() { { echo "["; sed '$!s/$/,/' "$1" 2>/dev/null | sed 's/^/  /'; echo "]"; } >"$2"; }
+jsonl_array "$out/logs/processes.jsonl" "$out/processes.json"
 if [ -n "$storm" ]; then
-  { echo "["; sed '$!s/$/,/' "$out/logs/storm.jsonl" 2>/dev/null | sed 's/^/  /'; echo "]"; } >"$out/storm.json"
+  jsonl_array "$out/logs/storm.jsonl" "$out/storm.json"
   echo "swarm: storm: $(grep -c . "$out/logs/storm.jsonl" 2>/dev/null || echo 0) agents killed and started again ($out/storm.json)"
 fi
 trap - EXIT

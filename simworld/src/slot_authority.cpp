@@ -103,7 +103,7 @@ std::optional<SlotAuthority::Loss> SlotAuthority::holderLost(std::uint64_t nonce
   }
   holder_[id - 1] = 0;
   join_pending_[id - 1] = 0;
-  tenures_[open_tenure_[id - 1]].released_at = now;
+  tenures_[open_tenure_[id - 1]].released_s = now;
   Loss l;
   l.id = id;
   l.was_flying = running_ && sim_.flying(id);

@@ -1130,9 +1130,7 @@ struct WorldApp::Impl {
       report.faults.push_back(rec);
     }
     report.dropped_samples = dropped.count();
-    for (const auto& t : slots.tenures()) {
-      report.slots.push_back(SlotRecord{t.id, t.nonce, t.granted_at, t.released_at});
-    }
+    report.slots = slots.tenures();
     fillComms(report.comms);
     report.routes = routes;
     for (const auto& r : replans) {

@@ -61,15 +61,15 @@ void checkState(const SlotAuthority& slots, const SimWorld& sim, const Model& mo
   std::vector<double> last_end(n, -1.0);
   for (const auto& t : slots.tenures()) {
     expect(t.id >= 1 && t.id <= n, "tenure id in 1..N");
-    expect(t.granted_at <= now, "tenure granted in the past");
-    expect(t.granted_at >= last_end[t.id - 1], "tenures of one UAV do not overlap", std::to_string(t.id));
+    expect(t.granted_s <= now, "tenure granted in the past");
+    expect(t.granted_s >= last_end[t.id - 1], "tenures of one UAV do not overlap", std::to_string(t.id));
     expect(open[t.id - 1] == 0, "a tenure opens only after the last one of its UAV closed", std::to_string(t.id));
-    if (t.released_at < 0.0) {
+    if (t.released_s < 0.0) {
       ++open[t.id - 1];
-      expect(slots.holder(t.id) == t.nonce, "the open tenure is the holder's", std::to_string(t.id));
+      expect(slots.holder(t.id) == t.agent_nonce, "the open tenure is the holder's", std::to_string(t.id));
     } else {
-      expect(t.released_at >= t.granted_at, "released after granted");
-      last_end[t.id - 1] = t.released_at;
+      expect(t.released_s >= t.granted_s, "released after granted");
+      last_end[t.id - 1] = t.released_s;
     }
   }
   std::size_t held = 0;

@@ -233,9 +233,9 @@ TEST_CASE("slot authority: every tenure is kept with its times; nonce 0 is no ag
   REQUIRE(f.slots.request(Request{0x33, 2, 0}, 6.0).granted);     // the restarted agent
   const auto& t = f.slots.tenures();
   REQUIRE(t.size() == 3);
-  CHECK((t[0].id == 2 && t[0].nonce == 0x11 && t[0].granted_at == 1.5 && t[0].released_at == 4.25));
-  CHECK((t[1].id == 1 && t[1].nonce == 0x22 && t[1].granted_at == 2.0 && t[1].released_at < 0.0));
-  CHECK((t[2].id == 2 && t[2].nonce == 0x33 && t[2].granted_at == 6.0 && t[2].released_at < 0.0));
+  CHECK((t[0].id == 2 && t[0].agent_nonce == 0x11 && t[0].granted_s == 1.5 && t[0].released_s == 4.25));
+  CHECK((t[1].id == 1 && t[1].agent_nonce == 0x22 && t[1].granted_s == 2.0 && t[1].released_s < 0.0));
+  CHECK((t[2].id == 2 && t[2].agent_nonce == 0x33 && t[2].granted_s == 6.0 && t[2].released_s < 0.0));
 
   // Nonce 0 marks a free slot: a request with it would make a held slot look free.
   CHECK_THROWS_AS(f.slots.request(Request{0, 3, 0}, 7.0), std::invalid_argument);

@@ -65,12 +65,12 @@ struct FaultRecord {
   std::string outcome;
 };
 
-/// One agent's hold on one UAV slot, as the world granted it (SlotAuthority::Tenure).
+/// One agent's hold on one UAV slot, as the world granted it (SlotAuthority keeps them: its Tenure).
 struct SlotRecord {
   std::uint32_t id = 0;              ///< the UAV
   std::uint64_t agent_nonce = 0;     ///< the agent (JSON: 16 hex digits, as the agents' logs write it)
-  double granted_s = 0.0;            ///< [s] wall time since the world came up
-  double released_s = -1.0;          ///< [s] when its holder was lost or left (< 0: held at the end, JSON null)
+  double granted_s = 0.0;            ///< [s] at the grant (the world: wall time since it came up)
+  double released_s = -1.0;          ///< [s] when its holder was lost or left (< 0: held, JSON null)
 };
 
 /// The planned swarm route.

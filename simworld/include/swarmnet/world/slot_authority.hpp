@@ -50,13 +50,9 @@ class SlotAuthority {
     bool automatic = false;   ///< granted: the agent asked for any free slot (id 0)
   };
 
-  /// One agent's hold on one UAV: from its grant to the loss of its holder (report.json `slots`).
-  struct Tenure {
-    std::uint32_t id = 0;
-    std::uint64_t nonce = 0;
-    double granted_at = 0.0;   ///< [s] the caller's clock at the grant
-    double released_at = -1.0; ///< [s] at holderLost (< 0: still held)
-  };
+  /// One agent's hold on one UAV, from its grant to the loss of its holder: the report's record
+  /// (report.json `slots`); its times are the caller's clock (`now` below).
+  using Tenure = SlotRecord;
 
   /// The agent that held a slot is gone.
   struct Loss {
@@ -79,7 +75,7 @@ class SlotAuthority {
   /// nullopt: it held none.
   std::optional<Loss> holderLost(std::uint64_t nonce, double now = 0.0);
 
-  /// Every tenure so far, in the order of the grants (a held slot's has released_at < 0).
+  /// Every tenure so far, in the order of the grants (a held slot's has released_s < 0).
   const std::vector<Tenure>& tenures() const { return tenures_; }
 
   /// The nonce of the agent holding UAV `id` (0: free).
