@@ -168,6 +168,7 @@ struct WorldApp::Impl {
   std::uint64_t run_id;
   std::vector<AgentView> agents;
   std::vector<std::int64_t> cmd_tick;
+  std::uint64_t late_commands = 0; ///< report.json commands.late
   std::vector<std::string> loss_reason; ///< per UAV: why it is lost or absent (the report's loss_reason)
   std::vector<std::uint32_t> cmd_picture; ///< [id - 1] the picture of the UAV's newest command
   std::vector<std::uint32_t> cmd_route;   ///< [id - 1] the route of the UAV's newest command
@@ -418,10 +419,13 @@ struct WorldApp::Impl {
       }
       const auto tick = static_cast<std::int64_t>(c.tick);
       const bool lockstep = scenario.clock == ClockMode::Lockstep;
-      if (tick > static_cast<std::int64_t>(sim.tick()) || (lockstep && tick < static_cast<std::int64_t>(sim.tick())) ||
-          tick < cmd_tick[c.id - 1]) {
+      if (tick > static_cast<std::int64_t>(sim.tick())) { // no agent can answer a frame not yet sent
         dropSample("command of UAV " + std::to_string(c.id) + " for tick " + std::to_string(c.tick) + " at tick " +
                    std::to_string(sim.tick()));
+        return;
+      }
+      if ((lockstep && tick < static_cast<std::int64_t>(sim.tick())) || tick < cmd_tick[c.id - 1]) {
+        ++late_commands; // a repeat answering a re-offered frame, or overtaken: well-formed, and too late
         return;
       }
       sim.setCommand(c.id, {c.ax, c.ay});
@@ -752,6 +756,7 @@ struct WorldApp::Impl {
     }
     const Radio::Stats& st = radio.stats();
     c.applied = timing.age().count();
+    c.late = late_commands;
     c.age_median = timing.age().quantile(0.5);
     c.age_p99 = timing.age().quantile(0.99);
     c.age_max = timing.age().max();

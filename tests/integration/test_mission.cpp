@@ -441,8 +441,6 @@ TEST_CASE("lock-step trajectories are byte-identical whatever the process layout
     std::string scenario;
     std::string options;
     std::string first_log; ///< the log of the process that flies UAV 1
-    bool clean = true;     ///< no sample dropped (with --cells, stalls after cell changes make the
-                           ///< world drop late repeats of commands it already has)
   };
   const std::string paper = std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper;
   // Both comms: radio (the default: the world hands each UAV what a perfect radio heard) and
@@ -451,14 +449,11 @@ TEST_CASE("lock-step trajectories are byte-identical whatever the process layout
                           Layout{paper, "--agents-per-process 10", "agent-1-10.log"},
                           Layout{paper, "--comms direct", "agent-1.log"},
                           Layout{paper, "--comms direct --agents-per-process 3", "agent-1-3.log"},
-                          Layout{paper, "--comms direct --cells", "agent-1.log", false},
+                          Layout{paper, "--comms direct --cells", "agent-1.log"},
                           Layout{generated, "--agents-per-process 7", "agent-1-7.log"},
                           Layout{generated, "--comms direct --agents-per-process 7", "agent-1-7.log"},
                           Layout{generated, "--agents-per-process 30", "agent-1-30.log"},
-                          // 30 processes of one UAV, each reading the others' states: on a loaded
-                          // host tick 0 may stall past the world's 1 s re-offer, and a late repeat
-                          // of a command is dropped; the flight is the same.
-                          Layout{generated, "--comms direct", "agent-1.log", false}}) {
+                          Layout{generated, "--comms direct", "agent-1.log"}}) {
     INFO(l.scenario << " " << l.options);
     const auto dds = dir + "/dds";
     const auto sim = dir + "/sim";
@@ -473,9 +468,11 @@ TEST_CASE("lock-step trajectories are byte-identical whatever the process layout
     CHECK(csvRows(a) > 100);
     CHECK(a == readFile(sim + "/trajectories.csv"));
     const auto r = readJson(dds + "/report.json");
-    if (l.clean) {
-      CHECK(r["dropped_samples"] == 0);
-    }
+    // On a loaded host a tick may stall past the world's 1 s re-offer, and an agent answers the
+    // frame again: the repeat that comes after the tick is counted late (commands.late), never a
+    // bad sample, and the flight is the same.
+    CHECK(r["dropped_samples"] == 0);
+    CHECK(r["commands"]["late"].get<std::uint64_t>() <= r["commands"]["applied"].get<std::uint64_t>());
     const bool direct = l.options.find("--comms direct") != std::string::npos;
     CHECK(r["radio"]["comms"] == (direct ? "direct" : "radio"));
     CHECK(r["commands"]["age_ticks"]["max"] == 0); // lock-step: every command answers its own tick

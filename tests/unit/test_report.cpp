@@ -72,6 +72,7 @@ RunReport sampleReport() {
   r.comms.age_p99 = 1;
   r.comms.age_max = 2;
   r.comms.stale_max = 4;
+  r.comms.late = 3;
   r.success = false;
   r.end_reason = "time_limit";
   r.warnings = {"U1 starts inside T1"};
@@ -387,6 +388,7 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
   CHECK(radio["loss_rate"].get<double>() == 0.097);
   const json& cmd = j["commands"];
   CHECK(cmd["applied"] == 500);
+  CHECK(cmd["late"] == 3);
   CHECK(cmd["age_ticks"]["median"] == 0);
   CHECK(cmd["age_ticks"]["p99"] == 1);
   CHECK(cmd["age_ticks"]["max"] == 2);

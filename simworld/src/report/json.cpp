@@ -290,6 +290,7 @@ std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
   j["radio"] = std::move(radio);
   Json commands = Json::object();
   commands["applied"] = c.applied;
+  commands["late"] = c.late;
   commands["age_ticks"] = Json{{"median", c.age_median}, {"p99", c.age_p99}, {"max", c.age_max}};
   commands["ticks_without_fresh"] = Json{{"median", c.stale_median}, {"p99", c.stale_p99}, {"max", c.stale_max}};
   j["commands"] = std::move(commands);

@@ -150,6 +150,10 @@ struct CommsRecord {
   std::uint64_t applied = 0;
   std::uint64_t age_median = 0, age_p99 = 0, age_max = 0;
   std::uint64_t stale_median = 0, stale_p99 = 0, stale_max = 0;
+  /// Well-formed commands that came after the world had moved past their tick (in lock-step, a
+  /// repeat answering a frame the world offered again; in realtime, one overtaken by a newer):
+  /// discarded, and no bad sample.
+  std::uint64_t late = 0;
 };
 
 struct RunReport {
@@ -232,7 +236,7 @@ struct SceneGeometry {
 ///   dropped_samples,
 ///   radio {comms, model, range, loss, latency_ticks, seed, hold_ticks, path_loss_exponent, shadowing_db,
 ///          offered, heard, lost, late_dropped, obstacles, loss_rate} (the counts null under comms direct),
-///   commands {applied, age_ticks {median, p99, max}, ticks_without_fresh {median, p99, max}},
+///   commands {applied, late, age_ticks {median, p99, max}, ticks_without_fresh {median, p99, max}},
 ///   success, end_reason, warnings [string...].
 /// Null: an empty metric series' min/mean/final, an infinite min_separation or
 /// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected /
