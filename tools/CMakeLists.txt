@@ -6,7 +6,7 @@ target_include_directories(swarmnet_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(swarmnet_offline PUBLIC swarmnet_world_core swarmnet_agent_core swarmnet_planner_core)
 
 add_executable(swarm-sim src/sim_main.cpp)
-target_link_libraries(swarm-sim PRIVATE swarmnet_offline swarmnet_dds Boost::program_options)
+target_link_libraries(swarm-sim PRIVATE swarmnet_offline Boost::program_options)
 
 # swarm-scenario: the seeded scenario generator. Its default settings are scenarios/paper2012.yaml,
 # embedded at configure time (re-run when the file changes).
@@ -24,7 +24,7 @@ target_include_directories(swarmnet_scenario_gen PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(swarmnet_scenario_gen PUBLIC swarmnet_core swarmnet_planner_core PRIVATE swarmnet_offline yaml-cpp) # offline: --popups flies the field
 
 add_executable(swarm-scenario src/scenario_main.cpp)
-target_link_libraries(swarm-scenario PRIVATE swarmnet_scenario_gen swarmnet_dds Boost::program_options) # swarmnet_dds: cli.hpp's headers
+target_link_libraries(swarm-scenario PRIVATE swarmnet_scenario_gen Boost::program_options)
 
 # swarm-campaign: collects a campaign's run folders (scripts/campaign.sh) into campaign.json/.md/.svg.
 add_library(swarmnet_campaign STATIC src/campaign.cpp)
@@ -32,5 +32,5 @@ target_include_directories(swarmnet_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(swarmnet_campaign PUBLIC swarmnet_core PRIVATE swarmnet_world_core nlohmann_json::nlohmann_json)
 
 add_executable(swarm-campaign src/campaign_main.cpp)
-target_link_libraries(swarm-campaign PRIVATE swarmnet_campaign swarmnet_dds Boost::program_options) # swarmnet_dds: cli.hpp's headers
+target_link_libraries(swarm-campaign PRIVATE swarmnet_campaign Boost::program_options)
 add_subdirectory(interop)

@@ -1,6 +1,6 @@
 // swarm-agent: one UAV of the swarm (or several in one process with --ids).
 #include "swarmnet/agent/agent_app.hpp"
-#include "swarmnet/cli.hpp"
+#include "swarmnet/dds_cli.hpp"
 #include "swarmnet/logging.hpp"
 #include "swarmnet/shutdown.hpp"
 

@@ -1,6 +1,6 @@
 // swarm-planner: the top level. Plans the swarm route from the mission (or, with --plan-only,
 // from a scenario file with no DDS at all) and publishes it; --sweep-k lists the trade-off front.
-#include "swarmnet/cli.hpp"
+#include "swarmnet/dds_cli.hpp"
 #include "swarmnet/logging.hpp"
 #include "swarmnet/planner/planner_app.hpp"
 #include "swarmnet/planner/route_planner.hpp"

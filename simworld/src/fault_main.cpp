@@ -3,7 +3,7 @@
 // (or to the PID in --pid-file) if one is given. Used by scripts/run_swarm.sh --kill/--restart.
 // --now tells the world at once (the launcher's word that an agent crashed: --kind crash);
 // --no-event signals without telling the world (a crash staged by a test).
-#include "swarmnet/cli.hpp"
+#include "swarmnet/dds_cli.hpp"
 #include "swarmnet/logging.hpp"
 #include "swarmnet/qos.hpp"
 #include "swarmnet/shutdown.hpp"

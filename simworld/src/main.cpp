@@ -1,5 +1,5 @@
 // swarm-world: loads the scenario, publishes the mission, integrates the UAVs, reports the run.
-#include "swarmnet/cli.hpp"
+#include "swarmnet/dds_cli.hpp"
 
 #include <cmath>
 #include "swarmnet/logging.hpp"

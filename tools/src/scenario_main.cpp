@@ -85,8 +85,7 @@ int main(int argc, char** argv) {
          "[m] start grid spacing (default: the base's behavior.d); must exceed the collision radius")
         ("clearance", po::value<std::string>(&clearance_text),
          "[m] the planned route must keep this far from every threat disc (default: the base's planner.clearance)");
-    swarmnet::cli::CommonOptions common; // no DDS here; parse() checks only what desc binds
-    if (const int rc = swarmnet::cli::parse(kProgram, kSynopsis, desc, argc, argv, common); rc >= 0) {
+    if (const int rc = swarmnet::cli::parse(kProgram, kSynopsis, desc, argc, argv, "info"); rc >= 0) {
       return rc;
     }
     auto bad = [&](const std::string& message) { return swarmnet::cli::usageError(kProgram, kSynopsis, message); };

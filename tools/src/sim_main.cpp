@@ -10,7 +10,7 @@
 int main(int argc, char** argv) {
   return swarmnet::cli::guarded("swarm-sim", [&] {
     namespace po = boost::program_options;
-    swarmnet::cli::CommonOptions common;
+    std::string log_level;
     const char* synopsis = "--scenario FILE [--out DIR] [--no-replan]";
     std::string scenario_path;
     std::string out_dir;
@@ -21,11 +21,11 @@ int main(int argc, char** argv) {
         ("out", po::value<std::string>(&out_dir), "folder for report.json, trajectories.csv and the SVG pictures")
         ("no-replan", po::bool_switch(&no_replan),
          "never replan: keep the route of the start's threats (the agents still see the live threats)");
-    swarmnet::cli::addCommonOptions(desc, common);
-    if (const int rc = swarmnet::cli::parse("swarm-sim", synopsis, desc, argc, argv, common); rc >= 0) {
+    swarmnet::cli::addLogOption(desc, log_level);
+    if (const int rc = swarmnet::cli::parse("swarm-sim", synopsis, desc, argc, argv, log_level); rc >= 0) {
       return rc;
     }
-    auto log = swarmnet::makeLogger("sim", common.log_level);
+    auto log = swarmnet::makeLogger("sim", log_level);
     auto scenario = swarmnet::loadScenarioFile(scenario_path);
     if (no_replan) {
       scenario.planner.replan = false;

@@ -1,6 +1,6 @@
 // swarm-view: the swarm in a web browser. Joins the domain as a read-only monitor and serves the
 // live page on 127.0.0.1:PORT; with --replay DIR serves a finished run's folder instead.
-#include "swarmnet/cli.hpp"
+#include "swarmnet/dds_cli.hpp"
 #include "swarmnet/logging.hpp"
 #include "swarmnet/shutdown.hpp"
 #include "swarmnet/view/view_app.hpp"

@@ -1,13 +1,14 @@
 #pragma once
-// What every process's main.cpp shares: the DDS and logging options, and one place that turns
-// every failure into a clear message and a non-zero exit.
-#include "swarmnet/dds.hpp"
+// What every program's main.cpp shares: the logging option, and one place that turns every
+// failure into a clear message and a non-zero exit. No DDS: the programs on the bus add its options
+// with swarmnet/dds_cli.hpp, and the tools that need no DDS link none.
 #include "swarmnet/scenario.hpp"
 
 #include <boost/program_options.hpp>
 
 #include <cstdlib>
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <string>
 
@@ -18,18 +19,10 @@ namespace po = boost::program_options;
 /// Exit code for bad options or bad input files.
 constexpr int kUsageError = 2;
 
-struct CommonOptions {
-  dds::DomainOptions dds;
-  std::string log_level = "info";
-};
-
-inline void addCommonOptions(po::options_description& desc, CommonOptions& o) {
+inline void addLogOption(po::options_description& desc, std::string& log_level) {
   desc.add_options()
       ("help,h", "print this help and exit")
-      ("domain", po::value<std::uint32_t>(&o.dds.domain_id)->default_value(0), "DDS domain id (0..232)")
-      ("dds-config", po::value<std::string>(&o.dds.config),
-       "Cyclone DDS configuration (XML or file:// URI); default: $CYCLONEDDS_URI if set, else loopback only")
-      ("log-level", po::value<std::string>(&o.log_level)->default_value("info"),
+      ("log-level", po::value<std::string>(&log_level)->default_value("info"),
        "trace, debug, info, warn, error, critical or off");
 }
 
@@ -43,10 +36,11 @@ inline bool validLogLevel(const std::string& level) {
   return false;
 }
 
-/// Parses argv into the variables bound in `desc`. Returns -1 to go on, else the exit code
-/// (0 after --help, kUsageError with a usage message on bad options).
+/// Parses argv into the variables bound in `desc`, then checks `log_level` and runs `check` (which
+/// throws po::error for a bad value). Returns -1 to go on, else the exit code (0 after --help,
+/// kUsageError with a usage message on bad options).
 inline int parse(const char* program, const std::string& synopsis, const po::options_description& desc, int argc,
-                 char** argv, const CommonOptions& common) {
+                 char** argv, const std::string& log_level, const std::function<void()>& check = {}) {
   try {
     po::variables_map vm;
     // No positional arguments: a stray word is an error, not silently ignored.
@@ -56,12 +50,12 @@ inline int parse(const char* program, const std::string& synopsis, const po::opt
       return 0;
     }
     po::notify(vm);
-    if (common.dds.domain_id > 232) {
-      throw po::error("option '--domain' must be 0..232, got " + std::to_string(common.dds.domain_id));
+    if (check) {
+      check();
     }
-    if (!validLogLevel(common.log_level)) {
+    if (!validLogLevel(log_level)) {
       throw po::error("option '--log-level' must be trace, debug, info, warn, error, critical or off, got '" +
-                      common.log_level + "'");
+                      log_level + "'");
     }
   } catch (const po::error& e) {
     std::cerr << program << ": error: " << e.what() << "\nusage: " << program << " " << synopsis << "\n"
