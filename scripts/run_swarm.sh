@@ -185,6 +185,9 @@ fi
 # answer each agent's announcement and add it to the addresses they announce themselves to
 # (Cyclone's SPDP response), so each agent is discovered by them alone: 2 N discovery
 # exchanges instead of N^2 (300 agents: ~90 000 participant pairs, each with its endpoints).
+# The hubs ask for 4 MB socket receive buffers (as much as net.core.rmem_max allows; no error if
+# less): 300 agents starting at once overflowed the world's and the planner's (UdpRcvbufErrors
+# 46 867 and 75 615 in two runs of 300, 8 921 and 1 759 with it; docs/performance.md).
 if [ -z "$discovery" ]; then
   discovery=all
   [ "$comms" != direct ] && [ $(( (uavs + per_process - 1) / per_process )) -gt 50 ] && discovery=star
@@ -195,6 +198,7 @@ if [ "$discovery" = star ]; then
     cat >"$out/discovery-${role_index%%:*}.xml" <<XML
 <CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
   <Discovery><ParticipantIndex>${role_index##*:}</ParticipantIndex></Discovery>
+  <Internal><SocketReceiveBufferSize max="4MB"/></Internal>
 </Domain></CycloneDDS>
 XML
   done
