@@ -91,11 +91,24 @@ dk_cleanup() {
   for n in $(docker network ls -q --filter "label=com.docker.compose.project=$dk_project"); do
     docker network rm "$n" >/dev/null 2>&1 || true
   done
-  docker network rm "${dk_project}_swarm" >/dev/null 2>&1 || true
+  local net_err=""
+  net_err=$(docker network rm "${dk_project}_swarm" 2>&1 >/dev/null) || true
   docker rmi "$dk_tag" >/dev/null 2>&1 || true
-  if [ -n "$(dk_containers)" ] || docker network inspect "${dk_project}_swarm" >/dev/null 2>&1; then
-    echo "$dk_name: WARNING: could not remove every container or network of $dk_project" >&2
+  if [ -n "$(dk_containers)" ]; then
+    echo "$dk_name: WARNING: could not remove every container of $dk_project" >&2
     [ "$rc" -eq 0 ] && rc=1
+  elif docker network inspect "${dk_project}_swarm" >/dev/null 2>&1; then
+    # No container is left, yet the daemon may still count an endpoint of one on the network
+    # (a stale endpoint after many containers went at once: moby/moby#17217, #42119; only a
+    # daemon restart clears it). That is the engine's bookkeeping, not a container of ours: said,
+    # not failed. The next run picks another subnet (dk_pick_subnet skips the ones in use).
+    if [ "$(docker network inspect -f '{{len .Containers}}' "${dk_project}_swarm" 2>/dev/null)" = 0 ] &&
+       [[ "$net_err" == *"has active endpoints"* ]]; then
+      echo "$dk_name: WARNING: the engine keeps network ${dk_project}_swarm with a stale endpoint and no container (moby/moby#17217); left as it is" >&2
+    else
+      echo "$dk_name: WARNING: could not remove network ${dk_project}_swarm: $net_err" >&2
+      [ "$rc" -eq 0 ] && rc=1
+    fi
   fi
   if [ "$rc" -eq 0 ]; then
     dk_log "PASS (logs in $dk_out/logs)"
