@@ -2,6 +2,8 @@
 add_library(swarmnet_core STATIC
   src/geometry.cpp
   src/scenario.cpp
+  src/params.cpp
+  src/plain_threats.cpp
   src/interest.cpp
   src/logging.cpp
   src/output_util.cpp

@@ -32,6 +32,11 @@ swarmnet_unit_test(unit_tools unit/test_scenario_gen.cpp unit/test_campaign.cpp)
 target_link_libraries(unit_tools PRIVATE swarmnet_scenario_gen swarmnet_planner_core swarmnet_offline swarmnet_campaign nlohmann_json::nlohmann_json)
 target_compile_definitions(unit_tools PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The parameter tables through the scenario writer (tools), the parser and the mission message (dds).
+swarmnet_unit_test(unit_params unit/test_params.cpp)
+target_link_libraries(unit_params PRIVATE swarmnet_scenario_gen swarmnet_core swarmnet_dds)
+target_compile_definitions(unit_params PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The agent's core beyond the behaviours: the lock-step tick barrier (no DDS).
 swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp unit/test_id_list.cpp unit/test_heard_table.cpp)
 target_link_libraries(unit_agent PRIVATE swarmnet_agent_core)

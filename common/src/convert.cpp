@@ -1,5 +1,7 @@
 #include "swarmnet/convert.hpp"
 
+#include "swarmnet/params.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <iterator>
@@ -32,6 +34,62 @@ static_assert(sizeof(swarmnet_msg_BehaviorParams) == std::size(kIdlBehaviorOffse
               "idl/Mission.idl BehaviorParams has a field that behavior_params.def does not list");
 static_assert(idlBehaviorInListOrder(),
               "idl/Mission.idl BehaviorParams must hold its fields in the order of behavior_params.def");
+
+// The planner's and the radio's parameters cross by name too (planner_params.def, radio_params.def):
+// a struct built from the listed fields' IDL types must be the IDL struct, field for field, so a
+// field the table does not list, or one out of order, stops the build.
+struct IdlPlannerMirror {
+#define SWARMNET_PLANNER_PARAM(member, ...) decltype(swarmnet_msg_PlannerParams::member) member;
+#include "swarmnet/planner_params.def"
+};
+static_assert(sizeof(IdlPlannerMirror) == sizeof(swarmnet_msg_PlannerParams),
+              "idl/Mission.idl PlannerParams has a field that planner_params.def does not list");
+#define SWARMNET_PLANNER_PARAM(member, ...)                                                  \
+  static_assert(offsetof(IdlPlannerMirror, member) == offsetof(swarmnet_msg_PlannerParams, member), \
+                "idl/Mission.idl PlannerParams." #member " is not where planner_params.def lists it");
+#include "swarmnet/planner_params.def"
+struct IdlRadioMirror {
+#define SWARMNET_RADIO_PARAM(member, ...) decltype(swarmnet_msg_RadioParams::member) member;
+#include "swarmnet/radio_params.def"
+};
+static_assert(sizeof(IdlRadioMirror) == sizeof(swarmnet_msg_RadioParams),
+              "idl/Mission.idl RadioParams has a field that radio_params.def does not list");
+#define SWARMNET_RADIO_PARAM(member, ...)                                                \
+  static_assert(offsetof(IdlRadioMirror, member) == offsetof(swarmnet_msg_RadioParams, member), \
+                "idl/Mission.idl RadioParams." #member " is not where radio_params.def lists it");
+#include "swarmnet/radio_params.def"
+
+// One value to its IDL field and back. An enumeration's value the C++ side does not know is
+// refused with the key that names it (a bad sample, dropped by the reader).
+double toIdl(double v) { return v; }
+bool toIdl(bool v) { return v; }
+std::uint32_t toIdl(std::uint32_t v) { return v; }
+std::uint64_t toIdl(std::uint64_t v) { return v; }
+swarmnet_msg_CostMode toIdl(CostMode m) { return m == CostMode::Paper ? swarmnet_msg_COST_PAPER : swarmnet_msg_COST_SAFE; }
+swarmnet_msg_RadioModel toIdl(RadioModel m) {
+  return m == RadioModel::Disc          ? swarmnet_msg_RADIO_DISC
+         : m == RadioModel::LogDistance ? swarmnet_msg_RADIO_LOG_DISTANCE
+                                        : swarmnet_msg_RADIO_PERFECT;
+}
+template <class T>
+void fromIdl(T v, T& out, const char*) {
+  out = v;
+}
+void fromIdl(swarmnet_msg_CostMode v, CostMode& out, const char* key) {
+  switch (v) {
+    case swarmnet_msg_COST_PAPER: out = CostMode::Paper; return;
+    case swarmnet_msg_COST_SAFE: out = CostMode::Safe; return;
+  }
+  throw ScenarioError(std::string("mission topic: key ") + key + ": unknown value " + std::to_string(v));
+}
+void fromIdl(swarmnet_msg_RadioModel v, RadioModel& out, const char* key) {
+  switch (v) {
+    case swarmnet_msg_RADIO_PERFECT: out = RadioModel::Perfect; return;
+    case swarmnet_msg_RADIO_DISC: out = RadioModel::Disc; return;
+    case swarmnet_msg_RADIO_LOG_DISTANCE: out = RadioModel::LogDistance; return;
+  }
+  throw ScenarioError(std::string("mission topic: key ") + key + ": unknown model " + std::to_string(v));
+}
 } // namespace
 
 MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(s.name) {
@@ -44,32 +102,18 @@ MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(
   msg_.run_id = run_id;
   msg_.scenario_name = const_cast<char*>(name_.c_str());
   msg_.clock = s.clock == ClockMode::Lockstep ? swarmnet_msg_CLOCK_LOCKSTEP : swarmnet_msg_CLOCK_REALTIME;
-  msg_.dt = s.world.dt;
-  msg_.duration = s.world.duration;
-  msg_.collision_radius = s.world.collision_radius;
-  msg_.target_radius = s.world.target_radius;
+#define SWARMNET_WORLD_PARAM(member, ...) msg_.member = toIdl(s.world.member);
+#include "swarmnet/world_params.def"
   msg_.target = toMsg(s.target);
   msg_.threats = {static_cast<uint32_t>(threats_.size()), static_cast<uint32_t>(threats_.size()), threats_.data(), false};
   msg_.start_slots = {static_cast<uint32_t>(slots_.size()), static_cast<uint32_t>(slots_.size()), slots_.data(), false};
-  msg_.planner.k = s.planner.k;
-  msg_.planner.mode = s.planner.mode == CostMode::Paper ? swarmnet_msg_COST_PAPER : swarmnet_msg_COST_SAFE;
-  msg_.planner.clearance = s.planner.clearance;
-  msg_.planner.length_scale = s.planner.length_scale;
-  msg_.planner.replan = s.planner.replan;
-  msg_.planner.replan_motion = s.planner.replan_motion;
+#define SWARMNET_PLANNER_PARAM(member, ...) msg_.planner.member = toIdl(s.planner.member);
+#include "swarmnet/planner_params.def"
 #define SWARMNET_BEHAVIOR_PARAM(member, ...) msg_.behavior.member = s.behavior.member;
 #include "swarmnet/behavior_params.def"
   msg_.comms = s.comms == CommsMode::Direct ? swarmnet_msg_COMMS_DIRECT : swarmnet_msg_COMMS_RADIO;
-  msg_.radio.model = s.radio.model == RadioModel::Disc          ? swarmnet_msg_RADIO_DISC
-                     : s.radio.model == RadioModel::LogDistance ? swarmnet_msg_RADIO_LOG_DISTANCE
-                                                                : swarmnet_msg_RADIO_PERFECT;
-  msg_.radio.range = s.radio.range;
-  msg_.radio.loss = s.radio.loss;
-  msg_.radio.latency_ticks = s.radio.latency_ticks;
-  msg_.radio.seed = s.radio.seed;
-  msg_.radio.path_loss_exponent = s.radio.path_loss_exponent;
-  msg_.radio.shadowing_db = s.radio.shadowing_db;
-  msg_.radio.hold_ticks = s.radio.hold_ticks;
+#define SWARMNET_RADIO_PARAM(member, ...) msg_.radio.member = toIdl(s.radio.member);
+#include "swarmnet/radio_params.def"
 }
 
 Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
@@ -77,10 +121,8 @@ Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
   s.source = "mission topic";
   s.name = msg.scenario_name != nullptr ? msg.scenario_name : "";
   s.clock = msg.clock == swarmnet_msg_CLOCK_REALTIME ? ClockMode::Realtime : ClockMode::Lockstep;
-  s.world.dt = msg.dt;
-  s.world.duration = msg.duration;
-  s.world.collision_radius = msg.collision_radius;
-  s.world.target_radius = msg.target_radius;
+#define SWARMNET_WORLD_PARAM(member, yaml_key, ...) fromIdl(msg.member, s.world.member, "world." yaml_key);
+#include "swarmnet/world_params.def"
   s.target = toVec2(msg.target);
   for (uint32_t i = 0; i < msg.threats._length; ++i) {
     s.threats.push_back(Threat{toVec2(msg.threats._buffer[i].center), msg.threats._buffer[i].radius});
@@ -88,28 +130,13 @@ Scenario scenarioFromMission(const swarmnet_msg_Mission& msg) {
   for (uint32_t i = 0; i < msg.start_slots._length; ++i) {
     s.uavs.push_back(toVec2(msg.start_slots._buffer[i]));
   }
-  s.planner.k = msg.planner.k;
-  s.planner.mode = msg.planner.mode == swarmnet_msg_COST_PAPER ? CostMode::Paper : CostMode::Safe;
-  s.planner.clearance = msg.planner.clearance;
-  s.planner.length_scale = msg.planner.length_scale;
-  s.planner.replan = msg.planner.replan;
-  s.planner.replan_motion = msg.planner.replan_motion;
+#define SWARMNET_PLANNER_PARAM(member, yaml_key, ...) fromIdl(msg.planner.member, s.planner.member, "planner." yaml_key);
+#include "swarmnet/planner_params.def"
 #define SWARMNET_BEHAVIOR_PARAM(member, ...) s.behavior.member = msg.behavior.member;
 #include "swarmnet/behavior_params.def"
   s.comms = msg.comms == swarmnet_msg_COMMS_DIRECT ? CommsMode::Direct : CommsMode::Radio;
-  switch (msg.radio.model) {
-    case swarmnet_msg_RADIO_PERFECT: s.radio.model = RadioModel::Perfect; break;
-    case swarmnet_msg_RADIO_DISC: s.radio.model = RadioModel::Disc; break;
-    case swarmnet_msg_RADIO_LOG_DISTANCE: s.radio.model = RadioModel::LogDistance; break;
-    default: throw ScenarioError("mission topic: key radio.model: unknown model " + std::to_string(msg.radio.model));
-  }
-  s.radio.range = msg.radio.range;
-  s.radio.loss = msg.radio.loss;
-  s.radio.latency_ticks = msg.radio.latency_ticks;
-  s.radio.seed = msg.radio.seed;
-  s.radio.path_loss_exponent = msg.radio.path_loss_exponent;
-  s.radio.shadowing_db = msg.radio.shadowing_db;
-  s.radio.hold_ticks = msg.radio.hold_ticks;
+#define SWARMNET_RADIO_PARAM(member, yaml_key, ...) fromIdl(msg.radio.member, s.radio.member, "radio." yaml_key);
+#include "swarmnet/radio_params.def"
   validateScenario(s);
   return s;
 }

@@ -2,6 +2,8 @@
 
 #include "swarmnet/params.hpp"
 
+#include "plain_threats.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -19,15 +21,6 @@
 namespace swarmnet {
 
 const char* toString(ClockMode m) { return m == ClockMode::Lockstep ? "lockstep" : "realtime"; }
-const char* toString(CostMode m) { return m == CostMode::Paper ? "paper" : "safe"; }
-const char* toString(RadioModel m) {
-  switch (m) {
-    case RadioModel::Perfect: return "perfect";
-    case RadioModel::Disc: return "disc";
-    case RadioModel::LogDistance: return "log_distance";
-  }
-  return "?";
-}
 const char* toString(CommsMode m) { return m == CommsMode::Direct ? "direct" : "radio"; }
 const char* toString(ThreatEvent::Kind k) {
   switch (k) {
@@ -36,51 +29,6 @@ const char* toString(ThreatEvent::Kind k) {
     case ThreatEvent::Kind::Move: return "move_threat";
   }
   return "?";
-}
-
-// The behaviour parameter table (swarmnet/params.hpp). It lives here, with its only reader, so
-// that the scenario loader stays this one file (tests/fuzz builds it from scenario.cpp alone).
-
-const char* toString(Bound b) { return b == Bound::Positive ? "> 0" : ">= 0"; }
-
-const std::vector<BehaviorParamSpec>& behaviorParamTable() {
-  static const std::vector<BehaviorParamSpec> table = {
-#define SWARMNET_BEHAVIOR_PARAM(member, yaml_key, bound, unit, doc) \
-  {#member, yaml_key, &BehaviorParams::member, Bound::bound, unit, doc},
-#include "swarmnet/behavior_params.def"
-  };
-  return table;
-}
-
-namespace {
-// The list is in the order of the struct's members. (That every member has a row is a unit test
-// in tests/unit/test_scenario.cpp: a member being added must not stop the build.)
-constexpr std::size_t kBehaviorOffsets[] = {
-#define SWARMNET_BEHAVIOR_PARAM(member, ...) offsetof(BehaviorParams, member),
-#include "swarmnet/behavior_params.def"
-};
-constexpr bool behaviorRowsInStructOrder() {
-  for (std::size_t i = 0; i < std::size(kBehaviorOffsets); ++i) {
-    if (kBehaviorOffsets[i] != i * sizeof(double)) {
-      return false;
-    }
-  }
-  return true;
-}
-static_assert(behaviorRowsInStructOrder(),
-              "behavior_params.def must list the members of struct BehaviorParams in their order, all double");
-} // namespace
-
-std::string describeBehaviorParams() {
-  const BehaviorParams defaults;
-  std::ostringstream os;
-  os << "| key | unit | bound | default | meaning |\n";
-  os << "|---|---|---|---|---|\n";
-  for (const auto& p : behaviorParamTable()) {
-    os << "| `behavior." << p.yaml_key << "` | " << p.unit << " | " << toString(p.bound) << " | "
-       << defaults.*p.member << " | " << p.doc << " |\n";
-  }
-  return os.str();
 }
 
 namespace {
@@ -271,197 +219,125 @@ void readBehaviorParams(const Reader& r, const YAML::Node& map, const std::strin
   }
 }
 
-// ---- the plain threats block, read without yaml-cpp ----------------------------------------------
-// yaml-cpp builds a node per scalar: a field of 10 000 threats took it about 150 ms, longer than
-// planning the route. The threats block in its plain form (what the generators and the paper's
-// file write) is read here instead; anything else goes to yaml-cpp as before.
-
-/// A plain decimal number at line[i..] (-?digits[.digits][(e|E)[+-]digits]); advances i.
-bool plainNumber(const std::string& line, std::size_t* i, double* out) {
-  const std::size_t b = *i;
-  std::size_t k = b;
-  auto digits = [&] {
-    const std::size_t d = k;
-    while (k < line.size() && line[k] >= '0' && line[k] <= '9') {
-      ++k;
-    }
-    return k > d;
-  };
-  if (k < line.size() && line[k] == '-') {
-    ++k;
-  }
-  if (!digits()) {
-    return false;
-  }
-  if (k < line.size() && line[k] == '.') {
-    ++k;
-    digits();
-  }
-  if (k < line.size() && (line[k] == 'e' || line[k] == 'E')) {
-    ++k;
-    if (k < line.size() && (line[k] == '+' || line[k] == '-')) {
-      ++k;
-    }
-    if (!digits()) {
-      return false;
-    }
-  }
-  // The same conversion as yaml-cpp's (a stream's >> double, which is strtod's correctly rounded
-  // value); out of range (over- or underflow) is left to yaml-cpp and its own message.
-  errno = 0;
-  const double v = std::strtod(line.substr(b, k - b).c_str(), nullptr);
-  if (errno == ERANGE || !std::isfinite(v)) {
-    return false;
-  }
-  *out = v;
-  *i = k;
-  return true;
-}
-
-/// " *" then, optionally, " #..." (a comment needs a space before it) to the end of the line.
-bool restIsBlank(const std::string& line, std::size_t i) {
-  while (i < line.size() && line[i] == ' ') {
-    ++i;
-  }
-  return i == line.size() || (line[i] == '#' && i > 0 && line[i - 1] == ' ');
-}
-
-/// An item line "<indent>- [X, Y, R]" (spaces anywhere between the tokens, a comment after).
-bool plainThreatItem(const std::string& line, std::size_t* indent, Threat* t) {
-  std::size_t i = 0;
-  while (i < line.size() && line[i] == ' ') {
-    ++i;
-  }
-  *indent = i;
-  if (line.compare(i, 3, "- [") != 0) {
-    return false;
-  }
-  i += 3;
-  double v[3];
-  for (int n = 0; n < 3; ++n) {
-    while (i < line.size() && line[i] == ' ') {
-      ++i;
-    }
-    if (!plainNumber(line, &i, &v[n])) {
-      return false;
-    }
-    while (i < line.size() && line[i] == ' ') {
-      ++i;
-    }
-    if (i >= line.size() || line[i] != (n < 2 ? ',' : ']')) {
-      return false;
-    }
-    ++i;
-  }
-  t->center = {v[0], v[1]};
-  t->radius = v[2];
-  return restIsBlank(line, i);
-}
-
-struct PlainThreats {
-  bool used = false;
-  std::string text;            ///< the input with the block's item lines emptied and "threats: []"
-  std::vector<Threat> threats;
-};
-
-/// The first top-level "threats:" block when every line of it is a plain item, a blank line or a
-/// comment, with one indentation, up to a line that starts a new top-level key (or the end).
-/// Its item lines are emptied in the returned text (line numbers stay), the key becomes "threats: []".
-PlainThreats plainThreats(const std::string& text) {
-  PlainThreats out;
-  std::size_t key = std::string::npos;
-  for (std::size_t pos = 0; pos < text.size();) {
-    if (text.compare(pos, 8, "threats:") == 0) {
-      key = pos;
-      break;
-    }
-    const std::size_t nl = text.find('\n', pos);
-    pos = nl == std::string::npos ? text.size() : nl + 1;
-  }
-  if (key == std::string::npos) {
-    return out;
-  }
-  const std::size_t key_end = std::min(text.find('\n', key), text.size());
-  if (!restIsBlank(text.substr(key, key_end - key), 8)) {
-    return out; // "threats: [...]" or anything else on the key's line
-  }
-  std::vector<std::pair<std::size_t, std::size_t>> items; // [begin, end) of each item line
-  std::size_t indent = std::string::npos;
-  std::size_t pos = key_end + 1;
-  while (pos < text.size()) {
-    const std::size_t end = std::min(text.find('\n', pos), text.size());
-    const std::string line = text.substr(pos, end - pos);
-    std::size_t ind = 0;
-    Threat t;
-    if (plainThreatItem(line, &ind, &t)) {
-      if (indent != std::string::npos && ind != indent) {
-        return out;
-      }
-      indent = ind;
-      out.threats.push_back(t);
-      items.emplace_back(pos, end);
-    } else if (!restIsBlank(line, 0) && line.find_first_not_of(' ') != std::string::npos &&
-               line[line.find_first_not_of(' ')] != '#') {
-      if (line[0] == ' ' || line[0] == '-' || line[0] == '\t' || line[0] == '\r') {
-        return out; // not a plain block: let yaml-cpp read (or reject) it
-      }
-      break; // the next top-level key
-    }
-    pos = end + 1;
-  }
-  if (items.empty()) {
-    return out;
-  }
-  // The text without the items (each leaves its newline, so line numbers stay) and with
-  // "threats: []" for the key; yaml-cpp then scans a few hundred bytes, not the whole field.
-  out.text.reserve(text.size() - (items.empty() ? 0 : items.back().second - items.front().first));
-  out.text.append(text, 0, key);
-  out.text += "threats: []";
-  std::size_t from = key_end;
-  for (const auto& [b, e] : items) {
-    out.text.append(text, from, b - from);
-    from = e;
-  }
-  out.text.append(text, from, std::string::npos);
-  out.used = true;
-  return out;
-}
-
 } // namespace
 
 namespace {
 
-// radio: {model: disc, range: 40, loss: 0.1, latency_ticks: 1, seed: 7, hold_ticks: 3}. The ranges
-// of the values are validateScenario()'s (a mission received over DDS is checked the same way).
-void readRadio(const Reader& r, const YAML::Node& rn, RadioParams& radio) {
-  r.checkKeys(rn, "radio",
-              {"model", "range", "loss", "latency_ticks", "seed", "path_loss_exponent", "shadowing_db", "hold_ticks"});
-  if (const YAML::Node m = rn["model"]) {
-    const auto v = r.text(m, "radio.model");
-    if (v == "perfect") {
-      radio.model = RadioModel::Perfect;
-    } else if (v == "disc") {
-      radio.model = RadioModel::Disc;
-    } else if (v == "log_distance") {
-      radio.model = RadioModel::LogDistance;
-    } else {
-      r.fail("radio.model", "expected 'perfect', 'disc' or 'log_distance', got '" + v + "'", &m);
+/// "'a', 'b' or 'c'": an enumeration's names, for an error.
+template <class E>
+std::string choiceList() {
+  const auto& cs = param::choices(E{});
+  std::string out;
+  const std::size_t n = std::size(cs);
+  for (std::size_t i = 0; i < n; ++i) {
+    out += (i == 0 ? "" : i + 1 == n ? " or " : ", ") + std::string("'") + cs[i].name + "'";
+  }
+  return out;
+}
+
+/// Reads the rows of a settings table (world_params.def, planner_params.def, radio_params.def)
+/// from the mapping `map` at `path` ("world", "planner", "radio"): its keys are checked against the
+/// table's, each row present is read by its type, a required row must be there, and an unset row
+/// (0 when absent) given must lie in its range at once (its error names the line). The other
+/// ranges are validateScenario()'s, so that a mission received over DDS is checked the same way.
+template <class S>
+void readSettings(const Reader& r, const YAML::Node& map, const std::string& path,
+                  const std::vector<SettingSpec<S>>& table, S& out) {
+  std::set<std::string> allowed;
+  for (const auto& row : table) {
+    allowed.insert(row.yaml_key);
+  }
+  r.checkKeys(map, path, allowed);
+  for (const auto& row : table) {
+    const std::string key = path + "." + row.yaml_key;
+    const YAML::Node n = map[row.yaml_key];
+    if (!n) {
+      if (row.presence.kind == param::Presence::Required) {
+        r.fail(key, "missing", &map);
+      }
+      continue;
     }
+    std::visit(
+        [&](auto member) {
+          auto& v = out.*member;
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, double>) {
+            v = r.number(n, key);
+            if (row.presence.kind == param::Presence::Unset && !row.range.contains(v)) {
+              r.fail(key, row.range.must(nullptr) + " [" + row.unit + "] (leave the key out for " + row.presence.absent +
+                              "), got " + n.Scalar(), &n);
+            }
+          } else if constexpr (std::is_same_v<T, bool>) {
+            const std::string t = r.text(n, key);
+            if (t != "true" && t != "false") {
+              r.fail(key, "expected true or false, got '" + t + "'", &n);
+            }
+            v = t == "true";
+          } else if constexpr (std::is_integral_v<T>) {
+            v = static_cast<T>(r.wholeNumber(n, key, std::numeric_limits<T>::max())); // the range: validateScenario()
+          } else {
+            const std::string t = r.text(n, key);
+            bool found = false;
+            for (const auto& c : param::choices(T{})) {
+              if (t == c.name) {
+                v = c.value;
+                found = true;
+              }
+            }
+            if (!found) {
+              r.fail(key, "expected " + choiceList<T>() + ", got '" + t + "'", &n);
+            }
+          }
+        },
+        row.member);
   }
-  radio.range = r.number(rn, "radio", "range", false, radio.range);
-  radio.loss = r.number(rn, "radio", "loss", false, radio.loss);
-  radio.path_loss_exponent = r.number(rn, "radio", "path_loss_exponent", false, radio.path_loss_exponent);
-  radio.shadowing_db = r.number(rn, "radio", "shadowing_db", false, radio.shadowing_db);
-  constexpr std::uint64_t kMax32 = 0xffffffffULL; // validateScenario() then asks for much less
-  if (const YAML::Node n = rn["latency_ticks"]) {
-    radio.latency_ticks = static_cast<std::uint32_t>(r.wholeNumber(n, "radio.latency_ticks", kMax32));
+}
+
+/// Every row's range (numbers and whole numbers) and every enumeration's value, naming
+/// group + "." + yaml_key. An unset row may also be 0.
+template <class S, class Fail>
+void validateSettings(const std::string& group, const std::vector<SettingSpec<S>>& table, const S& values,
+                      const Fail& fail) {
+  for (const auto& row : table) {
+    const std::string key = group + "." + row.yaml_key;
+    std::visit(
+        [&](auto member) {
+          const auto& v = values.*member;
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, double>) {
+            if (row.presence.kind == param::Presence::Unset && v == 0.0) {
+              return;
+            }
+            if (!row.range.contains(v)) {
+              const std::string zero =
+                  row.presence.kind == param::Presence::Unset ? std::string(" (0: ") + row.presence.absent + ")" : "";
+              fail(key, row.range.must(row.unit) + zero + ", got " + std::to_string(v));
+            }
+          } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+            if (!row.range.contains(static_cast<double>(v))) {
+              const bool at_most = row.range.lo <= 0.0 && !row.range.lo_open;
+              const std::string u = std::string(row.unit) == "-" ? "" : std::string(" [") + row.unit + "]";
+              fail(key, (at_most ? "must be at most " + shortestNumber(row.range.hi) + u : row.range.must(row.unit)) +
+                            ", got " + std::to_string(v));
+            }
+          } else if constexpr (std::is_enum_v<T>) {
+            bool known = false;
+            for (const auto& c : param::choices(T{})) {
+              known = known || c.value == v;
+            }
+            if (!known) {
+              fail(key, "unknown value " + std::to_string(static_cast<int>(v)) + " (expected " + choiceList<T>() + ")");
+            }
+          }
+        },
+        row.member);
   }
-  if (const YAML::Node n = rn["seed"]) {
-    radio.seed = r.wholeNumber(n, "radio.seed", ~std::uint64_t{0});
-  }
-  if (const YAML::Node n = rn["hold_ticks"]) {
-    radio.hold_ticks = static_cast<std::uint32_t>(r.wholeNumber(n, "radio.hold_ticks", kMax32));
-  } else {
+}
+
+// radio: {model: disc, range: 40, loss: 0.1, latency_ticks: 1, seed: 7, hold_ticks: 3}.
+void readRadio(const Reader& r, const YAML::Node& rn, RadioParams& radio) {
+  readSettings(r, rn, "radio", radioParamTable(), radio);
+  if (!rn["hold_ticks"]) {
     // A radio that loses or delays states: fly a few ticks on the newest one heard. The parsed
     // Scenario holds the effective value (the mission carries it as it is).
     radio.hold_ticks = radio.model == RadioModel::Perfect ? 0 : 3;
@@ -517,7 +393,7 @@ void readEvents(const Reader& r, const YAML::Node& ev, Scenario& s) {
 Scenario parseScenario(const std::string& text, const std::string& source) {
   Reader r(source);
   YAML::Node root;
-  const PlainThreats plain = plainThreats(text);
+  const detail::PlainThreats plain = detail::plainThreats(text);
   try {
     root = YAML::Load(plain.used ? plain.text : text);
   } catch (const YAML::Exception& e) {
@@ -554,12 +430,7 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
     }
   }
 
-  const YAML::Node world = r.required(root, "", "world");
-  r.checkKeys(world, "world", {"dt", "duration", "collision_radius", "target_radius"});
-  s.world.dt = r.number(world, "world", "dt", true, 0.0);
-  s.world.duration = r.number(world, "world", "duration", true, 0.0);
-  s.world.collision_radius = r.number(world, "world", "collision_radius", true, 0.0);
-  s.world.target_radius = r.number(world, "world", "target_radius", true, 0.0);
+  readSettings(r, r.required(root, "", "world"), "world", worldParamTable(), s.world);
 
   const YAML::Node threats = r.required(root, "", "threats");
   if (!threats.IsSequence()) {
@@ -589,39 +460,7 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
   }
 
   if (const YAML::Node p = root["planner"]) {
-    r.checkKeys(p, "planner", {"k", "cost", "clearance", "length_scale", "replan", "replan_motion"});
-    s.planner.replan_motion = r.number(p, "planner", "replan_motion", false, s.planner.replan_motion);
-    if (p["replan"]) {
-      const YAML::Node rn = p["replan"];
-      const auto v = r.text(rn, "planner.replan");
-      if (v == "true") {
-        s.planner.replan = true;
-      } else if (v == "false") {
-        s.planner.replan = false;
-      } else {
-        r.fail("planner.replan", "expected true or false, got '" + v + "'", &rn);
-      }
-    }
-    s.planner.k = r.number(p, "planner", "k", false, s.planner.k);
-    s.planner.clearance = r.number(p, "planner", "clearance", false, s.planner.clearance);
-    if (const YAML::Node ls = p["length_scale"]) {
-      s.planner.length_scale = r.number(p, "planner", "length_scale", false, 0.0); // finite, else it fails
-      if (!(s.planner.length_scale > 0.0)) {
-        r.fail("planner.length_scale",
-               "must be a finite number > 0 [m] (leave the key out for the mean threat radius), got " + ls.Scalar(), &ls);
-      }
-    }
-    if (p["cost"]) {
-      const YAML::Node cn = p["cost"];
-      const auto c = r.text(cn, "planner.cost");
-      if (c == "paper") {
-        s.planner.mode = CostMode::Paper;
-      } else if (c == "safe") {
-        s.planner.mode = CostMode::Safe;
-      } else {
-        r.fail("planner.cost", "expected 'paper' or 'safe', got '" + c + "'", &cn);
-      }
-    }
+    readSettings(r, p, "planner", plannerParamTable(), s.planner);
   }
 
   if (const YAML::Node b = root["behavior"]) {
@@ -700,14 +539,9 @@ void validateEvents(Scenario& s, const Fail& fail) {
   }
 }
 
-// The radio's values for its model (RadioParams).
+// What depends on the radio's model; the rows' ranges come after (validateSettings).
 template <class Fail>
-void validateRadio(const RadioParams& r, const Fail& fail) {
-  auto inRange = [&](bool ok, const std::string& key, const std::string& bound, double v) {
-    if (!ok) {
-      fail("radio." + key, "must lie in " + bound + ", got " + std::to_string(v));
-    }
-  };
+void validateRadioModel(const RadioParams& r, const Fail& fail) {
   switch (r.model) {
     case RadioModel::Perfect:
       // Its range is the behaviours' reach; a value here would be silently ignored.
@@ -731,18 +565,6 @@ void validateRadio(const RadioParams& r, const Fail& fail) {
     default:
       fail("radio.model", "unknown model " + std::to_string(static_cast<int>(r.model)));
   }
-  if (r.model == RadioModel::LogDistance) {
-    inRange(r.path_loss_exponent >= 1.0 && r.path_loss_exponent <= 6.0, "path_loss_exponent", "[1, 6]",
-            r.path_loss_exponent);
-    inRange(r.shadowing_db > 0.0 && r.shadowing_db <= 20.0, "shadowing_db", "(0, 20] [dB]", r.shadowing_db);
-  }
-  inRange(r.loss >= 0.0 && r.loss < 1.0, "loss", "[0, 1)", r.loss);
-  if (r.latency_ticks > 100) {
-    fail("radio.latency_ticks", "must be at most 100 [ticks], got " + std::to_string(r.latency_ticks));
-  }
-  if (r.hold_ticks > 100) {
-    fail("radio.hold_ticks", "must be at most 100 [ticks], got " + std::to_string(r.hold_ticks));
-  }
 }
 
 } // namespace
@@ -762,13 +584,10 @@ void validateScenario(Scenario& s) {
       fail(key, "must be a finite number >= 0, got " + std::to_string(v));
     }
   };
-  positive(s.world.dt, "world.dt");
-  positive(s.world.duration, "world.duration");
+  validateSettings("world", worldParamTable(), s.world, fail);
   if (s.world.dt > s.world.duration) {
     fail("world.dt", "must not exceed world.duration");
   }
-  nonNegative(s.world.collision_radius, "world.collision_radius");
-  positive(s.world.target_radius, "world.target_radius");
   if (!isFinite(s.target)) {
     fail("target", "must be finite");
   }
@@ -803,15 +622,7 @@ void validateScenario(Scenario& s) {
       }
     }
   }
-  if (!(s.planner.k >= 0.0 && s.planner.k <= 1.0)) {
-    fail("planner.k", "must lie in [0, 1], got " + std::to_string(s.planner.k));
-  }
-  nonNegative(s.planner.clearance, "planner.clearance");
-  nonNegative(s.planner.length_scale, "planner.length_scale"); // 0: the mean threat radius
-  if (!(s.planner.replan_motion > 0.0 && s.planner.replan_motion <= 10.0)) {
-    fail("planner.replan_motion", "must lie in (0, 10] (a fraction of the threat's radius), got " +
-                                      std::to_string(s.planner.replan_motion));
-  }
+  validateSettings("planner", plannerParamTable(), s.planner, fail);
   const auto& b = s.behavior;
   for (const auto& p : behaviorParamTable()) {
     const std::string key = std::string("behavior.") + p.yaml_key;
@@ -824,7 +635,8 @@ void validateScenario(Scenario& s) {
   if (b.sense_radius <= b.desired_distance) {
     fail("behavior.r", "the sense radius must be larger than behavior.d");
   }
-  validateRadio(s.radio, fail);
+  validateRadioModel(s.radio, fail);
+  validateSettings("radio", radioParamTable(), s.radio, fail);
   validateEvents(s, fail);
 }
 

@@ -2,6 +2,8 @@
 
 #include "check.hpp"
 
+#include "swarmnet/params.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -47,17 +49,24 @@ PlannerConfig PlannerConfig::from(const PlannerParams& p) {
 void validate(const PlannerConfig& c) {
   using detail::num;
   auto fail = [](const std::string& what) { throw std::invalid_argument("swarmnet planner: " + what); };
-  if (!(c.k >= 0.0 && c.k <= 1.0)) {
-    fail("k = " + num(c.k) + " must be in [0, 1]");
-  }
-  if (!(std::isfinite(c.length_scale) && c.length_scale >= 0.0)) {
-    fail("length_scale = " + num(c.length_scale) + " m must be finite and > 0 (0: the mean threat radius)");
+  // The scenario's parameters, checked by their rows of planner_params.def (one range each).
+  PlannerParams scenario;
+  scenario.k = c.k;
+  scenario.mode = c.mode;
+  scenario.clearance = c.clearance;
+  scenario.length_scale = c.length_scale;
+  for (const char* key : {"k", "clearance", "length_scale"}) {
+    const auto& row = settingRow(plannerParamTable(), key);
+    const double v = scenario.*std::get<double PlannerParams::*>(row.member);
+    const bool unset = row.presence.kind == param::Presence::Unset && v == 0.0;
+    if (!unset && !row.range.contains(v)) {
+      const std::string unit = std::string(row.unit) == "-" ? "" : std::string(" ") + row.unit;
+      fail(std::string(key) + " = " + num(v) + unit + " " + row.range.must(row.unit) +
+           (row.presence.kind == param::Presence::Unset ? std::string(" (0: ") + row.presence.absent + ")" : ""));
+    }
   }
   if (c.mode != CostMode::Paper && c.mode != CostMode::Safe) {
     fail("mode must be paper or safe");
-  }
-  if (!std::isfinite(c.clearance) || c.clearance < 0.0) {
-    fail("clearance = " + num(c.clearance) + " m must be finite and >= 0");
   }
   if (c.links < 1) {
     fail("links = " + std::to_string(c.links) + " must be >= 1");

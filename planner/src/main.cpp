@@ -2,6 +2,7 @@
 // from a scenario file with no DDS at all) and publishes it; --sweep-k lists the trade-off front.
 #include "swarmnet/dds_cli.hpp"
 #include "swarmnet/logging.hpp"
+#include "swarmnet/params.hpp"
 #include "swarmnet/planner/planner_app.hpp"
 #include "swarmnet/planner/route_planner.hpp"
 #include "swarmnet/planner/sweep.hpp"
@@ -138,15 +139,18 @@ int main(int argc, char** argv) {
         return usage("option '--cost' must be paper or safe, got '" + cost + "'");
       }
     }
+    // The ranges are the scenario's (planner_params.def): planner.k, planner.length_scale.
+    const auto& k_row = swarmnet::settingRow(swarmnet::plannerParamTable(), "k");
+    const auto& scale_row = swarmnet::settingRow(swarmnet::plannerParamTable(), "length_scale");
     if (k_given) {
-      if (!(k >= 0.0 && k <= 1.0)) {
-        return usage("option '--k' must lie in [0, 1]");
+      if (!k_row.range.contains(k)) {
+        return usage("option '--k' " + k_row.range.must(k_row.unit));
       }
       opt.k = k;
     }
     if (length_scale_given) {
-      if (!(std::isfinite(length_scale) && length_scale > 0.0)) {
-        return usage("option '--length-scale' must be a finite number > 0 [m]");
+      if (!scale_row.range.contains(length_scale)) {
+        return usage("option '--length-scale' " + scale_row.range.must(scale_row.unit) + " [" + scale_row.unit + "]");
       }
       opt.length_scale = length_scale;
     }

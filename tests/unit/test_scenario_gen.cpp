@@ -306,6 +306,9 @@ TEST_CASE("many threats still give a valid field", "[scenario_gen]") {
 
 TEST_CASE("without pop-ups the files are byte for byte those of before --popups existed", "[scenario_gen][popups]") {
   // tests/data/generated/: swarm-scenario's output before --popups was added (same options, no --base).
+  // Since the parameter tables (2026-12-20) the writer gives every planner key (replan and
+  // replan_motion were left out) and each world and planner key's unit; the fields, starts and
+  // values are those of before, line for line.
   struct Golden {
     const char* file;
     tools::GeneratorOptions options;

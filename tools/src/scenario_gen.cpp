@@ -53,15 +53,8 @@ double distanceToBox(const Vec2& p, const Vec2& lo, const Vec2& hi) {
   return std::hypot(dx, dy);
 }
 
-/// Shortest text that reads back as the same double ("12.34", "0.05", "1e-05"); "0" for -0.
-std::string num(double v) {
-  if (v == 0.0) {
-    return "0";
-  }
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), r.ptr);
-}
+/// Shortest text that reads back as the same double (swarmnet/params.hpp).
+std::string num(double v) { return shortestNumber(v); }
 
 /// Fixed-point with `decimals` decimals (for messages and the header).
 std::string fixed(double v, int decimals) {
@@ -106,6 +99,20 @@ void writeBehavior(std::ostream& os, const BehaviorParams& b, const std::string&
   }
 }
 
+
+/// Writes every row of a settings table (world_params.def, ...) as the parser reads it, one
+/// "  key: value" line each with its unit as a comment; an unset row (0: left out) is left out.
+template <class S>
+void writeSettings(std::ostream& os, const std::vector<SettingSpec<S>>& table, const S& values) {
+  for (const auto& row : table) {
+    const std::string line = std::string("  ") + row.yaml_key + ": " + settingText(row, values);
+    if (row.presence.kind == param::Presence::Unset && std::holds_alternative<double S::*>(row.member) &&
+        values.*std::get<double S::*>(row.member) == 0.0) {
+      continue;
+    }
+    os << (std::string(row.unit) == "-" ? line + "\n" : commented(line, std::string("[") + row.unit + "]"));
+  }
+}
 
 double effectiveSpacing(const GeneratorOptions& o, const Scenario& base) {
   return o.spacing > 0.0 ? o.spacing : base.behavior.desired_distance;
@@ -488,10 +495,7 @@ std::string toYaml(const Scenario& s, const std::string& header) {
   }
   os << "clock: " << toString(s.clock) << "\n";
   os << "world:\n";
-  os << commented("  dt: " + num(s.world.dt), "[s]");
-  os << commented("  duration: " + num(s.world.duration), "[s] time limit");
-  os << commented("  collision_radius: " + num(s.world.collision_radius), "[m]");
-  os << commented("  target_radius: " + num(s.world.target_radius), "[m]");
+  writeSettings(os, worldParamTable(), s.world);
   if (s.threats.empty()) {
     os << "threats: []\n";
   } else {
@@ -530,32 +534,20 @@ std::string toYaml(const Scenario& s, const std::string& header) {
   for (std::size_t i = 0; i < s.uavs.size(); ++i) {
     os << commented("  - [" + num(s.uavs[i].x()) + ", " + num(s.uavs[i].y()) + "]", "U" + std::to_string(i + 1));
   }
-  os << "planner:\n"
-     << "  k: " << num(s.planner.k) << "\n"
-     << "  cost: " << toString(s.planner.mode) << "\n"
-     << "  clearance: " << num(s.planner.clearance) << "\n";
-  if (s.planner.length_scale > 0.0) {
-    os << "  length_scale: " << num(s.planner.length_scale) << "\n";
-  }
+  os << "planner:\n";
+  writeSettings(os, plannerParamTable(), s.planner);
   os << "behavior:\n";
   writeBehavior(os, s.behavior, "", "  ");
   // The radio only when it is not the default one (older files stay as they were); then every key,
   // hold_ticks included, so that it reads back exactly whatever the model's defaults.
-  const RadioParams& radio = s.radio;
   const RadioParams none;
-  if (radio.model != none.model || radio.range != none.range || radio.loss != none.loss ||
-      radio.latency_ticks != none.latency_ticks || radio.seed != none.seed ||
-      radio.path_loss_exponent != none.path_loss_exponent || radio.shadowing_db != none.shadowing_db ||
-      radio.hold_ticks != none.hold_ticks) {
+  bool default_radio = true;
+  for (const auto& row : radioParamTable()) {
+    default_radio = default_radio && sameSetting(row, s.radio, none);
+  }
+  if (!default_radio) {
     os << "radio:\n";
-    os << "  model: " << toString(radio.model) << "\n";
-    os << commented("  range: " + num(radio.range), "[m]");
-    os << commented("  loss: " + num(radio.loss), "per link per tick");
-    os << commented("  latency_ticks: " + std::to_string(radio.latency_ticks), "[ticks]");
-    os << "  seed: " << radio.seed << "\n";
-    os << "  path_loss_exponent: " << num(radio.path_loss_exponent) << "\n";
-    os << commented("  shadowing_db: " + num(radio.shadowing_db), "[dB]");
-    os << commented("  hold_ticks: " + std::to_string(radio.hold_ticks), "[ticks]");
+    writeSettings(os, radioParamTable(), s.radio);
   }
   return os.str();
 }

@@ -2,6 +2,7 @@
 // says how the field and the pop-ups are laid out). Exit 0: written; 1: no acceptable field (or no
 // place for the pop-ups) found; 2: bad options.
 #include "swarmnet/cli.hpp"
+#include "swarmnet/params.hpp"
 #include "swarmnet/tools/scenario_gen.hpp"
 
 #include <cctype>
@@ -64,6 +65,8 @@ int main(int argc, char** argv) {
     po::options_description desc("swarm-scenario options");
     desc.add_options()
         ("help,h", "print this help and exit")
+        ("params", "print every key a scenario file's world, planner, radio and behavior take (unit, range, "
+                   "default, meaning: the parameter tables, as docs/running.md shows them) and exit")
         ("seed", po::value<std::string>(&seed_text)->required(), "random seed, 0..2^64-1 (same seed, same file)")
         ("uavs", po::value<std::string>(&uavs_text)->required(), "number of UAVs N, 1..10000")
         ("threats", po::value<std::string>(&threats_text)->required(), "number of threats M, 0..1000")
@@ -85,6 +88,13 @@ int main(int argc, char** argv) {
          "[m] start grid spacing (default: the base's behavior.d); must exceed the collision radius")
         ("clearance", po::value<std::string>(&clearance_text),
          "[m] the planned route must keep this far from every threat disc (default: the base's planner.clearance)");
+    if (argc == 2 && std::string(argv[1]) == "--params") { // alone: the other options are required
+      std::cout << "### world\n\n" << swarmnet::describeSettings("world", swarmnet::worldParamTable())
+                << "\n### planner\n\n" << swarmnet::describeSettings("planner", swarmnet::plannerParamTable())
+                << "\n### radio\n\n" << swarmnet::describeSettings("radio", swarmnet::radioParamTable())
+                << "\n### behavior\n\n" << swarmnet::describeBehaviorParams();
+      return 0;
+    }
     if (const int rc = swarmnet::cli::parse(kProgram, kSynopsis, desc, argc, argv, "info"); rc >= 0) {
       return rc;
     }

@@ -7,7 +7,7 @@ name: gen-s0-n1-m0
 clock: lockstep
 world:
   dt: 0.05                  # [s]
-  duration: 109             # [s] time limit
+  duration: 109             # [s]
   collision_radius: 1       # [m]
   target_radius: 15         # [m]
 threats: []
@@ -17,7 +17,9 @@ uavs:                       # [x, y] in m, UAV id = index + 1
 planner:
   k: 0.5
   cost: safe
-  clearance: 10
+  clearance: 10             # [m]
+  replan: true
+  replan_motion: 0.5
 behavior:
   d: 12
   r: 15

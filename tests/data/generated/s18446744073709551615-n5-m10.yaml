@@ -8,7 +8,7 @@ name: gen-s18446744073709551615-n5-m10
 clock: lockstep
 world:
   dt: 0.05                  # [s]
-  duration: 124             # [s] time limit
+  duration: 124             # [s]
   collision_radius: 1       # [m]
   target_radius: 15         # [m]
 threats:                    # [x, y, radius] in m
@@ -32,7 +32,9 @@ uavs:                       # [x, y] in m, UAV id = index + 1
 planner:
   k: 0.5
   cost: safe
-  clearance: 10
+  clearance: 10             # [m]
+  replan: true
+  replan_motion: 0.5
 behavior:
   d: 12
   r: 15

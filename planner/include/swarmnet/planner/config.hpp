@@ -5,14 +5,15 @@
 namespace swarmnet::planner {
 
 struct PlannerConfig {
-  double k = 0.5; ///< [-] weight of the threat cost (eq. 6), 0 <= k <= 1
+  // The four the scenario sets (planner_params.def) default as the scenario's do.
+  double k = PlannerParams{}.k; ///< [-] weight of the threat cost (eq. 6), 0 <= k <= 1
   /// [m] s, the unit of length of the cost (docs/method.md): L' = L / s, d' = d / s. 0 (the default):
   /// the mean radius of the threats planned around (1 m without threats), see resolveLengthScale().
-  double length_scale = 0.0;
+  double length_scale = PlannerParams{}.length_scale;
   /// Paper: eq. 3-6 on the paper's graph, nothing else. Safe: the same cost, under the hard
   /// constraint that no edge enters a threat disc grown by `clearance` (see search.hpp).
-  CostMode mode = CostMode::Safe;
-  double clearance = 10.0; ///< [m] Safe mode: the constraint's distance from each threat disc
+  CostMode mode = PlannerParams{}.mode;
+  double clearance = PlannerParams{}.clearance; ///< [m] Safe mode: the constraint's distance from each threat disc
   int links = 3;           ///< start and target are each joined to this many nearest Voronoi vertices (>= 1)
   double box_margin = 20.0; ///< [m] infinite Voronoi edges are clipped to the box around everything, grown by this
   /// Safe mode only: when the paper's graph has no route that meets the constraint, plan again on
