@@ -4,6 +4,7 @@ add_library(swarmnet_world_core STATIC
   src/dynamics.cpp
   src/hazards.cpp
   src/radio.cpp
+  src/run.cpp
   src/sim_world.cpp
   src/slot_authority.cpp
   src/threat_picture.cpp

@@ -7,6 +7,7 @@
 #include "swarmnet/world/command_timing.hpp"
 #include "swarmnet/world/hazards.hpp"
 #include "swarmnet/world/radio.hpp"
+#include "swarmnet/world/run.hpp"
 #include "swarmnet/world/sim_world.hpp"
 #include "swarmnet/world/slot_authority.hpp"
 
@@ -123,15 +124,14 @@ struct WorldApp::Impl {
         c_fault(r_fault.get()),
         g_stop(pp),
         ws(pp),
-        sim(scenario),
+        core(scenario),
+        sim(core.sim()),
         slots(sim),
         run_id(newRunId()),
         agents(scenario.uavs.size()),
         cmd_tick(scenario.uavs.size(), -1),
-        loss_reason(scenario.uavs.size()),
         cmd_picture(scenario.uavs.size(), 0),
         cmd_route(scenario.uavs.size(), 0),
-        radio(scenario.radio, interest::hearingRange(scenario.behavior)),
         timing(static_cast<std::uint32_t>(scenario.uavs.size())) {
     ws.attach(g_stop.get(), kStop);
     ws.attach(c_route.get(), kData);
@@ -163,31 +163,26 @@ struct WorldApp::Impl {
   dds::GuardCondition g_stop;
   dds::GuardCondition g_commands{pp};
   dds::WaitSet ws;
-  SimWorld sim;
+  Run core;      ///< the run's core: the world, its routes and replans, its end, its report
+  SimWorld& sim; ///< core.sim()
   SlotAuthority slots; ///< who flies which UAV (reads sim)
   std::uint64_t run_id;
   std::vector<AgentView> agents;
   std::vector<std::int64_t> cmd_tick;
   std::uint64_t late_commands = 0; ///< report.json commands.late
-  std::vector<std::string> loss_reason; ///< per UAV: why it is lost or absent (the report's loss_reason)
   std::vector<std::uint32_t> cmd_picture; ///< [id - 1] the picture of the UAV's newest command
   std::vector<std::uint32_t> cmd_route;   ///< [id - 1] the route of the UAV's newest command
-  Radio radio;                            ///< comms radio: who hears whom each tick
-  std::uint64_t radio_tick = UINT64_MAX;  ///< the tick the radio last decided
+  const Radio& radio = core.radio(); ///< comms radio: who hears whom each tick
   std::map<std::uint64_t, std::unique_ptr<ProcessOut>> process_out; ///< by agent process
   std::vector<swarmnet_msg_HeardState> heard_buf;
   CommandTiming timing;
   bool radioComms() const { return scenario.comms == CommsMode::Radio; }
   bool run_finished = false; ///< the run has ended: the last frames say so
-  std::optional<RouteData> route;         ///< the route the agents are told to fly: the newest picture's
+  /// The route the agents are told to fly: the newest picture's (core.route()).
+  const std::optional<RouteData>& route = core.route();
   std::optional<SwarmPicture> told;       ///< the newest threat picture published
-  std::vector<RouteVersionRecord> routes; ///< every route version received, in order
-  /// Every picture after the first: how the swarm answered it (report.json `replans`).
-  struct Replan {
-    ReplanRecord record;
-    Clock::time_point published;
-  };
-  std::vector<Replan> replans;
+  /// [i]: when the picture of core.replans()[i] was published (its latency's start).
+  std::vector<Clock::time_point> replan_published;
   bool running = false;
   bool status_dirty = true;
   DroppedSamples dropped{log};
@@ -227,8 +222,8 @@ struct WorldApp::Impl {
     if (id < 1 || id > sim.uavCount()) {
       return;
     }
-    if (sim.status(id) == UavStatus::Lost && loss_reason[id - 1] != crashedReason(f.detail)) {
-      loss_reason[id - 1] = crashedReason(f.detail);
+    if (sim.status(id) == UavStatus::Lost && core.lossReason(id) != crashedReason(f.detail)) {
+      core.setLossReason(id, crashedReason(f.detail));
       f.record.t_detected = sim.lostTime(id);
       f.record.outcome = "lost at t = " + fmt::format("{:.2f}", sim.lostTime(id)) + " s: its " + crashedReason(f.detail);
     }
@@ -248,18 +243,17 @@ struct WorldApp::Impl {
     }
     const std::uint32_t id = loss->id;
     if (loss->was_flying) {
-      sim.markLost(id);
+      core.markLost(id, std::string("agent ") + how);
       publishState(id);
       log->warn("UAV {} lost at t = {:.2f} s: its agent {}; the airframe holds for {:.1f} s", id, sim.time(), how,
                 sim.gracePeriod());
-      loss_reason[id - 1] = std::string("agent ") + how;
       InjectedFault* f = openFault("kill", id);
       if (f == nullptr) {
         f = openFault("pause", id);
       }
       if (f == nullptr) {
         if ((f = openFault("crash", id)) != nullptr) {
-          loss_reason[id - 1] = crashedReason(f->detail);
+          core.setLossReason(id, crashedReason(f->detail));
         }
       }
       if (f != nullptr) {
@@ -437,8 +431,8 @@ struct WorldApp::Impl {
       cmd_route[c.id - 1] = c.route_version;
       got_command = true;
     });
-    if (got_command && running && scenario.clock == ClockMode::Realtime && !replans.empty() &&
-        replans.back().record.tick_flown < 0) {
+    if (got_command && running && scenario.clock == ClockMode::Realtime && !core.replans().empty() &&
+        core.replans().back().tick_flown < 0) {
       noteFlown(); // realtime: the latency ends with the command that completes the set, not at the next step
     }
     if (got_command && running && scenario.clock == ClockMode::Lockstep && commands_missing == 0 && auto_advance) {
@@ -514,16 +508,7 @@ struct WorldApp::Impl {
                 sim.arrivedCount(), sim.uavCount(), sim.lostCount(), sim.threatEntries(), sim.collisions());
       next_progress += opt.progress_interval_s;
     }
-    if (sim.flyingIds().empty()) {
-      return "every agent is gone";
-    }
-    if (sim.finished()) {
-      return sim.lostCount() == 0 ? "all arrived" : "every UAV still flying arrived";
-    }
-    if (sim.timeUp()) {
-      return "time limit";
-    }
-    return {};
+    return core.endReason();
   }
 
   /// False when the run must end: a signal, or the wall time limit (which says so).
@@ -642,25 +627,8 @@ struct WorldApp::Impl {
     }
   }
 
-  /// Comms radio: the radio decides this tick's links once (a re-offered tick is the same tick).
-  /// The flying UAVs transmit; a lost UAV's airframe, still there, is sensed as a silent obstacle.
-  void hearTick() {
-    if (radio_tick == sim.tick()) {
-      return;
-    }
-    std::vector<Radio::Fix> tx;
-    std::vector<Radio::Fix> silent;
-    for (std::uint32_t id = 1; id <= sim.uavCount(); ++id) {
-      const auto& b = sim.body(id);
-      if (sim.flying(id)) {
-        tx.push_back({id, b.position, b.velocity});
-      } else if (sim.reclaimable(id)) {
-        silent.push_back({id, b.position, b.velocity});
-      }
-    }
-    radio.update(sim.tick(), tx, silent);
-    radio_tick = sim.tick();
-  }
+  /// Comms radio: the radio decides this tick's links once (Run::hearTick).
+  void hearTick() { core.hearTick(); }
 
   /// Comms radio: UAV id's frame of this tick (its fix and what it heard) to the process flying it,
   /// written into that process's writer (sent at its flush); the writer, or nullptr when none.
@@ -805,32 +773,12 @@ struct WorldApp::Impl {
   /// route of an older picture than the one held (a restarted planner's plan of the mission, before
   /// it reads the picture) is not taken.
   void onRoute(RouteData r) {
-    if (route && r.picture_version < route->picture_version) {
-      return;
-    }
     const bool is_new = !route || route->version != r.version;
-    if (is_new) {
-      log->info("route version {:#010x} ({}): {} waypoints, length {:.1f} m, cost {:.6g} ({})", r.version, r.reason,
-                r.waypoints.size(), r.length, r.cost, r.mode);
+    const RouteData seen = r;
+    if (core.onRoute(std::move(r)) && is_new) {
+      log->info("route version {:#010x} ({}): {} waypoints, length {:.1f} m, cost {:.6g} ({})", seen.version, seen.reason,
+                seen.waypoints.size(), seen.length, seen.cost, seen.mode);
     }
-    if (knownRoute(r.version) == nullptr) {
-      RouteVersionRecord v;
-      v.version = r.version;
-      v.picture_version = r.picture_version;
-      v.reason = r.reason;
-      v.t = sim.time();
-      v.tick = sim.tick();
-      v.length = r.length;
-      v.cost = r.cost;
-      v.waypoints = r.waypoints;
-      routes.push_back(std::move(v));
-    }
-    for (auto& p : replans) {
-      if (p.record.route_version == 0 && r.picture_version >= p.record.picture_version) {
-        p.record.route_version = r.version;
-      }
-    }
-    route = std::move(r);
   }
 
   /// Publishes the threat picture when one is due (SimWorld::takePicture). True when it did.
@@ -845,13 +793,8 @@ struct WorldApp::Impl {
     if (p->version > 1) {
       log->info("threat picture {} at t = {:.2f} s: {}{}", p->version, p->t, p->reason,
                 scenario.planner.replan ? "" : " (no replanning)");
-      Replan r;
-      r.record.picture_version = p->version;
-      r.record.reason = p->reason;
-      r.record.t = p->t;
-      r.record.tick = p->tick;
-      r.published = Clock::now();
-      replans.push_back(std::move(r));
+      core.addReplan(*p);
+      replan_published.push_back(Clock::now());
     }
     told = std::move(*p);
     return true;
@@ -882,44 +825,34 @@ struct WorldApp::Impl {
 
   /// The picture of the route `version` was planned on (0: unknown).
   std::uint32_t routePicture(std::uint32_t version) const {
-    const RouteVersionRecord* v = knownRoute(version);
+    const RouteVersionRecord* v = core.knownRoute(version);
     return v != nullptr ? v->picture_version : 0;
-  }
-
-  /// The record of route `version`, or nullptr when the world never had it.
-  const RouteVersionRecord* knownRoute(std::uint32_t version) const {
-    for (const auto& v : routes) {
-      if (v.version == version) {
-        return &v;
-      }
-    }
-    return nullptr;
   }
 
   /// After a tick's commands: a replan is flown once every flying UAV's command was computed on its
   /// picture (or a newer one) and on a route planned on it (when routes are replanned).
   void noteFlown() {
     const std::vector<std::uint32_t> ids = sim.flyingIds();
-    for (auto& p : replans) {
-      if (p.record.tick_flown >= 0 || ids.empty()) {
+    for (std::size_t i = 0; i < core.replans().size(); ++i) {
+      ReplanRecord& p = core.replans()[i];
+      if (p.tick_flown >= 0 || ids.empty()) {
         continue;
       }
-      if (scenario.planner.replan && p.record.route_version == 0) {
+      if (scenario.planner.replan && p.route_version == 0) {
         continue; // no route on it yet
       }
       bool all = true;
       for (const std::uint32_t id : ids) {
-        all = all && cmd_tick[id - 1] >= static_cast<std::int64_t>(p.record.tick) &&
-              cmd_picture[id - 1] >= p.record.picture_version &&
-              (!scenario.planner.replan || routePicture(cmd_route[id - 1]) >= p.record.picture_version);
+        all = all && cmd_tick[id - 1] >= static_cast<std::int64_t>(p.tick) && cmd_picture[id - 1] >= p.picture_version &&
+              (!scenario.planner.replan || routePicture(cmd_route[id - 1]) >= p.picture_version);
       }
       if (all) {
-        p.record.tick_flown = static_cast<std::int64_t>(sim.tick());
-        p.record.t_flown = sim.time();
-        p.record.latency_ticks = p.record.tick_flown - static_cast<std::int64_t>(p.record.tick);
-        p.record.latency_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - p.published).count();
-        log->info("threat picture {} flown by every UAV at tick {} ({} ticks, {:.1f} ms after it)", p.record.picture_version,
-                  p.record.tick_flown, p.record.latency_ticks, p.record.latency_wall_ms);
+        p.tick_flown = static_cast<std::int64_t>(sim.tick());
+        p.t_flown = sim.time();
+        p.latency_ticks = p.tick_flown - static_cast<std::int64_t>(p.tick);
+        p.latency_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - replan_published[i]).count();
+        log->info("threat picture {} flown by every UAV at tick {} ({} ticks, {:.1f} ms after it)", p.picture_version,
+                  p.tick_flown, p.latency_ticks, p.latency_wall_ms);
       }
     }
   }
@@ -965,10 +898,10 @@ struct WorldApp::Impl {
       if (agentUp(id)) {
         sim.activate(id);
       } else {
-        sim.markAbsent(id);
         const InjectedFault* crash = openFault("crash", id);
-        loss_reason[id - 1] = crash != nullptr ? "its agent crashed (" + crash->detail + ") before the start" : "its agent never came";
-        log->warn("UAV {}: {}; reported absent", id, loss_reason[id - 1]);
+        core.markAbsent(id, crash != nullptr ? "its agent crashed (" + crash->detail + ") before the start"
+                                            : "its agent never came");
+        log->warn("UAV {}: {}; reported absent", id, core.lossReason(id));
       }
     }
     return true;
@@ -1114,14 +1047,7 @@ struct WorldApp::Impl {
     }
     run_finished = true;
     publishStates();
-    RunReport report = sim.report();
-    for (UavRecord& u : report.uavs) {
-      if ((u.status == "lost" || u.status == "absent") && u.id >= 1 && u.id <= loss_reason.size()) {
-        u.loss_reason = loss_reason[u.id - 1];
-      }
-    }
-    report.wall_time_s = std::chrono::duration<double>(Clock::now() - flight_start).count();
-    report.end_reason = end_reason;
+    RunReport report = core.report(end_reason, std::chrono::duration<double>(Clock::now() - flight_start).count());
     for (const auto& f : faults) {
       FaultRecord rec = f.record;
       if (rec.t_detected < 0.0) {
@@ -1137,21 +1063,6 @@ struct WorldApp::Impl {
     report.dropped_samples = dropped.count();
     report.slots = slots.tenures();
     fillComms(report.comms);
-    report.routes = routes;
-    for (const auto& r : replans) {
-      report.replans.push_back(r.record);
-    }
-    if (route) {
-      report.route.present = true;
-      report.route.waypoints = route->waypoints;
-      report.route.cost = route->cost;
-      report.route.length = route->length;
-      report.route.threat_cost = route->threat_cost;
-      report.route.k = route->k;
-      report.route.length_scale = route->length_scale;
-      report.route.mode = route->mode;
-      report.route.version = route->version;
-    }
     publishStatus(swarmnet_msg_RUN_FINISHED, report.success);
     flush();
     // What the reliable writers sent again because a reader missed it: a lossy network shows here.
@@ -1170,22 +1081,7 @@ struct WorldApp::Impl {
               report.threat_entries_total, report.collisions, report.mission_time_s, report.wall_time_s,
               std::chrono::duration<double>(Clock::now() - wall_start).count());
     if (!opt.out_dir.empty()) {
-      SceneGeometry g;
-      g.threats = scenario.threats;
-      g.target = scenario.target;
-      g.target_radius = scenario.world.target_radius;
-      g.collision_radius = scenario.world.collision_radius;
-      g.starts = scenario.uavs;
-      if (route) {
-        g.voronoi_edges = route->voronoi_edges;
-        g.route = route->waypoints;
-      }
-      for (const auto& r : routes) {
-        if (!route || r.version != route->version) {
-          g.earlier_routes.push_back(r.waypoints);
-        }
-      }
-      g.threat_history = threatHistory(scenario.threats, scenario.events, report.mission_time_s);
+      const SceneGeometry g = core.scene(report.mission_time_s);
       writeRunOutputs(opt.out_dir, report, g, sim.samples(), defaultSnapshotTimes(report.mission_time_s));
       log->info("report, trajectories and pictures written to {}", opt.out_dir);
     }

@@ -86,6 +86,21 @@ TEST_CASE("kill -9 of one agent: lost within the bound, the rest arrive", "[faul
   const auto r = readJson(out + "/report.json");
   checkLost(r, {{3, 4.0}});
   CHECK(uav(r, 3)["loss_reason"] == "agent is gone (left, or its lease ran out)");
+  // The end of the flight is the run core's rule (world::Run), in swarm-world as in swarm-sim: with
+  // UAV 3 lost and the others in, both say so (swarm-sim said "all arrived" before they shared it).
+  CHECK(r["end_reason"] == "every UAV still flying arrived");
+  const auto sim_out = out + "/sim";
+  const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper +
+                      " --lose 3@4 --out " + sim_out);
+  INFO(rs.output);
+  REQUIRE(rs.exit_code == 0);
+  const auto rsim = readJson(sim_out + "/report.json");
+  CHECK(rsim["end_reason"] == r["end_reason"]);
+  CHECK(rsim["success"] == r["success"]);
+  CHECK(rsim["arrived_count"] == r["arrived_count"]);
+  CHECK(uav(rsim, 3)["status"] == "lost");
+  CHECK(uav(rsim, 3)["lost_time_s"].get<double>() == Approx(4.0).margin(1e-9));
+  CHECK(uav(rsim, 3)["loss_reason"] == "agent gone at t = 4.00 s (swarm-sim --lose)");
   // The launcher says how each process ended: UAV 3's agent killed, every other one exited 0.
   const auto procs = readJson(out + "/processes.json");
   REQUIRE(procs.size() == 12); // world, planner, 10 agents

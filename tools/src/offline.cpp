@@ -5,21 +5,32 @@
 #include "swarmnet/interest.hpp"
 #include "swarmnet/planner/route_planner.hpp"
 #include "swarmnet/world/radio.hpp"
+#include "swarmnet/world/run.hpp"
 #include "swarmnet/world/sim_world.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 namespace swarmnet::tools {
 
-OfflineRun flyOffline(const Scenario& scenario) {
+OfflineRun flyOffline(const Scenario& scenario, const OfflineOptions& options) {
+  for (const auto& loss : options.losses) {
+    if (loss.id < 1 || loss.id > scenario.uavs.size() || !(loss.t >= 0.0) || !std::isfinite(loss.t)) {
+      throw std::invalid_argument("a loss must name a UAV 1.." + std::to_string(scenario.uavs.size()) +
+                                  " and a time >= 0, got UAV " + std::to_string(loss.id) + " at " + std::to_string(loss.t));
+    }
+  }
   using Clock = std::chrono::steady_clock;
   const auto wall_start = Clock::now();
   Scenario s = scenario;
   s.clock = ClockMode::Lockstep;
 
-  world::SimWorld sim(s);
+  world::Run run(s); // the run core swarm-world drives too: its end rule, routes, replans, report
+  world::SimWorld& sim = run.sim();
   const std::uint32_t n = static_cast<std::uint32_t>(s.uavs.size());
   for (std::uint32_t id = 1; id <= n; ++id) {
     sim.activate(id);
@@ -31,9 +42,6 @@ OfflineRun flyOffline(const Scenario& scenario) {
   // tick until that route is in, so the agents fly it from the picture's tick on.
   planner::RoutePlanner planner;
   planner.setMission(s);
-  std::vector<world::RouteVersionRecord> routes;
-  std::vector<world::ReplanRecord> replans;
-  std::uint32_t route_picture = 0;
   auto plan = [&](const SwarmPicture* on) {
     if (on != nullptr) {
       planner.setPicture(*on);
@@ -43,19 +51,21 @@ OfflineRun flyOffline(const Scenario& scenario) {
       throw std::runtime_error(s.source + ": the planner found no route" +
                                (on != nullptr ? " on threat picture " + std::to_string(on->version) : std::string()));
     }
-    route_picture = on != nullptr ? on->version : 0;
-    if (routes.empty() || routes.back().version != planner.version()) {
-      world::RouteVersionRecord v;
-      v.version = planner.version();
-      v.picture_version = route_picture;
-      v.reason = on != nullptr ? on->reason : "mission";
-      v.t = sim.time();
-      v.tick = sim.tick();
-      v.length = planner.route().length;
-      v.cost = planner.route().cost;
-      v.waypoints = planner.route().waypoints;
-      routes.push_back(std::move(v));
-    }
+    // As swarm-world gets it from swarm-planner (planner_app.cpp's route message).
+    const planner::Route& route = planner.route();
+    RouteData r;
+    r.version = planner.version();
+    r.waypoints = route.waypoints;
+    r.cost = route.cost;
+    r.length = route.length;
+    r.threat_cost = route.threat_cost;
+    r.k = route.k;
+    r.length_scale = route.length_scale;
+    r.mode = toString(route.mode);
+    r.voronoi_edges = planner.graph().voronoiSegments();
+    r.picture_version = on != nullptr ? on->version : 0;
+    r.reason = on != nullptr ? on->reason : "mission";
+    run.onRoute(std::move(r));
   };
   SwarmPicture picture = *sim.takePicture(); // version 1: the threats at the start
   plan(s.planner.replan ? &picture : nullptr);
@@ -76,45 +86,42 @@ OfflineRun flyOffline(const Scenario& scenario) {
   // The radio, as swarm-world models it (comms radio): each UAV's behaviour steers by what its
   // radio heard, through its own HeardTable, as its agent does. The perfect radio hears every
   // flying UAV within the sense radius, which gives the behaviours the same neighbours as hearing everyone.
-  world::Radio radio(s.radio, interest::hearingRange(s.behavior));
   std::vector<agent::HeardTable> heard(n);
   for (std::uint32_t id = 1; id <= n; ++id) {
     heard[id - 1].start(id, s.radio.hold_ticks, s.world.dt);
   }
-  std::vector<world::Radio::Fix> fixes;
   std::vector<agent::HeardTable::Heard> frame;
   std::vector<Vec2> commands(n, Vec2::Zero());
   std::uint64_t applied = 0;
   std::string end_reason;
   while (end_reason.empty()) {
+    // An agent gone (options.losses): its UAV is lost as the world takes it when the agent's lease
+    // lapses, before the tick is offered; its airframe hovers on, sensed as an obstacle.
+    for (const auto& loss : options.losses) {
+      if (loss.t <= sim.time() + 1e-9 && sim.flying(loss.id)) {
+        std::ostringstream why;
+        why << std::fixed << std::setprecision(2) << "agent gone at t = " << loss.t << " s (swarm-sim --lose)";
+        run.markLost(loss.id, why.str());
+      }
+    }
     if (auto p = sim.takePicture()) {
       const auto t0 = Clock::now();
       picture = std::move(*p);
-      world::ReplanRecord r;
-      r.picture_version = picture.version;
-      r.reason = picture.reason;
-      r.t = picture.t;
-      r.tick = picture.tick;
+      run.addReplan(picture);
       if (s.planner.replan) {
-        plan(&picture);
-        r.route_version = planner.version();
+        plan(&picture); // the replan gets the route's version (Run::onRoute)
       }
+      world::ReplanRecord& r = run.replans().back();
       r.tick_flown = static_cast<std::int64_t>(sim.tick()); // every UAV flies it this tick
       r.t_flown = sim.time();
       r.latency_ticks = 0;
       r.latency_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      replans.push_back(std::move(r));
     }
     const std::vector<std::uint32_t> ids = sim.flyingIds();
-    fixes.clear();
-    for (std::uint32_t id : ids) {
-      const auto& b = sim.body(id);
-      fixes.push_back(world::Radio::Fix{id, b.position, b.velocity});
-    }
-    radio.update(sim.tick(), fixes);
+    run.hearTick();
     for (std::uint32_t id : ids) {
       frame.clear();
-      for (const world::Radio::Heard& h : radio.heard(id)) {
+      for (const world::Radio::Heard& h : run.radio().heard(id)) {
         frame.push_back(agent::HeardTable::Heard{h.id, h.tick, h.position, h.velocity, h.obstacle});
       }
       heard[id - 1].onFrame(sim.tick(), frame);
@@ -134,48 +141,16 @@ OfflineRun flyOffline(const Scenario& scenario) {
     }
     applied += ids.size();
     sim.step();
-    if (sim.flyingIds().empty()) {
-      end_reason = "every agent is gone";
-    } else if (sim.finished()) {
-      end_reason = "all arrived";
-    } else if (sim.timeUp()) {
-      end_reason = "time limit";
-    }
+    end_reason = run.endReason();
   }
 
-  const planner::Route& route = planner.route();
   OfflineRun out;
-  out.report = sim.report();
-  out.report.end_reason = end_reason;
-  out.report.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  out.report.route.present = true;
-  out.report.route.waypoints = route.waypoints;
-  out.report.route.cost = route.cost;
-  out.report.route.length = route.length;
-  out.report.route.threat_cost = route.threat_cost;
-  out.report.route.k = route.k;
-  out.report.route.length_scale = route.length_scale;
-  out.report.route.mode = toString(route.mode);
-  out.report.route.version = planner.version();
-  out.report.routes = routes;
-  out.report.replans = replans;
+  out.report = run.report(end_reason, std::chrono::duration<double>(Clock::now() - wall_start).count());
   out.report.comms.mode = "radio";
-  radio.record(out.report.comms);
+  run.radio().record(out.report.comms);
   out.report.comms.applied = applied; // lock-step in one process: every command fresh, of age 0
   out.samples = sim.samples();
-  out.scene.threats = s.threats;
-  out.scene.target = s.target;
-  out.scene.target_radius = s.world.target_radius;
-  out.scene.collision_radius = s.world.collision_radius;
-  out.scene.starts = s.uavs;
-  out.scene.voronoi_edges = planner.graph().voronoiSegments();
-  out.scene.route = route.waypoints;
-  for (const auto& r : routes) {
-    if (r.version != planner.version()) {
-      out.scene.earlier_routes.push_back(r.waypoints);
-    }
-  }
-  out.scene.threat_history = world::threatHistory(s.threats, s.events, out.report.mission_time_s);
+  out.scene = run.scene(out.report.mission_time_s);
   return out;
 }
 

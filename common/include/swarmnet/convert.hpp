@@ -1,6 +1,7 @@
 #pragma once
 // IDL <-> core conversions. A *Message class owns the storage its C struct points into, so the
 // struct stays valid for dds_write while the object lives.
+#include "swarmnet/route_data.hpp"
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/swarm_picture.hpp"
 #include "swarmnet/topics.hpp"
@@ -32,18 +33,6 @@ class MissionMessage {
 /// The mission as a scenario, validated; throws ScenarioError ("mission topic: key ...: problem").
 Scenario scenarioFromMission(const swarmnet_msg_Mission& m);
 
-/// The route as the agents and the world use it.
-struct RouteData {
-  std::uint64_t run_id = 0;
-  std::uint32_t version = 0;
-  std::vector<Vec2> waypoints;
-  double cost = 0.0, length = 0.0, threat_cost = 0.0, k = 0.0;
-  double length_scale = 0.0; ///< [m] the unit of length of cost and threat_cost
-  std::string mode;
-  std::vector<std::pair<Vec2, Vec2>> voronoi_edges;
-  std::uint32_t picture_version = 0; ///< the threat picture planned on (0: the mission's threats)
-  std::string reason = "mission";    ///< why it was planned
-};
 
 class RouteMessage {
  public:

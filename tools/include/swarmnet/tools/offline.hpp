@@ -9,6 +9,7 @@
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/world/report.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,20 @@ struct OfflineRun {
   world::SceneGeometry scene;                    ///< threats, starts, target, Voronoi edges, route
 };
 
-/// Flies `scenario` in lock-step until every UAV has arrived or the time limit. Throws
-/// std::runtime_error when the planner finds no route.
-OfflineRun flyOffline(const Scenario& scenario);
+/// An agent gone during the flight, as when its process is killed: at the first tick at or after
+/// `t` its UAV is lost (the world's SimWorld::markLost) and its airframe hovers on as an obstacle.
+struct OfflineLoss {
+  std::uint32_t id = 0; ///< the UAV, 1..N
+  double t = 0.0;       ///< [s] simulation time
+};
+
+struct OfflineOptions {
+  std::vector<OfflineLoss> losses;
+};
+
+/// Flies `scenario` in lock-step until the run's end rule (world::Run::endReason, as swarm-world's)
+/// says so. Throws std::runtime_error when the planner finds no route, std::invalid_argument for a
+/// loss that names no UAV of the scenario or no time >= 0.
+OfflineRun flyOffline(const Scenario& scenario, const OfflineOptions& options = {});
 
 } // namespace swarmnet::tools
