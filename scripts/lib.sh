@@ -22,9 +22,11 @@ swarmnet_build() {
 swarmnet_lease_domain() {
   local var=$1 dir=/tmp/swarmnet-domains start i d
   mkdir -p "$dir"
-  start=$(( ($$ % 200) + 20 ))
-  for ((i = 0; i < 200; i++)); do
-    d=$(( (start - 20 + i) % 200 + 20 ))
+  # 20..99: the domain's ports (7400 + 250 d + 0..11 + 2 x participant index) stay below 32768, out
+  # of Linux's ephemeral range, where another process's socket can hold one ("address in use").
+  start=$(( ($$ % 80) + 20 ))
+  for ((i = 0; i < 80; i++)); do
+    d=$(( (start - 20 + i) % 80 + 20 ))
     exec {fd}>"$dir/$d.lock"
     if flock -n "$fd"; then
       printf -v "$var" '%s' "$d"
@@ -32,7 +34,7 @@ swarmnet_lease_domain() {
     fi
     exec {fd}>&-
   done
-  echo "no free DDS domain id in 20..219" >&2
+  echo "no free DDS domain id in 20..99" >&2
   return 1
 }
 

@@ -24,9 +24,13 @@ namespace swarmnet::test {
 
 DomainLease::DomainLease() {
   std::filesystem::create_directories("/tmp/swarmnet-domains");
-  const int start = static_cast<int>(getpid() % 200);
-  for (int i = 0; i < 200; ++i) {
-    const int d = (start + i) % 200 + 20;
+  // Domains 20..99 only: a domain's ports (7400 + 250 d + 0..11 + 2 x participant index) then stay
+  // below 32768, out of Linux's ephemeral range (32768..60999), where another process's ephemeral
+  // socket can hold a port of the domain ("failed to bind to ANY:44150: address in use", seen on
+  // domain 147 with the tests running two at a time).
+  const int start = static_cast<int>(getpid() % 80);
+  for (int i = 0; i < 80; ++i) {
+    const int d = (start + i) % 80 + 20;
     const std::string path = "/tmp/swarmnet-domains/" + std::to_string(d) + ".lock";
     const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
     if (fd < 0) {
@@ -39,7 +43,7 @@ DomainLease::DomainLease() {
     }
     ::close(fd);
   }
-  throw std::runtime_error("no free DDS domain id in 20..219");
+  throw std::runtime_error("no free DDS domain id in 20..99");
 }
 
 DomainLease::~DomainLease() {
