@@ -9,10 +9,11 @@ function(swarmnet_unit_test name)
   catch_discover_tests(${name} PROPERTIES LABELS unit)
 endfunction()
 
-swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp unit/test_interest.cpp unit/test_wire_checks.cpp)
+swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp unit/test_interest.cpp unit/test_wire_checks.cpp unit/test_topics.cpp)
 # swarmnet_dds for convert.hpp: the behaviour parameters' YAML -> mission message -> scenario round trip.
 target_link_libraries(unit_common PRIVATE swarmnet_core swarmnet_dds)
 target_compile_definitions(unit_common PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(unit_common PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support) # read_text.hpp
 
 swarmnet_unit_test(unit_planner unit/test_planner.cpp)
 target_link_libraries(unit_planner PRIVATE swarmnet_planner_core nlohmann_json::nlohmann_json)
@@ -31,11 +32,13 @@ add_subdirectory(docker)
 swarmnet_unit_test(unit_tools unit/test_scenario_gen.cpp unit/test_campaign.cpp)
 target_link_libraries(unit_tools PRIVATE swarmnet_scenario_gen swarmnet_planner_core swarmnet_offline swarmnet_campaign nlohmann_json::nlohmann_json)
 target_compile_definitions(unit_tools PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(unit_tools PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support) # read_text.hpp
 
 # The parameter tables through the scenario writer (tools), the parser and the mission message (dds).
 swarmnet_unit_test(unit_params unit/test_params.cpp)
 target_link_libraries(unit_params PRIVATE swarmnet_scenario_gen swarmnet_core swarmnet_dds)
 target_compile_definitions(unit_params PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(unit_params PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support) # read_text.hpp
 
 # The agent's core beyond the behaviours: the lock-step tick barrier (no DDS).
 swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp unit/test_id_list.cpp unit/test_heard_table.cpp)

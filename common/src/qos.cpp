@@ -44,6 +44,11 @@ dds::Qos claim(dds_duration_t lease) {
 }
 dds::Qos grant() { return base().reliable(DDS_SECS(1)).transientLocal().keepLast(1); }
 
+// Every topic's writer QoS in the topic table (swarmnet/topics.def) is one of the named QoS above.
+#define SWARMNET_TOPIC_ROW(c_type, name, idl_type, key, qos_fn, ...) \
+  static_assert(sizeof(&qos_fn) > 0, "topics.def: " name "'s qos " #qos_fn " is not a named QoS of qos.hpp");
+#include "swarmnet/topics.def"
+
 } // namespace swarmnet::qos
 
 namespace swarmnet::dds {

@@ -88,19 +88,8 @@ struct PlannerApp::Impl {
                  on != nullptr ? fmt::format(" on threat picture {}", on->version) : std::string());
       return;
     }
-    RouteData d;
+    RouteData d = planner.routeData(on);
     d.run_id = run_id;
-    d.version = planner.version();
-    d.waypoints = r.waypoints;
-    d.cost = r.cost;
-    d.length = r.length;
-    d.threat_cost = r.threat_cost;
-    d.k = r.k;
-    d.length_scale = r.length_scale;
-    d.mode = toString(r.mode);
-    d.voronoi_edges = planner.graph().voronoiSegments();
-    d.picture_version = planned_picture;
-    d.reason = on != nullptr ? on->reason : "mission";
     RouteMessage msg(d);
     w_route.write(msg.msg());
     log->info("route {:#010x} for run {:#018x} ({}): {} waypoints, length {:.1f} m, cost {:.6g}, min clearance {:.1f} m "

@@ -103,6 +103,23 @@ std::uint32_t routeVersion(const std::vector<Threat>& threats, const Vec2& start
 
 // ---- RoutePlanner -------------------------------------------------------------------------------
 
+RouteData RoutePlanner::routeData(const SwarmPicture* on) const {
+  const Route& r = route();
+  RouteData d;
+  d.version = version();
+  d.waypoints = r.waypoints;
+  d.cost = r.cost;
+  d.length = r.length;
+  d.threat_cost = r.threat_cost;
+  d.k = r.k;
+  d.length_scale = r.length_scale;
+  d.mode = toString(r.mode);
+  d.voronoi_edges = graph().voronoiSegments();
+  d.picture_version = on != nullptr ? on->version : 0;
+  d.reason = on != nullptr ? on->reason : "mission";
+  return d;
+}
+
 void RoutePlanner::setThreats(std::vector<Threat> threats) { threats_ = std::move(threats); }
 void RoutePlanner::setStart(const Vec2& start) { start_ = start; }
 void RoutePlanner::setTarget(const Vec2& target) { target_ = target; }

@@ -7,6 +7,8 @@
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/tools/scenario_gen.hpp"
 
+#include "read_text.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -22,6 +24,8 @@
 using Catch::Matchers::Contains;
 using swarmnet::Scenario;
 using swarmnet::SettingSpec;
+
+using swarmnet::test::readText;
 
 namespace {
 
@@ -72,13 +76,6 @@ void checkAllDiffer(const std::vector<SettingSpec<S>>& table, const S& a, const 
   }
 }
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  REQUIRE(in);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Each numeric row of `table` set just outside its range (in a scenario whose radio uses every
 /// row) is refused by validateScenario, which a mission received over DDS goes through too,

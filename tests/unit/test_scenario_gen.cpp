@@ -4,6 +4,8 @@
 #include "swarmnet/tools/offline.hpp"
 #include "swarmnet/tools/scenario_gen.hpp"
 
+#include "read_text.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -23,6 +25,8 @@ using swarmnet::Scenario;
 using swarmnet::Vec2;
 namespace tools = swarmnet::tools;
 
+using swarmnet::test::readText;
+
 namespace {
 
 tools::GeneratorOptions options(std::uint64_t seed, int uavs, int threats, int popups = 0) {
@@ -34,13 +38,6 @@ tools::GeneratorOptions options(std::uint64_t seed, int uavs, int threats, int p
   return o;
 }
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  REQUIRE(in);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Arc length along the polyline of the point nearest p, and that distance.
 std::pair<double, double> projectOnto(const std::vector<Vec2>& line, const Vec2& p) {

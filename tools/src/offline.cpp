@@ -51,21 +51,8 @@ OfflineRun flyOffline(const Scenario& scenario, const OfflineOptions& options) {
       throw std::runtime_error(s.source + ": the planner found no route" +
                                (on != nullptr ? " on threat picture " + std::to_string(on->version) : std::string()));
     }
-    // As swarm-world gets it from swarm-planner (planner_app.cpp's route message).
-    const planner::Route& route = planner.route();
-    RouteData r;
-    r.version = planner.version();
-    r.waypoints = route.waypoints;
-    r.cost = route.cost;
-    r.length = route.length;
-    r.threat_cost = route.threat_cost;
-    r.k = route.k;
-    r.length_scale = route.length_scale;
-    r.mode = toString(route.mode);
-    r.voronoi_edges = planner.graph().voronoiSegments();
-    r.picture_version = on != nullptr ? on->version : 0;
-    r.reason = on != nullptr ? on->reason : "mission";
-    run.onRoute(std::move(r));
+    // As swarm-world gets it from swarm-planner.
+    run.onRoute(planner.routeData(on));
   };
   SwarmPicture picture = *sim.takePicture(); // version 1: the threats at the start
   plan(s.planner.replan ? &picture : nullptr);

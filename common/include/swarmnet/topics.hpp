@@ -1,5 +1,6 @@
 #pragma once
-// The system's topics: generated C type <-> descriptor and topic name. See docs/architecture.md.
+// The system's topics: generated C type <-> descriptor and topic name, from swarmnet/topics.def
+// (the one topic table; swarmnet/topic_table.hpp holds it as data). See docs/architecture.md.
 #include "swarmnet/dds.hpp"
 
 #include <optional>
@@ -24,18 +25,18 @@
   };
 
 namespace swarmnet::dds {
-SWARMNET_TOPIC(swarmnet_msg_Mission, "swarmnet_mission")
-SWARMNET_TOPIC(swarmnet_msg_Route, "swarmnet_route")
-SWARMNET_TOPIC(swarmnet_msg_UavState, "swarmnet_uav_state")
-SWARMNET_TOPIC(swarmnet_msg_SteeringCommand, "swarmnet_steering_command")
-SWARMNET_TOPIC(swarmnet_msg_WorldUavState, "swarmnet_world_state")
-SWARMNET_TOPIC(swarmnet_msg_RadioFrame, "swarmnet_radio_frame")
-SWARMNET_TOPIC(swarmnet_msg_HitEvent, "swarmnet_hit_event")
-SWARMNET_TOPIC(swarmnet_msg_SwarmStatus, "swarmnet_swarm_status")
-SWARMNET_TOPIC(swarmnet_msg_SlotRequest, "swarmnet_slot_request")
-SWARMNET_TOPIC(swarmnet_msg_SlotGrant, "swarmnet_slot_grant")
-SWARMNET_TOPIC(swarmnet_msg_FaultEvent, "swarmnet_fault_event")
-SWARMNET_TOPIC(swarmnet_msg_ThreatPicture, "swarmnet_threat_picture")
+// One trait per line of swarmnet/topics.def (the one topic table), whose C type must be its IDL type's.
+namespace detail {
+constexpr bool sameText(const char* a, const char* b) {
+  for (; *a != '\0' && *a == *b; ++a, ++b) {
+  }
+  return *a == *b;
+}
+} // namespace detail
+#define SWARMNET_TOPIC_ROW(c_type, name, idl_type, ...) \
+  SWARMNET_TOPIC(c_type, name)                          \
+  static_assert(detail::sameText(#c_type, "swarmnet_msg_" idl_type), "topics.def: " #c_type " is not " idl_type);
+#include "swarmnet/topics.def"
 
 /// Every topic of the system, each created on first use, once per participant, with its named QoS
 /// (qos.hpp). On first use only: under DDS Security a participant may create only the topics its

@@ -17,6 +17,7 @@
 #include "swarmnet/planner/graph.hpp"
 #include "swarmnet/planner/route_io.hpp"
 #include "swarmnet/planner/search.hpp"
+#include "swarmnet/route_data.hpp"
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/swarm_picture.hpp"
 
@@ -68,6 +69,10 @@ class RoutePlanner {
   const Graph& graph() const { return plan_.graph; }
   /// routeVersion() of the inputs of route(); 0 before the first successful update().
   std::uint32_t version() const { return version_; }
+  /// The route as the Route topic carries it (swarm-planner publishes it, swarm-sim hands it to the
+  /// run core): version, waypoints, costs, mode, the Voronoi edges, and what it was planned on
+  /// (`on`: the threat picture, nullptr for the mission's threats). run_id is the caller's.
+  RouteData routeData(const SwarmPicture* on) const;
 
  private:
   // Inputs as set.
