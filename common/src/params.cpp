@@ -125,6 +125,14 @@ std::string Range::must(const char* unit) const {
 
 } // namespace param
 
+std::string numberProblem(const param::Range& range, const param::Presence& presence, const char* unit, double v) {
+  const bool unset = presence.kind == param::Presence::Unset;
+  if ((unset && v == 0.0) || range.contains(v)) {
+    return {};
+  }
+  return range.must(unit) + (unset ? std::string(" (0: ") + presence.absent + ")" : "");
+}
+
 const char* toString(CostMode m) {
   for (const auto& c : param::kCostModes) {
     if (c.value == m) {

@@ -219,10 +219,6 @@ void readBehaviorParams(const Reader& r, const YAML::Node& map, const std::strin
   }
 }
 
-} // namespace
-
-namespace {
-
 /// "'a', 'b' or 'c'": an enumeration's names, for an error.
 template <class E>
 std::string choiceList() {
@@ -305,13 +301,8 @@ void validateSettings(const std::string& group, const std::vector<SettingSpec<S>
           const auto& v = values.*member;
           using T = std::decay_t<decltype(v)>;
           if constexpr (std::is_same_v<T, double>) {
-            if (row.presence.kind == param::Presence::Unset && v == 0.0) {
-              return;
-            }
-            if (!row.range.contains(v)) {
-              const std::string zero =
-                  row.presence.kind == param::Presence::Unset ? std::string(" (0: ") + row.presence.absent + ")" : "";
-              fail(key, row.range.must(row.unit) + zero + ", got " + std::to_string(v));
+            if (const std::string problem = numberProblem(row.range, row.presence, row.unit, v); !problem.empty()) {
+              fail(key, problem + ", got " + std::to_string(v));
             }
           } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
             if (!row.range.contains(static_cast<double>(v))) {

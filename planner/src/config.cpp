@@ -50,19 +50,12 @@ void validate(const PlannerConfig& c) {
   using detail::num;
   auto fail = [](const std::string& what) { throw std::invalid_argument("swarmnet planner: " + what); };
   // The scenario's parameters, checked by their rows of planner_params.def (one range each).
-  PlannerParams scenario;
-  scenario.k = c.k;
-  scenario.mode = c.mode;
-  scenario.clearance = c.clearance;
-  scenario.length_scale = c.length_scale;
-  for (const char* key : {"k", "clearance", "length_scale"}) {
+  const std::pair<const char*, double> values[] = {{"k", c.k}, {"clearance", c.clearance}, {"length_scale", c.length_scale}};
+  for (const auto& [key, v] : values) {
     const auto& row = settingRow(plannerParamTable(), key);
-    const double v = scenario.*std::get<double PlannerParams::*>(row.member);
-    const bool unset = row.presence.kind == param::Presence::Unset && v == 0.0;
-    if (!unset && !row.range.contains(v)) {
+    if (const std::string problem = numberProblem(row.range, row.presence, row.unit, v); !problem.empty()) {
       const std::string unit = std::string(row.unit) == "-" ? "" : std::string(" ") + row.unit;
-      fail(std::string(key) + " = " + num(v) + unit + " " + row.range.must(row.unit) +
-           (row.presence.kind == param::Presence::Unset ? std::string(" (0: ") + row.presence.absent + ")" : ""));
+      fail(std::string(key) + " = " + num(v) + unit + " " + problem);
     }
   }
   if (c.mode != CostMode::Paper && c.mode != CostMode::Safe) {

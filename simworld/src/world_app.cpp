@@ -599,7 +599,7 @@ struct WorldApp::Impl {
 
   void publishStates() {
     if (radioComms()) {
-      hearTick();
+      core.hearTick(); // the radio decides this tick's links once
       // Each process's frames are sent as soon as its last one is written: its agents compute
       // while the world writes the others' (K UAVs of a process: one batch, a few packets).
       ProcessOut* batch = nullptr;
@@ -626,9 +626,6 @@ struct WorldApp::Impl {
       }
     }
   }
-
-  /// Comms radio: the radio decides this tick's links once (Run::hearTick).
-  void hearTick() { core.hearTick(); }
 
   /// Comms radio: UAV id's frame of this tick (its fix and what it heard) to the process flying it,
   /// written into that process's writer (sent at its flush); the writer, or nullptr when none.
@@ -774,10 +771,9 @@ struct WorldApp::Impl {
   /// it reads the picture) is not taken.
   void onRoute(RouteData r) {
     const bool is_new = !route || route->version != r.version;
-    const RouteData seen = r;
-    if (core.onRoute(std::move(r)) && is_new) {
-      log->info("route version {:#010x} ({}): {} waypoints, length {:.1f} m, cost {:.6g} ({})", seen.version, seen.reason,
-                seen.waypoints.size(), seen.length, seen.cost, seen.mode);
+    if (core.onRoute(std::move(r)) && is_new) { // taken: route is it now
+      log->info("route version {:#010x} ({}): {} waypoints, length {:.1f} m, cost {:.6g} ({})", route->version,
+                route->reason, route->waypoints.size(), route->length, route->cost, route->mode);
     }
   }
 

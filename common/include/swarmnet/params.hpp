@@ -121,6 +121,12 @@ const std::vector<SettingSpec<WorldParams>>& worldParamTable();
 const std::vector<SettingSpec<PlannerParams>>& plannerParamTable();
 const std::vector<SettingSpec<RadioParams>>& radioParamTable();
 
+/// What is wrong with the number `v` for a row with this range, presence and unit: "" when it
+/// lies in the range (or is 0 for an unset row), else "must be a finite number > 0" or "must lie in
+/// [0, 1] [unit]", with " (0: <what 0 means>)" for an unset row. validateScenario and the planner
+/// core's validate() both ask it.
+std::string numberProblem(const param::Range& range, const param::Presence& presence, const char* unit, double v);
+
 /// The row of `table` with this yaml_key. Throws std::logic_error when there is none.
 template <class S>
 const SettingSpec<S>& settingRow(const std::vector<SettingSpec<S>>& table, const std::string& yaml_key);
