@@ -4,6 +4,9 @@
 swarmnet_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
 
 # swarmnet_build DIR [CMAKE_ARGS...]: configure (once, with CMAKE_ARGS) and build the tree into DIR.
+# With SWARMNET_TARGETS set (names, space-separated), only those targets and what they need are
+# built: run_swarm.sh builds the binaries it starts, not the tests and tools (a fresh machine's
+# scripts/paper.sh then compiles about half the sources).
 swarmnet_build() {
   local root build
   root=$(swarmnet_root)
@@ -14,7 +17,10 @@ swarmnet_build() {
     command -v ninja >/dev/null 2>&1 && gen=(-G Ninja)
     cmake -S "$root" -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null || return 1
   fi
-  cmake --build "$build" --parallel "$(nproc)" >/dev/null || { cmake --build "$build" 2>&1 | tail -30; return 1; }
+  local targets=()
+  [ -z "${SWARMNET_TARGETS:-}" ] || read -r -a targets <<<"--target $SWARMNET_TARGETS"
+  cmake --build "$build" --parallel "$(nproc)" "${targets[@]}" >/dev/null ||
+    { cmake --build "$build" "${targets[@]}" 2>&1 | tail -30; return 1; }
 }
 
 # swarmnet_lease_domain VAR: picks a DDS domain id no other run on this machine holds, and keeps

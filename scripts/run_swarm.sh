@@ -132,11 +132,12 @@ for f in "${faults[@]}"; do
   esac
 done
 
+binaries=(swarm-world swarm-planner swarm-agent swarm-fault ${view:+swarm-view})
 if [ "$no_build" -eq 0 ]; then
-  swarmnet_build "$build" || die "the build failed"
+  SWARMNET_TARGETS="${binaries[*]}" swarmnet_build "$build" || die "the build failed"
 fi
 bin="$build/bin"
-for b in swarm-world swarm-planner swarm-agent swarm-fault ${view:+swarm-view}; do
+for b in "${binaries[@]}"; do
   [ -x "$bin/$b" ] || die "$bin/$b is missing (build first, or drop --no-build)"
 done
 [ -n "$domain" ] || swarmnet_lease_domain domain || exit 2
