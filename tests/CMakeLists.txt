@@ -41,8 +41,10 @@ target_compile_definitions(unit_params PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SO
 target_include_directories(unit_params PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support) # read_text.hpp
 
 # The agent's core beyond the behaviours: the lock-step tick barrier (no DDS).
-swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp unit/test_id_list.cpp unit/test_heard_table.cpp)
+swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp unit/test_id_list.cpp unit/test_heard_table.cpp
+                   unit/test_pilot.cpp)
 target_link_libraries(unit_agent PRIVATE swarmnet_agent_core)
+target_compile_definitions(unit_agent PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # swarm-view's core and web server (loopback sockets, no DDS).
 swarmnet_unit_test(unit_view unit/test_view.cpp)
