@@ -7,6 +7,7 @@ add_library(swarmnet_core STATIC
   src/interest.cpp
   src/logging.cpp
   src/output_util.cpp
+  src/svg_writer.cpp
   src/swarm_picture.cpp)
 target_include_directories(swarmnet_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmnet_core PUBLIC Eigen3::Eigen spdlog::spdlog PRIVATE yaml-cpp)

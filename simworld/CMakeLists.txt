@@ -10,14 +10,16 @@ add_library(swarmnet_world_core STATIC
   src/threat_picture.cpp
   src/metrics.cpp
   src/report/json.cpp
+  src/report/json_read.cpp
   src/report/csv.cpp
   src/report/svg.cpp
+  src/report/layers.cpp
   src/report/figures.cpp
   src/report/html.cpp
   src/report/outputs.cpp)
 target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src) # src/report/*.hpp: the report writers' private headers
-target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core nlohmann_json::nlohmann_json) # nlohmann: report_json.hpp
 
 # Glue: scenario in, mission out; commands in, states, hits and status out.
 add_library(swarmnet_world_app STATIC src/world_app.cpp)

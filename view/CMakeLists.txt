@@ -11,7 +11,7 @@ add_custom_command(
 # Core: the view's model and the replay loader (no DDS, no HTTP).
 add_library(swarmnet_view_core STATIC src/run_view.cpp src/replay.cpp src/view_state.cpp)
 target_include_directories(swarmnet_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(swarmnet_view_core PUBLIC swarmnet_core nlohmann_json::nlohmann_json)
+target_link_libraries(swarmnet_view_core PUBLIC swarmnet_core nlohmann_json::nlohmann_json PRIVATE swarmnet_world_core) # the replay reads the report through its schema
 
 # The web server (Boost.Beast) and the glue to the bus.
 add_library(swarmnet_view_app STATIC src/http_server.cpp src/view_app.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)

@@ -1,12 +1,50 @@
 #include "swarmnet/output_util.hpp"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
 namespace swarmnet {
+namespace {
+
+std::string chars(double v, std::chars_format format, int precision) {
+  std::array<char, 64> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v, format, precision);
+  return std::string(buf.data(), r.ptr);
+}
+
+} // namespace
+
+std::string g17(double v) { return chars(v, std::chars_format::general, 17); }
+
+std::string general(double v, int digits) { return chars(v, std::chars_format::general, digits); }
+
+std::string fixed(double v, int decimals, const char* if_not_finite) {
+  if (!std::isfinite(v)) {
+    return if_not_finite;
+  }
+  std::string s = chars(v, std::chars_format::fixed, decimals);
+  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) {
+    s.erase(0, 1); // no "-0.00"
+  }
+  return s;
+}
+
+double roundSignificant(double v, int digits) {
+  if (!std::isfinite(v)) {
+    return v;
+  }
+  // to_chars rounds correctly and from_chars reads back exactly: deterministic.
+  std::array<char, 64> buf{};
+  const auto w = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::scientific, digits - 1);
+  double out = v;
+  std::from_chars(buf.data(), w.ptr, out);
+  return out == 0.0 ? 0.0 : out;
+}
 
 std::string xmlEscape(const std::string& s) {
   std::string out;

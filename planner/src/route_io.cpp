@@ -1,15 +1,14 @@
 #include "swarmnet/planner/route_io.hpp"
 
 #include "swarmnet/output_util.hpp"
+#include "swarmnet/svg_writer.hpp"
 #include "swarmnet/planner/sweep.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
-#include <sstream>
 
 namespace swarmnet::planner {
 
@@ -23,12 +22,8 @@ nlohmann::json points(const std::vector<Vec2>& w) {
   return a;
 }
 
-/// A short decimal for labels.
-std::string fmt(double v, int digits = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
+/// A short decimal for labels (printf's %.4g, locale independent).
+std::string fmt(double v, int digits = 4) { return general(v, digits); }
 
 const char* const kColours[] = {"#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
                                 "#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#393b79"};
@@ -111,14 +106,16 @@ std::string sweepJson(const Sweep& sweep) {
 
 std::string sweepSvg(const Sweep& sweep, const std::vector<Threat>& threats, const std::string& title) {
   const double W = 1200, H = 560, top = 60, side = 480;
-  std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' '
-    << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"20\" y=\"28\" font-size=\"16\">" << xmlEscape(title) << "</text>\n";
-  o << "<text x=\"20\" y=\"46\" fill=\"#555\">length scale s = " << fmt(sweep.length_scale) << " m, "
-    << sweep.entries.size() << " distinct optimal routes for k in [0, 1] (" << sweep.steps << " steps, "
-    << toString(sweep.mode) << " mode)</text>\n";
+  // Numbers as an ostream of default precision printed them before: %g, 6 digits.
+  SvgWriter o = SvgWriter::general(6);
+  o.open(W, H, "font-family=\"sans-serif\" font-size=\"12\"", false);
+  o.raw("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+  o.text(20, 28, title, "font-size=\"16\"");
+  o.text(20, 46,
+         "length scale s = " + fmt(sweep.length_scale) + " m, " + std::to_string(sweep.entries.size()) +
+             " distinct optimal routes for k in [0, 1] (" + std::to_string(sweep.steps) + " steps, " +
+             toString(sweep.mode) + " mode)",
+         "fill=\"#555\"");
 
   // Left: the front. Threat cost on a log axis when it spans more than a decade.
   double lx = std::numeric_limits<double>::max(), hx = -lx, ly = lx, hy = -lx;
@@ -138,44 +135,51 @@ std::string sweepSvg(const Sweep& sweep, const std::vector<Threat>& threats, con
   pad(&lx, &hx);
   pad(&fy0, &fy1);
   const Frame f{80, top + 20, side, side - 60, lx, fy0, hx, fy1};
-  o << "<rect x=\"" << f.x0 << "\" y=\"" << f.y0 << "\" width=\"" << f.w << "\" height=\"" << f.h
-    << "\" fill=\"none\" stroke=\"#999\"/>\n";
+  o.rect(f.x0, f.y0, f.w, f.h, "fill=\"none\" stroke=\"#999\"");
   for (int i = 0; i <= 4; ++i) {
     const double xv = lx + (hx - lx) * i / 4.0;
-    o << "<text x=\"" << f.X(xv) << "\" y=\"" << f.y0 + f.h + 16 << "\" text-anchor=\"middle\">" << fmt(xv) << "</text>\n";
+    o.text(f.X(xv), f.y0 + f.h + 16, fmt(xv), "text-anchor=\"middle\"");
   }
   if (log_y) {
     for (int e = static_cast<int>(std::ceil(fy0)); e <= static_cast<int>(std::floor(fy1)); ++e) {
-      o << "<line x1=\"" << f.x0 << "\" x2=\"" << f.x0 + f.w << "\" y1=\"" << f.Y(e) << "\" y2=\"" << f.Y(e)
-        << "\" stroke=\"#eee\"/>\n";
-      o << "<text x=\"" << f.x0 - 6 << "\" y=\"" << f.Y(e) + 4 << "\" text-anchor=\"end\">1e" << e << "</text>\n";
+      o.raw("<line x1=\"" + o.num(f.x0) + "\" x2=\"" + o.num(f.x0 + f.w) + "\" y1=\"" + o.num(f.Y(e)) + "\" y2=\"" +
+            o.num(f.Y(e)) + "\" stroke=\"#eee\"/>\n");
+      o.text(f.x0 - 6, f.Y(e) + 4, "1e" + std::to_string(e), "text-anchor=\"end\"");
     }
   } else {
     for (int i = 0; i <= 4; ++i) {
       const double v = fy0 + (fy1 - fy0) * i / 4.0;
-      o << "<text x=\"" << f.x0 - 6 << "\" y=\"" << f.Y(v) + 4 << "\" text-anchor=\"end\">" << fmt(v, 3) << "</text>\n";
+      o.text(f.x0 - 6, f.Y(v) + 4, fmt(v, 3), "text-anchor=\"end\"");
     }
   }
-  o << "<text x=\"" << f.x0 + f.w / 2 << "\" y=\"" << f.y0 + f.h + 36 << "\" text-anchor=\"middle\">route length [m]</text>\n";
-  o << "<text x=\"20\" y=\"" << f.y0 + f.h / 2 << "\" transform=\"rotate(-90 20 " << f.y0 + f.h / 2
-    << ")\" text-anchor=\"middle\">threat cost J_threat [-]" << (log_y ? " (log)" : "") << "</text>\n";
-  o << "<polyline fill=\"none\" stroke=\"#bbb\" points=\"";
+  o.text(f.x0 + f.w / 2, f.y0 + f.h + 36, "route length [m]", "text-anchor=\"middle\"");
+  o.text(20, f.y0 + f.h / 2, std::string("threat cost J_threat [-]") + (log_y ? " (log)" : ""),
+         "transform=\"rotate(-90 20 " + o.num(f.y0 + f.h / 2) + ")\" text-anchor=\"middle\"");
+  // A polyline with its points last, each followed by a space.
+  const auto polyline = [&o](const std::string& style, const std::vector<Vec2>& pts) {
+    std::string text = "<polyline fill=\"none\" " + style + " points=\"";
+    for (const Vec2& p : pts) {
+      text += o.num(p.x()) + ',' + o.num(p.y()) + ' ';
+    }
+    o.raw(text + "\"/>\n");
+  };
+  std::vector<Vec2> front;
   for (const auto& e : sweep.entries) {
-    o << f.X(e.route.length) << ',' << f.Y(yv(e.route.threat_cost)) << ' ';
+    front.emplace_back(f.X(e.route.length), f.Y(yv(e.route.threat_cost)));
   }
-  o << "\"/>\n";
+  polyline("stroke=\"#bbb\"", front);
   // Each point numbered, its k range in the legend (close points would overlap).
   for (std::size_t i = 0; i < sweep.entries.size(); ++i) {
     const auto& e = sweep.entries[i];
     const double x = f.X(e.route.length), y = f.Y(yv(e.route.threat_cost));
-    o << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"5\" fill=\"" << colour(i) << "\"/>\n";
-    o << "<text x=\"" << x - 8 << "\" y=\"" << y - 8 - 12.0 * static_cast<double>(i % 2) << "\" text-anchor=\"end\" fill=\""
-      << colour(i) << "\">" << i + 1 << "</text>\n";
+    const std::string fill = std::string("fill=\"") + colour(i) + "\"";
+    o.circle(x, y, 5, fill);
+    o.text(x - 8, y - 8 - 12.0 * static_cast<double>(i % 2), std::to_string(i + 1), "text-anchor=\"end\" " + fill);
     // The legend in the top right corner, where a front (falling with length) never is.
-    o << "<text x=\"" << f.x0 + f.w - 8 << "\" y=\"" << f.y0 + 18 + 16.0 * static_cast<double>(i)
-      << "\" text-anchor=\"end\" fill=\"" << colour(i) << "\">" << i + 1 << ": k " << fmt(e.k_min, 3) << " to " << fmt(e.k_max, 3) << ", "
-      << fmt(e.route.length) << " m, J_threat " << fmt(e.route.threat_cost, 3) << ", clearance "
-      << fmt(e.route.min_clearance, 3) << " m</text>\n";
+    o.text(f.x0 + f.w - 8, f.y0 + 18 + 16.0 * static_cast<double>(i),
+           std::to_string(i + 1) + ": k " + fmt(e.k_min, 3) + " to " + fmt(e.k_max, 3) + ", " + fmt(e.route.length) +
+               " m, J_threat " + fmt(e.route.threat_cost, 3) + ", clearance " + fmt(e.route.min_clearance, 3) + " m",
+           "text-anchor=\"end\" " + fill);
   }
 
   // Right: the map.
@@ -204,32 +208,29 @@ std::string sweepSvg(const Sweep& sweep, const std::vector<Threat>& threats, con
   const double cx = 0.5 * (mx0 + mx1), cy = 0.5 * (my0 + my1);
   const Frame m{W - side - 40, top + 20, side - 60, side - 60, cx - span / 2, cy - span / 2, cx + span / 2, cy + span / 2};
   const double px_per_m = m.w / span;
-  o << "<rect x=\"" << m.x0 << "\" y=\"" << m.y0 << "\" width=\"" << m.w << "\" height=\"" << m.h
-    << "\" fill=\"none\" stroke=\"#999\"/>\n";
-  o << "<g fill=\"#d62728\" fill-opacity=\"0.25\" stroke=\"#d62728\">\n";
+  o.rect(m.x0, m.y0, m.w, m.h, "fill=\"none\" stroke=\"#999\"");
+  o.raw("<g fill=\"#d62728\" fill-opacity=\"0.25\" stroke=\"#d62728\">\n");
   for (const auto& t : threats) {
-    o << "<circle cx=\"" << m.X(t.center.x()) << "\" cy=\"" << m.Y(t.center.y()) << "\" r=\"" << t.radius * px_per_m
-      << "\"/>\n";
+    o.circle(m.X(t.center.x()), m.Y(t.center.y()), t.radius * px_per_m, "");
   }
-  o << "</g>\n";
+  o.raw("</g>\n");
   for (std::size_t i = sweep.entries.size(); i-- > 0;) {
-    o << "<polyline fill=\"none\" stroke-width=\"2\" stroke=\"" << colour(i) << "\" points=\"";
+    std::vector<Vec2> px;
     for (const auto& p : sweep.entries[i].route.waypoints) {
-      o << m.X(p.x()) << ',' << m.Y(p.y()) << ' ';
+      px.emplace_back(m.X(p.x()), m.Y(p.y()));
     }
-    o << "\"/>\n";
+    polyline(std::string("stroke-width=\"2\" stroke=\"") + colour(i) + "\"", px);
   }
   if (!sweep.entries.empty() && !sweep.entries[0].route.waypoints.empty()) {
     const Vec2 s = sweep.entries[0].route.waypoints.front(), t = sweep.entries[0].route.waypoints.back();
-    o << "<circle cx=\"" << m.X(s.x()) << "\" cy=\"" << m.Y(s.y()) << "\" r=\"4\" fill=\"black\"/>\n";
-    o << "<text x=\"" << m.X(s.x()) + 6 << "\" y=\"" << m.Y(s.y()) + 14 << "\">start</text>\n";
-    o << "<rect x=\"" << m.X(t.x()) - 4 << "\" y=\"" << m.Y(t.y()) - 4 << "\" width=\"8\" height=\"8\" fill=\"black\"/>\n";
-    o << "<text x=\"" << m.X(t.x()) + 6 << "\" y=\"" << m.Y(t.y()) - 6 << "\">target</text>\n";
+    o.circle(m.X(s.x()), m.Y(s.y()), 4, "fill=\"black\"");
+    o.text(m.X(s.x()) + 6, m.Y(s.y()) + 14, "start", "");
+    o.rect(m.X(t.x()) - 4, m.Y(t.y()) - 4, 8, 8, "fill=\"black\"");
+    o.text(m.X(t.x()) + 6, m.Y(t.y()) - 6, "target", "");
   }
-  o << "<text x=\"" << m.x0 + m.w / 2 << "\" y=\"" << m.y0 + m.h + 36
-    << "\" text-anchor=\"middle\">routes over the map (threat discs red)</text>\n";
-  o << "</svg>\n";
-  return o.str();
+  o.text(m.x0 + m.w / 2, m.y0 + m.h + 36, "routes over the map (threat discs red)", "text-anchor=\"middle\"");
+  o.close();
+  return std::move(o.str());
 }
 
 } // namespace swarmnet::planner

@@ -986,3 +986,82 @@ TEST_CASE("writeRunOutputs throws naming a path it cannot create", "[report]") {
   }
   std::filesystem::remove_all(root);
 }
+
+TEST_CASE("report.json read back through its schema is what was written (metrics aside)", "[report][schema]") {
+  RunReport r = sampleReport();
+  r.routes = {RouteVersionRecord{42, 2, "T11 added", 4.05, 81, 230.25, 140.0, {{-40.0, -20.0}, {90.0, 10.0}}}};
+  r.replans = {ReplanRecord{3, "T2 moved 6.3 m", 15.0, 300}}; // no route came: route_version, t_flown, ... null
+  r.timeline.push_back({0.1 + 0.2, 0.123456, 1.0, 1.0, std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(), -0.25, 0, 2});
+  r.timeline.push_back({0.35, 0.9, 0.5, 1.0, 0.25, 3.5, 1.0, 1, 2});
+  const SceneGeometry g = replannedScene();
+  const ReportJson written = ReportJson::parse(reportJson(r, g));
+
+  const auto back = written.get<RunReport>();
+  CHECK(back.slots[0].agent_nonce == 0x2a24e7b6fe7c3fc4ull);
+  CHECK(back.slots[1].released_s == -1.0);
+  CHECK(back.uavs[0].loss_reason.empty());
+  CHECK(back.uavs[1].arrival_time_s == -1.0);
+  CHECK(back.replans[0].route_version == 0);
+  CHECK(back.replans[0].tick_flown == -1);
+  CHECK(back.comms.radio.model == swarmnet::RadioModel::Disc);
+  REQUIRE(back.timeline.size() == 2);
+  CHECK(back.timeline[0].t == 0.3);            // to the microsecond
+  CHECK(back.timeline[0].order == 0.1235);     // 4 significant digits
+  CHECK(std::isnan(back.timeline[0].connectivity));
+  CHECK(std::isinf(back.timeline[0].min_separation));
+  const auto scene = written.at("scene").get<SceneGeometry>();
+  CHECK(scene.threats.size() == g.threats.size());
+  CHECK(scene.threat_history[3].track[1].second == Vec2(60, 2));
+  CHECK(scene.threat_history[3].t_removed == -1.0);
+
+  ReportJson again = back;
+  again["scene"] = scene;
+  ReportJson expected = written;
+  expected.erase("metrics");
+  again.erase("metrics");
+  CHECK(again == expected);
+}
+
+TEST_CASE("report.json's reader: a missing key is its default, a key of the wrong type is named", "[report][schema]") {
+  const auto old = ReportJson::parse(R"({"scenario": "old", "uav_count": 3, "min_separation": null})").get<RunReport>();
+  CHECK(old.scenario == "old");
+  CHECK(old.mode == "lockstep");
+  CHECK(old.uav_count == 3);
+  CHECK(std::isinf(old.min_separation));
+  CHECK(old.uavs.empty());
+  CHECK_FALSE(old.route.present);
+  CHECK_THROWS_WITH(ReportJson::parse(R"({"uav_count": "three"})").get<RunReport>(),
+                    "key 'uav_count' must be a whole number >= 0");
+  CHECK_THROWS_WITH(ReportJson::parse(R"({"hits": [{"t": "soon"}]})").get<RunReport>(), "key 't' must be a number");
+  CHECK_THROWS_WITH(ReportJson::parse(R"({"starts": 3})").get<SceneGeometry>(), "key 'starts' must be an array");
+}
+
+TEST_CASE("trajectory CSV read back: the samples written, empty fields NaN, bad rows named", "[report]") {
+  const std::vector<TrajectorySample> samples = {
+      {0.0, 1, Vec2(0.1, -0.2), Vec2(1.0 / 3.0, 2.0 / 3.0)},
+      {0.1 + 0.2, 10, Vec2(123456.789012345678, -5e-324), Vec2(-0.0, 15.000000000000002)},
+      {14.6, 4294967295u, Vec2(1e-300, -1e300), Vec2(0, 0)}};
+  std::stringstream csv;
+  writeTrajectoriesCsv(csv, samples);
+  const auto back = readTrajectoriesCsv(csv, "t.csv");
+  REQUIRE(back.size() == samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    CHECK(back[i].t == samples[i].t);
+    CHECK(back[i].id == samples[i].id);
+    CHECK(back[i].position == samples[i].position);
+    CHECK(back[i].velocity == samples[i].velocity);
+  }
+  std::istringstream empty("t,id,x,y,vx,vy\n1,3,,2,,0\n\n");
+  const auto e = readTrajectoriesCsv(empty, "e.csv");
+  REQUIRE(e.size() == 1);
+  CHECK(std::isnan(e[0].position.x()));
+  CHECK(e[0].position.y() == 2.0);
+  CHECK(std::isnan(e[0].velocity.x()));
+  std::istringstream header("t,x\n");
+  CHECK_THROWS_WITH(readTrajectoriesCsv(header, "h.csv"), "h.csv: line 1: expected the header 't,id,x,y,vx,vy'");
+  std::istringstream short_row("t,id,x,y,vx,vy\n0,1,0,0,1,0\n0.1,1,2,3\n");
+  CHECK_THROWS_WITH(readTrajectoriesCsv(short_row, "s.csv"), "s.csv: line 3: expected 6 numbers t,id,x,y,vx,vy");
+  std::istringstream no_id("t,id,x,y,vx,vy\n0,0,0,0,1,0\n");
+  CHECK_THROWS_WITH(readTrajectoriesCsv(no_id, "i.csv"), "i.csv: line 2: bad time or id");
+}

@@ -2,12 +2,12 @@
 
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/output_util.hpp"
+#include "swarmnet/svg_writer.hpp"
+#include "swarmnet/world/report_json.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -19,7 +19,7 @@
 namespace swarmnet::tools {
 namespace {
 
-using Json = nlohmann::ordered_json;
+using Json = world::ReportJson; // nlohmann::ordered_json
 namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------------------------------------
@@ -38,15 +38,6 @@ Json readJsonFile(const fs::path& path) {
   } catch (const Json::exception& e) {
     throw std::runtime_error(path.filename().string() + " is not valid JSON: " + e.what());
   }
-}
-
-std::optional<double> optDouble(const Json& j, const char* key) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) {
-    return std::nullopt;
-  }
-  const double v = it->get<double>();
-  return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
 }
 
 std::optional<std::uint64_t> optUnsigned(const Json& j, const char* key) {
@@ -69,14 +60,6 @@ std::optional<int> optInt(const Json& j, const char* key) {
   return static_cast<int>(v);
 }
 
-std::optional<std::uint32_t> optCount(const Json& j, const char* key) {
-  const auto v = optUnsigned(j, key);
-  if (!v || *v > 0xffffffffULL) {
-    return std::nullopt;
-  }
-  return static_cast<std::uint32_t>(*v);
-}
-
 std::string optString(const Json& j, const char* key) {
   const auto it = j.find(key);
   return (it != j.end() && it->is_string()) ? it->get<std::string>() : std::string();
@@ -90,24 +73,12 @@ std::string exitText(const std::optional<int>& code) {
 // Text
 
 /// Fixed-point, locale independent; "-" when unknown.
-std::string fx(double v, int decimals) {
-  if (!std::isfinite(v)) {
-    return "-";
-  }
-  std::array<char, 64> buf{};
-  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::fixed, decimals);
-  std::string s(buf.data(), r.ptr);
-  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) {
-    s.erase(0, 1); // no "-0.00"
-  }
-  return s;
-}
+std::string fx(double v, int decimals) { return fixed(v, decimals, "-"); }
 std::string fx(const std::optional<double>& v, int decimals) { return v ? fx(*v, decimals) : "-"; }
 template <typename T>
 std::string intText(const std::optional<T>& v) {
   return v ? std::to_string(*v) : "-";
 }
-
 
 std::string mdCell(const std::string& s) {
   std::string out;
@@ -127,8 +98,6 @@ template <typename T>
 Json orNull(const std::optional<T>& v) {
   return v ? Json(*v) : Json(nullptr);
 }
-
-
 
 } // namespace
 
@@ -171,25 +140,27 @@ CampaignEntry readRun(const std::string& dir) {
     report_problem = "no report";
   } else {
     try {
-      const Json r = readJsonFile(report_path);
-      if (!r.is_object()) {
+      const Json j = readJsonFile(report_path);
+      if (!j.is_object()) {
         throw std::runtime_error("report.json is not a JSON object");
       }
+      const auto r = j.get<world::RunReport>();
       e.have_report = true;
-      e.scenario = optString(r, "scenario");
-      e.uav_count = optCount(r, "uav_count");
-      e.arrived = optCount(r, "arrived_count");
-      e.entries = optCount(r, "threat_entries_total");
-      e.collisions = optCount(r, "collisions");
-      e.min_separation = optDouble(r, "min_separation");
-      e.min_threat_clearance = optDouble(r, "min_threat_clearance");
-      e.mission_time_s = optDouble(r, "mission_time_s");
-      e.wall_time_s = optDouble(r, "wall_time_s");
-      const auto it = r.find("success");
-      report_success = it != r.end() && it->is_boolean() && it->get<bool>();
-      end_reason = optString(r, "end_reason");
+      e.scenario = r.scenario;
+      report_success = r.success;
+      end_reason = r.end_reason;
+      // The counts, distances and times; a distance or time that does not exist (null) is unknown.
+      const auto finite = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+      e.uav_count = r.uav_count;
+      e.arrived = r.arrived_count;
+      e.entries = r.threat_entries_total;
+      e.collisions = r.collisions;
+      e.min_separation = finite(r.min_separation);
+      e.min_threat_clearance = finite(r.min_threat_clearance);
+      e.mission_time_s = finite(r.mission_time_s);
+      e.wall_time_s = finite(r.wall_time_s);
       if (scenario_file.empty()) {
-        scenario_file = optString(r, "scenario_source");
+        scenario_file = r.scenario_source;
       }
     } catch (const std::exception& ex) {
       report_problem = std::string("unreadable report: ") + ex.what();
@@ -259,26 +230,16 @@ int campaignExitCode(const Campaign& c) {
 std::string campaignJson(const Campaign& c) {
   Json runs = Json::array();
   for (const auto& e : c.entries) {
-    Json j = Json::object();
-    j["run"] = e.run;
-    j["scenario"] = e.scenario.empty() ? Json(nullptr) : Json(e.scenario);
-    j["seed"] = orNull(e.seed);
-    j["uavs"] = orNull(e.uavs);
-    j["threats"] = orNull(e.threats);
-    j["popups"] = orNull(e.popups);
-    j["uav_count"] = orNull(e.uav_count);
-    j["arrived"] = orNull(e.arrived);
-    j["entries"] = orNull(e.entries);
-    j["collisions"] = orNull(e.collisions);
-    j["min_separation"] = orNull(e.min_separation);
-    j["min_threat_clearance"] = orNull(e.min_threat_clearance);
-    j["mission_time_s"] = orNull(e.mission_time_s);
-    j["wall_time_s"] = orNull(e.wall_time_s);
-    j["success"] = e.success;
-    j["exit_code"] = orNull(e.exit_code);
-    j["generator_exit_code"] = orNull(e.generator_exit_code);
-    j["report"] = e.have_report;
-    j["reason"] = e.reason.empty() ? Json(nullptr) : Json(e.reason);
+    const auto text = [](const std::string& s) { return s.empty() ? Json(nullptr) : Json(s); };
+    Json j = {{"run", e.run}, {"scenario", text(e.scenario)}, {"seed", orNull(e.seed)}, {"uavs", orNull(e.uavs)},
+              {"threats", orNull(e.threats)}, {"popups", orNull(e.popups)}, {"uav_count", orNull(e.uav_count)},
+              {"arrived", orNull(e.arrived)}, {"entries", orNull(e.entries)}, {"collisions", orNull(e.collisions)},
+              {"min_separation", orNull(e.min_separation)},
+              {"min_threat_clearance", orNull(e.min_threat_clearance)},
+              {"mission_time_s", orNull(e.mission_time_s)}, {"wall_time_s", orNull(e.wall_time_s)},
+              {"success", e.success}, {"exit_code", orNull(e.exit_code)},
+              {"generator_exit_code", orNull(e.generator_exit_code)}, {"report", e.have_report},
+              {"reason", text(e.reason)}};
     runs.push_back(std::move(j));
   }
   Json totals = Json::object();
@@ -345,21 +306,18 @@ std::string campaignSvg(const Campaign& c) {
   auto Y = [&](double y) { return kTop + kPlotH - y / ymax * kPlotH; };
   const int ydec = ystep >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(ystep)));
 
-  std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" << fx(kWidth, 0) << "\" height=\""
-    << fx(kHeight, 0) << "\" viewBox=\"0 0 " << fx(kWidth, 0) << " " << fx(kHeight, 0)
-    << "\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n";
+  const auto d1 = [](double v) { return SvgNumber(v, 1); }; // the legend's and the titles' one decimal
+  SvgWriter s;
+  s.openPicture(kWidth, kHeight);
   const std::string title = "Campaign: minimum separation against swarm size (" + std::to_string(c.successes) + "/" +
                             std::to_string(c.entries.size()) + " succeeded)";
-  s << "<title>" << xmlEscape(title) << "</title>\n";
-  s << "<rect x=\"0\" y=\"0\" width=\"" << fx(kWidth, 0) << "\" height=\"" << fx(kHeight, 0) << "\" fill=\"#fafafa\"/>\n";
-  s << "<text x=\"" << fx(kWidth / 2, 1) << "\" y=\"30\" font-size=\"16\" font-weight=\"bold\" text-anchor=\"middle\">"
-    << xmlEscape(title) << "</text>\n";
-  s << "<rect x=\"" << fx(kLeft, 1) << "\" y=\"" << fx(kTop, 1) << "\" width=\"" << fx(kPlotW, 1) << "\" height=\""
-    << fx(kPlotH, 1) << "\" fill=\"#ffffff\" stroke=\"#333333\"/>\n";
+  s.title(title);
+  s.rect({0, 0}, {0, 0}, {kWidth, 0}, {kHeight, 0}, "fill=\"#fafafa\"");
+  s.text(d1(kWidth / 2), {30, 0}, title, "font-size=\"16\" font-weight=\"bold\" text-anchor=\"middle\"");
+  s.rect(d1(kLeft), d1(kTop), d1(kPlotW), d1(kPlotH), "fill=\"#ffffff\" stroke=\"#333333\"");
 
   // Grid, ticks and labels.
-  s << "<g id=\"axes\" font-size=\"12\" fill=\"#333333\">\n";
+  s.raw("<g id=\"axes\" font-size=\"12\" fill=\"#333333\">\n");
   std::vector<double> xticks; // 1, 2, 5, 10, 20, 50, ... inside the axis
   for (double decade = 1.0; decade <= 1e6; decade *= 10.0) {
     for (double m : {1.0, 2.0, 5.0}) {
@@ -369,51 +327,46 @@ std::string campaignSvg(const Campaign& c) {
       }
     }
   }
+  constexpr const char* kGrid = "stroke=\"#e6e6e6\"";
+  constexpr const char* kTick = "stroke=\"#333333\"";
   for (const double v : xticks) {
     const double x = X(v);
-    {
-      s << "<line x1=\"" << fx(x, 2) << "\" y1=\"" << fx(kTop, 2) << "\" x2=\"" << fx(x, 2) << "\" y2=\""
-        << fx(kTop + kPlotH, 2) << "\" stroke=\"#e6e6e6\"/>\n";
-    }
-    s << "<line x1=\"" << fx(x, 2) << "\" y1=\"" << fx(kTop + kPlotH, 2) << "\" x2=\"" << fx(x, 2) << "\" y2=\""
-      << fx(kTop + kPlotH + 5, 2) << "\" stroke=\"#333333\"/>\n";
-    s << "<text x=\"" << fx(x, 2) << "\" y=\"" << fx(kTop + kPlotH + 19, 2) << "\" text-anchor=\"middle\">" << fx(v, 0)
-      << "</text>\n";
+    s.line(x, kTop, x, kTop + kPlotH, kGrid);
+    s.line(x, kTop + kPlotH, x, kTop + kPlotH + 5, kTick);
+    s.text(x, kTop + kPlotH + 19, fx(v, 0), "text-anchor=\"middle\"");
   }
   const auto ny = static_cast<long>(std::llround(ymax / ystep));
   for (long i = 0; i <= ny; ++i) {
     const double v = i * ystep;
     const double y = Y(v);
     if (i > 0 && i < ny) {
-      s << "<line x1=\"" << fx(kLeft, 2) << "\" y1=\"" << fx(y, 2) << "\" x2=\"" << fx(kLeft + kPlotW, 2) << "\" y2=\""
-        << fx(y, 2) << "\" stroke=\"#e6e6e6\"/>\n";
+      s.line(kLeft, y, kLeft + kPlotW, y, kGrid);
     }
-    s << "<line x1=\"" << fx(kLeft - 5, 2) << "\" y1=\"" << fx(y, 2) << "\" x2=\"" << fx(kLeft, 2) << "\" y2=\""
-      << fx(y, 2) << "\" stroke=\"#333333\"/>\n";
-    s << "<text x=\"" << fx(kLeft - 8, 2) << "\" y=\"" << fx(y + 4, 2) << "\" text-anchor=\"end\">" << fx(v, ydec)
-      << "</text>\n";
+    s.line(kLeft - 5, y, kLeft, y, kTick);
+    s.text(kLeft - 8, y + 4, fx(v, ydec), "text-anchor=\"end\"");
   }
-  s << "<text x=\"" << fx(kLeft + kPlotW / 2, 1) << "\" y=\"" << fx(kTop + kPlotH + 44, 1)
-    << "\" font-size=\"13\" text-anchor=\"middle\">swarm size N [UAVs] (log scale)</text>\n";
+  s.text(d1(kLeft + kPlotW / 2), d1(kTop + kPlotH + 44), "swarm size N [UAVs] (log scale)",
+         "font-size=\"13\" text-anchor=\"middle\"");
   const double ylx = kLeft - 60.0, yly = kTop + kPlotH / 2;
-  s << "<text x=\"" << fx(ylx, 1) << "\" y=\"" << fx(yly, 1) << "\" font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 "
-    << fx(ylx, 1) << " " << fx(yly, 1) << ")\">minimum separation [m]</text>\n";
-  s << "</g>\n";
+  s.text(d1(ylx), d1(yly), "minimum separation [m]",
+         "font-size=\"13\" text-anchor=\"middle\" transform=\"rotate(-90 " + fx(ylx, 1) + " " + fx(yly, 1) + ")\"");
+  s.raw("</g>\n");
 
   // The collision radius.
+  const std::string dashed = std::string("stroke=\"") + kLine + "\" stroke-width=\"1.5\" stroke-dasharray=\"6,4\"";
   const double yc = Y(c.collision_radius);
-  s << "<g id=\"collision-radius\">\n<line x1=\"" << fx(kLeft, 2) << "\" y1=\"" << fx(yc, 2) << "\" x2=\""
-    << fx(kLeft + kPlotW, 2) << "\" y2=\"" << fx(yc, 2) << "\" stroke=\"" << kLine
-    << "\" stroke-width=\"1.5\" stroke-dasharray=\"6,4\"/>\n";
-  s << "<text x=\"" << fx(kLeft + kPlotW - 4, 2) << "\" y=\"" << fx(yc - 5, 2) << "\" font-size=\"11\" text-anchor=\"end\" fill=\""
-    << kLine << "\">collision radius " << fx(c.collision_radius, 2) << " m</text>\n</g>\n";
+  s.raw("<g id=\"collision-radius\">\n");
+  s.line(kLeft, yc, kLeft + kPlotW, yc, dashed);
+  s.text(kLeft + kPlotW - 4, yc - 5, "collision radius " + fx(c.collision_radius, 2) + " m",
+         std::string("font-size=\"11\" text-anchor=\"end\" fill=\"") + kLine + "\"");
+  s.raw("</g>\n");
 
   // One marker per entry; runs of one swarm size side by side.
   std::map<int, int> per_size, placed;
   for (const auto& e : c.entries) {
     ++per_size[e.uavs.value_or(0)];
   }
-  s << "<g id=\"dots\">\n";
+  s.raw("<g id=\"dots\">\n");
   for (const auto& e : c.entries) {
     const int n = e.uavs.value_or(0);
     const int k = placed[n]++;
@@ -425,47 +378,47 @@ std::string campaignSvg(const Campaign& c) {
     const char* colour = e.success ? kOk : kFail;
     const std::string fill = have ? std::string("fill=\"") + colour + "\"" : std::string("fill=\"#ffffff\"");
     const std::string cls = std::string("dot ") + (e.success ? "success" : "failure") + (have ? "" : " no-value");
+    const std::string paint = fill + " stroke=\"" + colour + "\" stroke-width=\"1.5\"";
     std::string tip = e.run + ": N=" + intText(e.uavs) + ", seed " + intText(e.seed) +
                       (e.popups && *e.popups > 0 ? ", " + std::to_string(*e.popups) + " pop-ups" : std::string()) +
                       ", min separation " +
                       fx(e.min_separation, 2) + " m, " + (e.success ? "success" : "FAILED: " + e.reason);
     if (e.success) {
-      s << "<circle class=\"" << cls << "\" cx=\"" << fx(x, 2) << "\" cy=\"" << fx(y, 2) << "\" r=\"5\" " << fill
-        << " stroke=\"" << colour << "\" stroke-width=\"1.5\">";
+      s.raw("<circle class=\"" + cls + "\" cx=\"" + s.num(x) + "\" cy=\"" + s.num(y) + "\" r=\"5\" " + paint + ">");
     } else {
-      s << "<polygon class=\"" << cls << "\" points=\"" << fx(x, 2) << "," << fx(y - 6.5, 2) << " " << fx(x + 6, 2) << ","
-        << fx(y + 4, 2) << " " << fx(x - 6, 2) << "," << fx(y + 4, 2) << "\" " << fill << " stroke=\"" << colour
-        << "\" stroke-width=\"1.5\">";
+      s.raw("<polygon class=\"" + cls + "\" points=\"" + s.num(x) + "," + s.num(y - 6.5) + " " + s.num(x + 6) + "," +
+            s.num(y + 4) + " " + s.num(x - 6) + "," + s.num(y + 4) + "\" " + paint + ">");
     }
-    s << "<title>" << xmlEscape(tip) << "</title>" << (e.success ? "</circle>\n" : "</polygon>\n");
+    s.raw("<title>" + xmlEscape(tip) + "</title>" + (e.success ? "</circle>\n" : "</polygon>\n"));
   }
-  s << "</g>\n";
+  s.raw("</g>\n");
 
-  // Legend.
+  // Legend: a symbol and its label at lx + 22 on one line.
   const double lx = kLeft + kPlotW + 30.0;
   double ly = kTop + 14.0;
-  s << "<g id=\"legend\" font-size=\"12\">\n";
-  s << "<text x=\"" << fx(lx, 1) << "\" y=\"" << fx(ly, 1) << "\" font-size=\"13\" font-weight=\"bold\">Legend</text>\n";
+  const auto row = [&](const std::string& symbol, const std::string& label) {
+    s.raw(symbol + s.textTag(d1(lx + 22), d1(ly), label, "") + "\n");
+  };
+  s.raw("<g id=\"legend\" font-size=\"12\">\n");
+  s.text(d1(lx), d1(ly), "Legend", "font-size=\"13\" font-weight=\"bold\"");
   ly += 22.0;
-  s << "<circle cx=\"" << fx(lx + 8, 1) << "\" cy=\"" << fx(ly - 4, 1) << "\" r=\"5\" fill=\"" << kOk << "\"/>"
-    << "<text x=\"" << fx(lx + 22, 1) << "\" y=\"" << fx(ly, 1) << "\">success</text>\n";
+  row(s.circleTag(d1(lx + 8), d1(ly - 4), {5, 0}, std::string("fill=\"") + kOk + "\""), "success");
   ly += 20.0;
-  s << "<polygon points=\"" << fx(lx + 8, 1) << "," << fx(ly - 10.5, 1) << " " << fx(lx + 14, 1) << "," << fx(ly, 1) << " "
-    << fx(lx + 2, 1) << "," << fx(ly, 1) << "\" fill=\"" << kFail << "\"/>"
-    << "<text x=\"" << fx(lx + 22, 1) << "\" y=\"" << fx(ly, 1) << "\">failure</text>\n";
+  row(s.polygonTag({{d1(lx + 8), d1(ly - 10.5)}, {d1(lx + 14), d1(ly)}, {d1(lx + 2), d1(ly)}},
+                   std::string("fill=\"") + kFail + "\""),
+      "failure");
   ly += 20.0;
-  s << "<circle cx=\"" << fx(lx + 8, 1) << "\" cy=\"" << fx(ly - 4, 1) << "\" r=\"5\" fill=\"#ffffff\" stroke=\"#555555\" stroke-width=\"1.5\"/>"
-    << "<text x=\"" << fx(lx + 22, 1) << "\" y=\"" << fx(ly, 1) << "\">hollow: no min separation</text>\n";
+  row(s.circleTag(d1(lx + 8), d1(ly - 4), {5, 0}, "fill=\"#ffffff\" stroke=\"#555555\" stroke-width=\"1.5\""),
+      "hollow: no min separation");
   ly += 15.0;
-  s << "<text x=\"" << fx(lx + 22, 1) << "\" y=\"" << fx(ly, 1) << "\">(no report, or 1 UAV), on the axis</text>\n";
+  row("", "(no report, or 1 UAV), on the axis");
   ly += 20.0;
-  s << "<line x1=\"" << fx(lx, 1) << "\" y1=\"" << fx(ly - 4, 1) << "\" x2=\"" << fx(lx + 16, 1) << "\" y2=\"" << fx(ly - 4, 1)
-    << "\" stroke=\"" << kLine << "\" stroke-width=\"1.5\" stroke-dasharray=\"6,4\"/>"
-    << "<text x=\"" << fx(lx + 22, 1) << "\" y=\"" << fx(ly, 1) << "\">collision radius</text>\n";
+  row(s.lineTag(d1(lx), d1(ly - 4), d1(lx + 16), d1(ly - 4), dashed), "collision radius");
   ly += 26.0;
-  s << "<text x=\"" << fx(lx, 1) << "\" y=\"" << fx(ly, 1) << "\">" << xmlEscape(successLine(c)) << "</text>\n";
-  s << "</g>\n</svg>\n";
-  return s.str();
+  s.text(d1(lx), d1(ly), successLine(c), "");
+  s.raw("</g>\n");
+  s.close();
+  return std::move(s.str());
 }
 
 void writeCampaign(const std::string& dir, const Campaign& c) {

@@ -188,7 +188,7 @@ std::string lineChart(const Chart& c, const std::vector<double>& t) {
   svg.raw("<svg id=\"" + c.id + "\" class=\"plot\" width=\"" + fx(kW, 0) + "\" height=\"" + fx(kH, 0) +
           "\" viewBox=\"0 0 " + fx(kW, 0) + " " + fx(kH, 0) +
           "\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n");
-  svg.raw("<title>" + esc(c.title) + "</title>\n");
+  svg.title(c.title);
   svg.raw("<defs><clipPath id=\"clip-" + c.id + "\"><rect x=\"" + fx(kLeft) + "\" y=\"" + fx(kTop) +
           "\" width=\"" + fx(pw) + "\" height=\"" + fx(ph) + "\"/></clipPath></defs>\n");
   svg.text(kLeft, 18.0, c.title, 13, "font-weight=\"bold\"");
@@ -224,7 +224,7 @@ std::string lineChart(const Chart& c, const std::vector<double>& t) {
     std::vector<std::pair<double, double>> run;
     const auto flush = [&] {
       if (!run.empty()) {
-        svg.polylinePx(run, "class=\"series\" stroke=\"" + l.colour +
+        svg.polyline(run, "class=\"series\" stroke=\"" + l.colour +
                                 "\" stroke-width=\"1.6\" stroke-linejoin=\"round\" data-series=\"" +
                                 esc(l.label) + "\"");
         run.clear();
@@ -254,7 +254,7 @@ std::string lineChart(const Chart& c, const std::vector<double>& t) {
       svg.text(lx + 18.0, kTop + 16.0, it->label, 11, "");
     }
   }
-  svg.raw("</svg>\n");
+  svg.close();
   return std::move(svg.str());
 }
 

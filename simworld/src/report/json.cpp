@@ -1,11 +1,12 @@
-// report.json: the run's record as pretty JSON (report.hpp lists the keys).
-#include "swarmnet/world/report.hpp"
+// report.json: the run's record as pretty JSON (report_json.hpp lists the keys; json_read.cpp
+// reads it back).
+#include "swarmnet/world/report_json.hpp"
+
+#include "swarmnet/output_util.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/fmt/fmt.h>
 
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -39,19 +40,8 @@ Json series(const MetricSeries& s) {
   return j;
 }
 
-/// `v` rounded to `digits` significant digits (null when not finite): the shortest text of the
-/// rounded value is what the dump writes, so a long timeline stays small. to_chars rounds
-/// correctly and from_chars reads back exactly, independent of the locale: deterministic.
-Json rounded(double v, int digits) {
-  if (!std::isfinite(v)) {
-    return nullptr;
-  }
-  std::array<char, 64> buf{};
-  const auto w = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::scientific, digits - 1);
-  double out = v;
-  std::from_chars(buf.data(), w.ptr, out);
-  return out == 0.0 ? Json(0.0) : Json(out); // no "-0.0"
-}
+/// `v` rounded to `digits` significant digits (null when not finite): a long timeline stays small.
+Json rounded(double v, int digits) { return std::isfinite(v) ? Json(roundSignificant(v, digits)) : Json(nullptr); }
 
 /// [s] a tick's time to the microsecond: k dt prints as the tick's time, not 0.30000000000000004.
 Json microseconds(double t) {
@@ -98,9 +88,16 @@ Json points(const std::vector<Vec2>& ps) {
   return j;
 }
 
-/// What a viewer draws the map with (report.hpp, reportJson).
-Json scene(const SceneGeometry& g) {
-  Json j = Json::object();
+/// The timeline's value: one array per quantity (timelineText writes the same as text).
+Json timeline(const std::vector<TimelineSample>& samples) {
+  return Json::parse(timelineText(samples));
+}
+
+} // namespace
+
+/// What a viewer draws the map with (report_json.hpp, reportJson).
+void to_json(Json& j, const SceneGeometry& g) {
+  j = Json::object();
   j["target"] = point(g.target);
   j["target_radius"] = number(g.target_radius);
   j["collision_radius"] = g.collision_radius > 0.0 ? number(g.collision_radius) : Json(nullptr);
@@ -135,12 +132,10 @@ Json scene(const SceneGeometry& g) {
     history.push_back(std::move(jh));
   }
   j["threat_history"] = std::move(history);
-  return j;
 }
 
-/// The whole report; `g` null writes "scene": null.
-std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
-  Json j = Json::object();
+void to_json(Json& j, const RunReport& r) {
+  j = Json::object();
   j["scenario"] = r.scenario;
   j["scenario_source"] = r.scenario_source;
   j["mode"] = r.mode;
@@ -159,16 +154,12 @@ std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
   metrics["union"] = series(r.union_);
   metrics["algebraic_connectivity"] = series(r.connectivity);
   j["metrics"] = std::move(metrics);
-  j["timeline"] = nullptr; // a place for timelineText, filled in after the dump
-  j["scene"] = g != nullptr ? scene(*g) : Json(nullptr);
+  j["timeline"] = timeline(r.timeline);
+  j["scene"] = nullptr;
 
   if (r.route.present) {
     Json route = Json::object();
-    Json wps = Json::array();
-    for (const Vec2& p : r.route.waypoints) {
-      wps.push_back(point(p));
-    }
-    route["waypoints"] = std::move(wps);
+    route["waypoints"] = points(r.route.waypoints);
     route["cost"] = number(r.route.cost);
     route["length"] = number(r.route.length);
     route["threat_cost"] = number(r.route.threat_cost);
@@ -191,11 +182,7 @@ std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
     jr["tick"] = rv.tick;
     jr["length"] = number(rv.length);
     jr["cost"] = number(rv.cost);
-    Json wps = Json::array();
-    for (const Vec2& p : rv.waypoints) {
-      wps.push_back(point(p));
-    }
-    jr["waypoints"] = std::move(wps);
+    jr["waypoints"] = points(rv.waypoints);
     routes.push_back(std::move(jr));
   }
   j["routes"] = std::move(routes);
@@ -298,6 +285,16 @@ std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
   j["success"] = r.success;
   j["end_reason"] = r.end_reason;
   j["warnings"] = r.warnings;
+}
+
+namespace {
+
+std::string reportJsonWith(const RunReport& r, const SceneGeometry* g) {
+  Json j = r;
+  j["timeline"] = nullptr; // a place for timelineText, filled in after the dump
+  if (g != nullptr) {
+    j["scene"] = *g;
+  }
   // Invalid UTF-8 in a string (e.g. a file name) is replaced rather than thrown on.
   std::string text = j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
   // The top level's key: strings hold no raw newline, deeper keys have a deeper indent.

@@ -11,14 +11,6 @@ const char* uavColour(std::uint32_t id) {
   return kPalette[(id == 0 ? 0 : id - 1) % kPalette.size()];
 }
 
-std::string svgOpen(double width, double height) {
-  const std::string w = fx(std::ceil(width), 0);
-  const std::string h = fx(std::ceil(height), 0);
-  return "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + w +
-         "\" height=\"" + h + "\" viewBox=\"0 0 " + w + " " + h +
-         "\" font-family=\"DejaVu Sans, Arial, sans-serif\">\n";
-}
-
 void drawAxes(Svg& svg, const Frame& f, const std::string& clip_id, int label_every,
               int font_size) {
   svg.raw("<defs><clipPath id=\"" + clip_id + "\"><rect x=\"" + fx(f.left) + "\" y=\"" +

@@ -1,9 +1,10 @@
 #pragma once
 // The SVG toolkit the report's pictures share (private to simworld/src/report): colours, world
-// boxes and frames, the Svg element writer, the document's opening tag and metre axes. The
-// figures (figures.cpp) and the HTML report's charts (html.cpp) draw with it.
+// boxes and frames, the Svg element writer (the common SvgWriter and the pictures' own elements)
+// and metre axes. The figures (figures.cpp, layers.cpp) and the HTML report's charts (html.cpp)
+// draw with it.
 #include "swarmnet/geometry.hpp"
-#include "swarmnet/output_util.hpp"
+#include "swarmnet/svg_writer.hpp"
 #include "report/numbers.hpp"
 
 #include <algorithm>
@@ -61,54 +62,27 @@ struct Frame {
   double height() const { return (ymax - ymin) * scale; }  ///< [px]
 };
 
-/// Appends SVG elements to a string.
-class Svg {
+/// The common SvgWriter (swarmnet/svg_writer.hpp) with the pictures' own elements: text of a
+/// font size, polylines of world points through a Frame, arrowheads and stars.
+class Svg : public SvgWriter {
  public:
-  std::string& str() { return out_; }
-  Svg& raw(const std::string& s) {
-    out_ += s;
-    return *this;
-  }
+  using SvgWriter::polygon;
+  using SvgWriter::polyline;
+  using SvgWriter::text;
 
   void text(double x, double y, const std::string& s, int size, const std::string& extra = "") {
-    out_ += "<text x=\"" + fx(x) + "\" y=\"" + fx(y) + "\" font-size=\"" + std::to_string(size) +
-            "\"" + (extra.empty() ? "" : " " + extra) + ">" + xmlEscape(s) + "</text>\n";
-  }
-  void line(double x1, double y1, double x2, double y2, const std::string& style) {
-    out_ += "<line x1=\"" + fx(x1) + "\" y1=\"" + fx(y1) + "\" x2=\"" + fx(x2) + "\" y2=\"" +
-            fx(y2) + "\" " + style + "/>\n";
-  }
-  void circle(double cx, double cy, double r, const std::string& style) {
-    out_ += "<circle cx=\"" + fx(cx) + "\" cy=\"" + fx(cy) + "\" r=\"" + fx(r) + "\" " + style +
-            "/>\n";
-  }
-  void rect(double x, double y, double w, double h, const std::string& style) {
-    out_ += "<rect x=\"" + fx(x) + "\" y=\"" + fx(y) + "\" width=\"" + fx(w) + "\" height=\"" +
-            fx(h) + "\" " + style + "/>\n";
+    text(x, y, s, "font-size=\"" + std::to_string(size) + "\"" + (extra.empty() ? "" : " " + extra));
   }
   /// Polyline of world points; non-finite points are skipped.
   void polyline(const Frame& f, const std::vector<Vec2>& pts, const std::string& style) {
-    out_ += "<polyline points=\"";
-    bool first = true;
+    std::vector<std::pair<double, double>> px;
+    px.reserve(pts.size());
     for (const Vec2& p : pts) {
-      if (!isFinite(p)) {
-        continue;
+      if (isFinite(p)) {
+        px.emplace_back(f.X(p.x()), f.Y(p.y()));
       }
-      if (!first) {
-        out_ += ' ';
-      }
-      out_ += fx(f.X(p.x())) + "," + fx(f.Y(p.y()));
-      first = false;
     }
-    out_ += "\" fill=\"none\" " + style + "/>\n";
-  }
-  /// Polyline of pixel points (x, y); the caller has left out what must not be drawn.
-  void polylinePx(const std::vector<std::pair<double, double>>& pts, const std::string& style) {
-    out_ += "<polyline points=\"";
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      out_ += (i == 0 ? "" : " ") + fx(pts[i].first) + "," + fx(pts[i].second);
-    }
-    out_ += "\" fill=\"none\" " + style + "/>\n";
+    polyline(px, style);
   }
   /// Arrowhead centred at (cx, cy) px pointing along (dx, dy) px, `size` px long.
   void arrow(double cx, double cy, double dx, double dy, double size, const std::string& style) {
@@ -118,30 +92,20 @@ class Svg {
     }
     const double ux = dx / n * 0.5 * size;
     const double uy = dy / n * 0.5 * size;
-    out_ += "<polygon points=\"" + fx(cx + ux) + "," + fx(cy + uy) + " " + fx(cx - ux - 0.7 * uy) +
-            "," + fx(cy - uy + 0.7 * ux) + " " + fx(cx - ux + 0.7 * uy) + "," + fx(cy - uy - 0.7 * ux) +
-            "\" " + style + "/>\n";
+    polygon({{cx + ux, cy + uy}, {cx - ux - 0.7 * uy, cy - uy + 0.7 * ux}, {cx - ux + 0.7 * uy, cy - uy - 0.7 * ux}},
+            style);
   }
   /// Five-pointed star centred at (cx, cy) px.
   void star(double cx, double cy, double r, const std::string& style) {
-    out_ += "<polygon points=\"";
+    std::vector<std::pair<double, double>> pts;
     for (int k = 0; k < 10; ++k) {
       const double a = -kPi / 2.0 + k * kPi / 5.0;
       const double rr = (k % 2 == 0) ? r : 0.45 * r;
-      if (k > 0) {
-        out_ += ' ';
-      }
-      out_ += fx(cx + rr * std::cos(a)) + "," + fx(cy + rr * std::sin(a));
+      pts.emplace_back(cx + rr * std::cos(a), cy + rr * std::sin(a));
     }
-    out_ += "\" " + style + "/>\n";
+    polygon(pts, style);
   }
-
- private:
-  std::string out_;
 };
-
-/// `<svg ...>` of a width x height px picture (rounded up), with its font.
-std::string svgOpen(double width, double height);
 
 /// Frame, grid, tick labels every `label_every` ticks, axis titles, and a clip path `clip_id`.
 void drawAxes(Svg& svg, const Frame& f, const std::string& clip_id, int label_every,
