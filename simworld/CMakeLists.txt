@@ -1,9 +1,12 @@
 # Core: kinematics, hazard detection, the slot authority, swarm metrics and the run report (no DDS).
 add_library(swarmnet_world_core STATIC
+  src/command_book.cpp
   src/command_timing.cpp
+  src/fault_book.cpp
   src/dynamics.cpp
   src/hazards.cpp
   src/radio.cpp
+  src/roster.cpp
   src/run.cpp
   src/sim_world.cpp
   src/slot_authority.cpp
@@ -20,7 +23,7 @@ target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core PRIVATE nlohmann_json::nlohmann_json)
 
 # Glue: scenario in, mission out; commands in, states, hits and status out.
-add_library(swarmnet_world_app STATIC src/world_app.cpp)
+add_library(swarmnet_world_app STATIC src/world_app.cpp src/world_samples.cpp src/world_out.cpp)
 target_include_directories(swarmnet_world_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmnet_world_app PUBLIC swarmnet_world_core swarmnet_dds PRIVATE nlohmann_json::nlohmann_json)
 

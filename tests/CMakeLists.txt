@@ -22,8 +22,9 @@ target_compile_definitions(unit_planner PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_S
 swarmnet_unit_test(unit_behaviors unit/test_behaviors.cpp)
 target_link_libraries(unit_behaviors PRIVATE swarmnet_agent_core)
 
-swarmnet_unit_test(unit_world unit/test_dynamics.cpp unit/test_metrics.cpp unit/test_report.cpp unit/test_slot_authority.cpp unit/test_threat_picture.cpp unit/test_swarm_picture.cpp unit/test_radio.cpp unit/test_command_timing.cpp unit/test_run.cpp)
+swarmnet_unit_test(unit_world unit/test_dynamics.cpp unit/test_metrics.cpp unit/test_report.cpp unit/test_slot_authority.cpp unit/test_threat_picture.cpp unit/test_swarm_picture.cpp unit/test_radio.cpp unit/test_command_timing.cpp unit/test_run.cpp unit/test_command_book.cpp unit/test_fault_book.cpp unit/test_roster.cpp)
 target_link_libraries(unit_world PRIVATE swarmnet_world_core nlohmann_json::nlohmann_json)
+target_include_directories(unit_world PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support) # far_apart.hpp
 
 add_subdirectory(integration)
 add_subdirectory(fuzz)

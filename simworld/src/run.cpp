@@ -1,6 +1,9 @@
 #include "swarmnet/world/run.hpp"
 
 #include "swarmnet/interest.hpp"
+#include "swarmnet/world/hazards.hpp"
+
+#include <algorithm>
 
 #include <utility>
 
@@ -9,7 +12,8 @@ namespace swarmnet::world {
 Run::Run(const Scenario& scenario)
     : sim_(scenario),
       radio_(scenario.radio, interest::hearingRange(scenario.behavior)),
-      loss_reason_(scenario.uavs.size()) {}
+      loss_reason_(scenario.uavs.size()),
+      reach_radius_(interest::reach(scenario.behavior, scenario.world.dt)) {}
 
 void Run::markLost(std::uint32_t id, std::string reason) {
   sim_.markLost(id);
@@ -75,6 +79,42 @@ bool Run::onRoute(RouteData r) {
   }
   route_ = std::move(r);
   return true;
+}
+
+bool Run::routeCurrent() const {
+  return route_ && (!scenario().planner.replan || route_->picture_version >= told_);
+}
+
+std::uint32_t Run::routePicture(std::uint32_t version) const {
+  const RouteVersionRecord* v = knownRoute(version);
+  return v != nullptr ? v->picture_version : 0;
+}
+
+void Run::reachTick() {
+  // Uniform grid (sweptPairsWithin of the positions with themselves): O(N) for a spread swarm.
+  const std::uint32_t n = sim_.uavCount();
+  std::vector<Vec2> p(n);
+  std::vector<bool> present(n);
+  for (std::uint32_t id = 1; id <= n; ++id) {
+    p[id - 1] = sim_.body(id).position;
+    present[id - 1] = sim_.flying(id);
+  }
+  reach_.assign(n, {});
+  for (const auto& pr : sweptPairsWithin(p, p, present, reach_radius_)) {
+    reach_[pr.i].push_back(static_cast<std::uint32_t>(pr.j + 1));
+    reach_[pr.j].push_back(static_cast<std::uint32_t>(pr.i + 1));
+  }
+  for (auto& r : reach_) {
+    std::sort(r.begin(), r.end());
+  }
+  reach_tick_ = sim_.tick();
+}
+
+const std::vector<std::uint32_t>* Run::reach(std::uint32_t id) const {
+  if (reach_tick_ != sim_.tick() || !sim_.flying(id) || id > reach_.size()) {
+    return nullptr;
+  }
+  return &reach_[id - 1];
 }
 
 const RouteVersionRecord* Run::knownRoute(std::uint32_t version) const {

@@ -2,6 +2,8 @@
 // routes and replans it records, and the report and scene it assembles. No DDS.
 #include "swarmnet/world/run.hpp"
 
+#include "swarmnet/interest.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -157,4 +159,56 @@ TEST_CASE("the run's routes: versions recorded once, an older picture's route re
   CHECK(scene.voronoi_edges.size() == 1);
   CHECK(scene.starts == run.scenario().uavs);
   CHECK(scene.target_radius == 10.0);
+}
+
+TEST_CASE("the run's route is current when it answers the newest picture told", "[run]") {
+  Scenario s = field();
+  Run run(s);
+  CHECK(run.told() == 0);
+  CHECK_FALSE(run.routeCurrent()); // no route yet
+  swarmnet::RouteData a;
+  a.version = 0xA;
+  a.picture_version = 1;
+  run.setTold(1);
+  run.onRoute(a);
+  CHECK(run.routeCurrent());
+  run.setTold(2);
+  CHECK_FALSE(run.routeCurrent()); // planned on picture 1
+  CHECK(run.routePicture(0xA) == 1);
+  CHECK(run.routePicture(0xB) == 0); // never had
+  swarmnet::RouteData b = a;
+  b.version = 0xB;
+  b.picture_version = 2;
+  run.onRoute(b);
+  CHECK(run.routeCurrent());
+  CHECK(run.routePicture(0xB) == 2);
+
+  s.planner.replan = false; // nothing replanned: any route is current
+  Run fixed(s);
+  fixed.onRoute(a);
+  fixed.setTold(3);
+  CHECK(fixed.routeCurrent());
+}
+
+TEST_CASE("the run's reach lists: the flying UAVs within reach, decided at each call", "[run]") {
+  Scenario s = field();
+  const double r = swarmnet::interest::reach(s.behavior, s.world.dt); // sense radius + 2 v_max dt
+  // UAV 2 is 0.5 R from UAV 1, UAV 3 0.7 R from UAV 2 and 1.2 R from UAV 1.
+  s.uavs = {{0.0, 0.0}, {0.5 * r, 0.0}, {1.2 * r, 0.0}};
+  Run run(s);
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    run.sim().activate(id);
+  }
+  CHECK(run.reach(1) == nullptr); // not decided yet
+  run.reachTick();
+  REQUIRE(run.reach(1) != nullptr);
+  CHECK(*run.reach(1) == std::vector<std::uint32_t>{2});
+  CHECK(*run.reach(2) == std::vector<std::uint32_t>{1, 3});
+  CHECK(*run.reach(3) == std::vector<std::uint32_t>{2});
+  run.sim().markLost(3); // within the tick: out at the next call
+  CHECK(run.reach(3) == nullptr);
+  run.reachTick();
+  CHECK(*run.reach(2) == std::vector<std::uint32_t>{1});
+  run.sim().step();
+  CHECK(run.reach(1) == nullptr); // decided at the tick before
 }

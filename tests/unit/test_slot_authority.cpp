@@ -1,6 +1,8 @@
 #include "swarmnet/world/sim_world.hpp"
 #include "swarmnet/world/slot_authority.hpp"
 
+#include "far_apart.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -17,17 +19,8 @@ namespace {
 using Request = SlotAuthority::Request;
 
 /// Three UAVs far apart (no hazards), 0.1 s ticks, a 1 s grace period.
-Scenario threeUavs() {
-  Scenario s;
-  s.world.dt = 0.1;
-  s.world.duration = 100.0;
-  s.target = Vec2(10000, 0);
-  s.uavs = {Vec2(0, 0), Vec2(0, 100), Vec2(0, 200)};
-  return s;
-}
-
 struct Fixture {
-  Scenario scenario = threeUavs();
+  Scenario scenario = swarmnet::testing::farApart(3);
   SimWorld sim{scenario};
   SlotAuthority slots{sim};
   Fixture() { sim.setGracePeriod(1.0); }

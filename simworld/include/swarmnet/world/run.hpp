@@ -60,6 +60,24 @@ class Run {
   /// The record of route `version`, or nullptr when the run never had it.
   const RouteVersionRecord* knownRoute(std::uint32_t version) const;
 
+  /// The threat picture told to the swarm (published) is now `version` (1, 2, ...).
+  void setTold(std::uint32_t version) { told_ = version; }
+  /// The newest threat picture told to the swarm (0: none yet).
+  std::uint32_t told() const { return told_; }
+  /// The route answers the newest picture told (or nothing is replanned): the agents may be told
+  /// to fly it. False before the first route.
+  bool routeCurrent() const;
+  /// The picture route `version` was planned on (0: a route the run never had).
+  std::uint32_t routePicture(std::uint32_t version) const;
+
+  /// Comms direct: for each flying UAV, the flying UAVs within reach of it now (interest
+  /// management: the world models who is in range; swarmnet/interest.hpp), ascending. Decided
+  /// again at each call (a UAV lost within the tick is out). Then reach(id) is UAV id's list.
+  void reachTick();
+  /// UAV id's reach list of the last reachTick(), or nullptr when that was not at this tick or
+  /// id does not fly.
+  const std::vector<std::uint32_t>* reach(std::uint32_t id) const;
+
   /// A threat picture after the first was told to the swarm: a replan is asked for (the record's
   /// picture, reason, time and tick from it). The caller fills in how the swarm answered it.
   ReplanRecord& addReplan(const SwarmPicture& picture);
@@ -82,6 +100,10 @@ class Run {
   std::vector<RouteVersionRecord> routes_;
   std::vector<ReplanRecord> replans_;
   std::vector<std::string> loss_reason_; ///< [id - 1]
+  std::uint32_t told_ = 0;
+  double reach_radius_;                          ///< [m] interest::reach
+  std::vector<std::vector<std::uint32_t>> reach_; ///< [id - 1] at reach_tick_
+  std::uint64_t reach_tick_ = UINT64_MAX;
 };
 
 } // namespace swarmnet::world
