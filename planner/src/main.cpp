@@ -92,51 +92,45 @@ int main(int argc, char** argv) {
   // Over DDS: a ShutdownSignal, made before any thread starts (DDS's). --plan-only and --sweep-k
   // start no thread and need none (its watcher would hold the exit up to 100 ms).
   std::optional<swarmnet::ShutdownSignal> shutdown;
-  return swarmnet::cli::guarded("swarm-planner", [&] {
-    namespace po = boost::program_options;
-    swarmnet::cli::CommonOptions common;
-    PlannerOptions opt;
-    std::string scenario_path;
-    std::string cost;
-    std::string svg_path = "k-sweep.svg";
-    // Given or not: the notifiers say (a sentinel value could be what the user typed).
-    double k = 0.0;
-    double length_scale = 0.0;
-    bool k_given = false;
-    bool length_scale_given = false;
-    int steps = 100;
-    bool plan_only = false;
-    bool sweep_k = false;
-    bool timing = false;
-    po::options_description desc("swarm-planner options");
-    desc.add_options()
-        ("plan-only", po::bool_switch(&plan_only), "plan from --scenario without DDS and print the route as JSON")
-        ("scenario", po::value<std::string>(&scenario_path), "scenario YAML file (with --plan-only or --sweep-k)")
-        ("cost", po::value<std::string>(&cost), "cost mode: paper (eq. 3-6 on the paper's graph) or safe (the same cost under the clearance constraint; default: the mission's)")
-        ("k", po::value<double>(&k)->notifier([&](double) { k_given = true; }), "weight of the threat cost, 0..1 (default: the mission's)")
-        ("length-scale", po::value<double>(&length_scale)->notifier([&](double) { length_scale_given = true; }), "[m] unit of length of the cost, > 0 (default: the mission's planner.length_scale, else the mean threat radius)")
-        ("cutoff-tolerance", po::value<double>(&opt.cutoff_tolerance), "fast mode: relative bound on the part of each edge's threat sum left out before the exact refinement, in (0, 1] (default 0.1; the route does not depend on it)")
-        ("exact", po::bool_switch(&opt.exact), "sum the threat cost over every threat for every edge (the reference; slow for large fields)")
-        ("sweep-k", po::bool_switch(&sweep_k), "with --scenario, no DDS: print every distinct optimal route for k from 0 to 1 as JSON and draw the front (--svg)")
-        ("steps", po::value<int>(&steps), "--sweep-k: solve at k = i/steps, i = 0..steps, then between neighbouring routes (default 100)")
-        ("svg", po::value<std::string>(&svg_path), "--sweep-k: the SVG file to write (default k-sweep.svg)")
-        ("timing", po::bool_switch(&timing), "--plan-only: print the time to load the scenario and to plan on stderr")
-        ("persist", po::bool_switch(&opt.persist), "stay up after the run finishes and plan the next mission");
-    swarmnet::cli::addCommonOptions(desc, common);
-    const char* synopsis =
-        "[--plan-only --scenario FILE | --sweep-k --scenario FILE [--steps N] [--svg FILE]] [--cost paper|safe] [--k K] "
-        "[--length-scale S] [--exact] [--domain N]";
-    if (const int rc = swarmnet::cli::parse("swarm-planner", synopsis, desc, argc, argv, common); rc >= 0) {
-      return rc;
-    }
-    auto usage = [&](const std::string& message) { return swarmnet::cli::usageError("swarm-planner", synopsis, message); };
+  swarmnet::cli::BusCommand cmd(
+      "swarm-planner",
+      "[--plan-only --scenario FILE | --sweep-k --scenario FILE [--steps N] [--svg FILE]] [--cost paper|safe] [--k K] "
+      "[--length-scale S] [--exact] [--domain N]");
+  PlannerOptions opt;
+  std::string scenario_path;
+  std::string cost;
+  std::string svg_path = "k-sweep.svg";
+  // Given or not: the notifiers say (a sentinel value could be what the user typed).
+  double k = 0.0;
+  double length_scale = 0.0;
+  bool k_given = false;
+  bool length_scale_given = false;
+  int steps = 100;
+  bool plan_only = false;
+  bool sweep_k = false;
+  bool timing = false;
+  namespace po = boost::program_options;
+  cmd.options().add_options()
+      ("plan-only", po::bool_switch(&plan_only), "plan from --scenario without DDS and print the route as JSON")
+      ("scenario", po::value<std::string>(&scenario_path), "scenario YAML file (with --plan-only or --sweep-k)")
+      ("cost", po::value<std::string>(&cost), "cost mode: paper (eq. 3-6 on the paper's graph) or safe (the same cost under the clearance constraint; default: the mission's)")
+      ("k", po::value<double>(&k)->notifier([&](double) { k_given = true; }), "weight of the threat cost, 0..1 (default: the mission's)")
+      ("length-scale", po::value<double>(&length_scale)->notifier([&](double) { length_scale_given = true; }), "[m] unit of length of the cost, > 0 (default: the mission's planner.length_scale, else the mean threat radius)")
+      ("cutoff-tolerance", po::value<double>(&opt.cutoff_tolerance), "fast mode: relative bound on the part of each edge's threat sum left out before the exact refinement, in (0, 1] (default 0.1; the route does not depend on it)")
+      ("exact", po::bool_switch(&opt.exact), "sum the threat cost over every threat for every edge (the reference; slow for large fields)")
+      ("sweep-k", po::bool_switch(&sweep_k), "with --scenario, no DDS: print every distinct optimal route for k from 0 to 1 as JSON and draw the front (--svg)")
+      ("steps", po::value<int>(&steps), "--sweep-k: solve at k = i/steps, i = 0..steps, then between neighbouring routes (default 100)")
+      ("svg", po::value<std::string>(&svg_path), "--sweep-k: the SVG file to write (default k-sweep.svg)")
+      ("timing", po::bool_switch(&timing), "--plan-only: print the time to load the scenario and to plan on stderr")
+      ("persist", po::bool_switch(&opt.persist), "stay up after the run finishes and plan the next mission");
+  return cmd.run(argc, argv, [&] {
     if (!cost.empty()) {
       if (cost == "paper") {
         opt.cost = swarmnet::CostMode::Paper;
       } else if (cost == "safe") {
         opt.cost = swarmnet::CostMode::Safe;
       } else {
-        return usage("option '--cost' must be paper or safe, got '" + cost + "'");
+        return cmd.usageError("option '--cost' must be paper or safe, got '" + cost + "'");
       }
     }
     // The ranges are the scenario's (planner_params.def): planner.k, planner.length_scale.
@@ -144,37 +138,37 @@ int main(int argc, char** argv) {
     const auto& scale_row = swarmnet::settingRow(swarmnet::plannerParamTable(), "length_scale");
     if (k_given) {
       if (!k_row.range.contains(k)) {
-        return usage("option '--k' " + k_row.range.must(k_row.unit));
+        return cmd.usageError("option '--k' " + k_row.range.must(k_row.unit));
       }
       opt.k = k;
     }
     if (length_scale_given) {
       if (!scale_row.range.contains(length_scale)) {
-        return usage("option '--length-scale' " + scale_row.range.must(scale_row.unit) + " [" + scale_row.unit + "]");
+        return cmd.usageError("option '--length-scale' " + scale_row.range.must(scale_row.unit) + " [" + scale_row.unit + "]");
       }
       opt.length_scale = length_scale;
     }
     if (!(opt.cutoff_tolerance > 0.0 && opt.cutoff_tolerance <= 1.0)) {
-      return usage("option '--cutoff-tolerance' must lie in (0, 1]");
+      return cmd.usageError("option '--cutoff-tolerance' must lie in (0, 1]");
     }
     if (steps < 1) {
-      return usage("option '--steps' must be >= 1, got " + std::to_string(steps));
+      return cmd.usageError("option '--steps' must be >= 1, got " + std::to_string(steps));
     }
     if (plan_only && sweep_k) {
-      return usage("give one of --plan-only and --sweep-k");
+      return cmd.usageError("give one of --plan-only and --sweep-k");
     }
     if (plan_only || sweep_k) {
       if (scenario_path.empty()) {
-        return usage(std::string(plan_only ? "--plan-only" : "--sweep-k") + " needs --scenario FILE");
+        return cmd.usageError(std::string(plan_only ? "--plan-only" : "--sweep-k") + " needs --scenario FILE");
       }
       return plan_only ? planOnly(scenario_path, opt, timing) : sweep(scenario_path, opt, steps, svg_path);
     }
     if (!scenario_path.empty()) {
-      return usage("--scenario goes with --plan-only or --sweep-k; over DDS the planner reads the mission topic");
+      return cmd.usageError("--scenario goes with --plan-only or --sweep-k; over DDS the planner reads the mission topic");
     }
-    opt.dds = common.dds;
+    opt.dds = cmd.common.dds;
     shutdown.emplace();
-    auto log = swarmnet::makeLogger("planner", common.log_level);
+    auto log = swarmnet::makeLogger("planner", cmd.common.log_level);
     swarmnet::planner::PlannerApp app(opt, log);
     return app.run(*shutdown);
   });

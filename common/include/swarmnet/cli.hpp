@@ -11,6 +11,7 @@
 #include <functional>
 #include <iostream>
 #include <string>
+#include <utility>
 
 namespace swarmnet::cli {
 
@@ -86,5 +87,47 @@ int guarded(const char* program, F&& body) {
   }
   return kUsageError;
 }
+
+/// One program's command line: its name and synopsis, given once, for its options, its parse and
+/// every usage message after it (the mains' shared pattern). The options' caption is
+/// "<program> options". A process on the bus: swarmnet/dds_cli.hpp's BusCommand.
+class Command {
+ public:
+  Command(const char* program, std::string synopsis)
+      : program_(program), synopsis_(std::move(synopsis)), desc_(std::string(program) + " options") {}
+
+  const char* program() const { return program_; }
+  const std::string& synopsis() const { return synopsis_; }
+  po::options_description& options() { return desc_; }
+  const po::options_description& options() const { return desc_; }
+
+  /// cli::parse with this program's name, synopsis and options.
+  int parse(int argc, char** argv, const std::string& log_level, const std::function<void()>& check = {}) const {
+    return cli::parse(program_, synopsis_, desc_, argc, argv, log_level, check);
+  }
+  /// cli::usageError with this program's name and synopsis.
+  int usageError(const std::string& message) const { return cli::usageError(program_, synopsis_, message); }
+  /// cli::guarded with this program's name.
+  template <typename F>
+  int guarded(F&& body) const {
+    return cli::guarded(program_, std::forward<F>(body));
+  }
+  /// A main's work once its options are declared: the parse (its exit code after --help or a bad
+  /// option), else `body()`'s; an exception from either is the program's error and kUsageError.
+  template <typename F>
+  int run(int argc, char** argv, const std::string& log_level, F&& body, const std::function<void()>& check = {}) const {
+    return guarded([&] {
+      if (const int rc = parse(argc, argv, log_level, check); rc >= 0) {
+        return rc;
+      }
+      return body();
+    });
+  }
+
+ private:
+  const char* program_;
+  std::string synopsis_;
+  po::options_description desc_;
+};
 
 } // namespace swarmnet::cli
