@@ -2,6 +2,7 @@
 add_library(swarmnet_core STATIC
   src/geometry.cpp
   src/scenario.cpp
+  src/scenario_check.cpp
   src/params.cpp
   src/plain_threats.cpp
   src/interest.cpp
