@@ -151,11 +151,7 @@ RouteMessage::RouteMessage(const RouteData& r) : mode_(r.mode), reason_(r.reason
   msg_.run_id = r.run_id;
   msg_.version = r.version;
   msg_.waypoints = {static_cast<uint32_t>(waypoints_.size()), static_cast<uint32_t>(waypoints_.size()), waypoints_.data(), false};
-  msg_.cost = r.cost;
-  msg_.length = r.length;
-  msg_.threat_cost = r.threat_cost;
-  msg_.k = r.k;
-  msg_.length_scale = r.length_scale;
+  copyRouteFigures(msg_, r);
   msg_.mode = const_cast<char*>(mode_.c_str());
   msg_.voronoi_edges = {static_cast<uint32_t>(edges_.size()), static_cast<uint32_t>(edges_.size()), edges_.data(), false};
   msg_.picture_version = r.picture_version;
@@ -166,11 +162,7 @@ std::optional<RouteData> routeFromMsg(const swarmnet_msg_Route& m, std::string* 
   RouteData r;
   r.run_id = m.run_id;
   r.version = m.version;
-  r.cost = m.cost;
-  r.length = m.length;
-  r.threat_cost = m.threat_cost;
-  r.k = m.k;
-  r.length_scale = m.length_scale;
+  copyRouteFigures(r, m);
   r.mode = m.mode != nullptr ? m.mode : "";
   r.picture_version = m.picture_version;
   r.reason = m.reason != nullptr ? m.reason : "";

@@ -108,11 +108,7 @@ RouteData RoutePlanner::routeData(const SwarmPicture* on) const {
   RouteData d;
   d.version = version();
   d.waypoints = r.waypoints;
-  d.cost = r.cost;
-  d.length = r.length;
-  d.threat_cost = r.threat_cost;
-  d.k = r.k;
-  d.length_scale = r.length_scale;
+  copyRouteFigures(d, r);
   d.mode = toString(r.mode);
   d.voronoi_edges = graph().voronoiSegments();
   d.picture_version = on != nullptr ? on->version : 0;

@@ -1,5 +1,6 @@
 // The checks on received slot requests and grants (common/src/convert.cpp): what passes, and what
-// each refusal says. (The other wire checks are exercised by tests/fuzz/fuzz_wire.cpp.)
+// each refusal says; a route through its message and back. (The other wire checks are exercised by
+// tests/fuzz/fuzz_wire.cpp.)
 #include "swarmnet/convert.hpp"
 
 #include <catch2/catch.hpp>
@@ -61,4 +62,43 @@ TEST_CASE("wire checks: a slot grant's id, refusal code and run", "[wire]") {
   g.run_id = 0;
   CHECK_FALSE(checkSlotGrant(g, 10, &why));
   CHECK(why == "slot grant of run 0 (no world's run)");
+}
+
+TEST_CASE("wire checks: a route comes back from its message as it was written", "[wire]") {
+  RouteData r;
+  r.run_id = 0xabcd;
+  r.version = 3;
+  r.waypoints = {Vec2(0.0, 0.0), Vec2(50.0, 25.0), Vec2(100.0, 100.0)};
+  r.cost = 1.25;
+  r.length = 150.5;
+  r.threat_cost = 0.375;
+  r.k = 0.5;
+  r.length_scale = 40.0;
+  r.mode = "safe";
+  r.voronoi_edges = {{Vec2(10.0, 0.0), Vec2(10.0, 30.0)}};
+  r.picture_version = 2;
+  r.reason = "threat 4 added";
+  const RouteMessage m(r);
+  CHECK(m.msg().cost == 1.25);
+  CHECK(m.msg().length == 150.5);
+  CHECK(m.msg().threat_cost == 0.375);
+  CHECK(m.msg().k == 0.5);
+  CHECK(m.msg().length_scale == 40.0);
+  std::string why;
+  const auto back = routeFromMsg(m.msg(), &why);
+  REQUIRE(back);
+  CHECK(back->run_id == 0xabcd);
+  CHECK(back->version == 3);
+  CHECK(back->waypoints == r.waypoints);
+  CHECK(back->cost == 1.25);
+  CHECK(back->length == 150.5);
+  CHECK(back->threat_cost == 0.375);
+  CHECK(back->k == 0.5);
+  CHECK(back->length_scale == 40.0);
+  CHECK(back->mode == "safe");
+  REQUIRE(back->voronoi_edges.size() == 1);
+  CHECK(back->voronoi_edges[0].first == Vec2(10.0, 0.0));
+  CHECK(back->voronoi_edges[0].second == Vec2(10.0, 30.0));
+  CHECK(back->picture_version == 2);
+  CHECK(back->reason == "threat 4 added");
 }

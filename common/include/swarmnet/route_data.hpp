@@ -23,4 +23,16 @@ struct RouteData {
   std::string reason = "mission";    ///< why it was planned
 };
 
+/// Copies a route's figures (cost, length, threat_cost, k, length_scale), which the Route topic's
+/// sample, the planner's Route and RouteData all name alike, from `from` to `to`: one list of
+/// them for every conversion between the three.
+template <typename To, typename From>
+void copyRouteFigures(To& to, const From& from) {
+  to.cost = from.cost;
+  to.length = from.length;
+  to.threat_cost = from.threat_cost;
+  to.k = from.k;
+  to.length_scale = from.length_scale;
+}
+
 } // namespace swarmnet
