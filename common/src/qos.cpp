@@ -53,17 +53,15 @@ dds::Qos grant() { return base().reliable(DDS_SECS(1)).transientLocal().keepLast
 
 namespace swarmnet::dds {
 
-const Topic<swarmnet_msg_Mission>& SwarmTopics::mission() { return get(mission_, qos::mission()); }
-const Topic<swarmnet_msg_Route>& SwarmTopics::route() { return get(route_, qos::route()); }
-const Topic<swarmnet_msg_UavState>& SwarmTopics::uav_state() { return get(uav_state_, qos::state(lease_)); }
-const Topic<swarmnet_msg_SteeringCommand>& SwarmTopics::command() { return get(command_, qos::command(lease_)); }
-const Topic<swarmnet_msg_WorldUavState>& SwarmTopics::world_state() { return get(world_state_, qos::state(lease_)); }
-const Topic<swarmnet_msg_RadioFrame>& SwarmTopics::radio_frame() { return get(radio_frame_, qos::state(lease_)); }
-const Topic<swarmnet_msg_HitEvent>& SwarmTopics::hit() { return get(hit_, qos::event()); }
-const Topic<swarmnet_msg_SwarmStatus>& SwarmTopics::status() { return get(status_, qos::status()); }
-const Topic<swarmnet_msg_SlotRequest>& SwarmTopics::slot_request() { return get(slot_request_, qos::claim(lease_)); }
-const Topic<swarmnet_msg_SlotGrant>& SwarmTopics::slot_grant() { return get(slot_grant_, qos::grant()); }
-const Topic<swarmnet_msg_FaultEvent>& SwarmTopics::fault() { return get(fault_, qos::event()); }
-const Topic<swarmnet_msg_ThreatPicture>& SwarmTopics::picture() { return get(picture_, qos::picture()); }
+namespace {
+/// A topic's named QoS (topics.def's topic_qos), given the lease when it takes one.
+Qos topicQos(Qos (*named)(), dds_duration_t /*lease*/) { return named(); }
+Qos topicQos(Qos (*named)(dds_duration_t), dds_duration_t lease) { return named(lease); }
+} // namespace
+
+// Each topic made on first use with its topic QoS (topics.def: accessor, topic_qos).
+#define SWARMNET_TOPIC_ROW(c_type, name, idl_type, key, qos_fn, partition, writers, readers, accessor, topic_qos) \
+  const Topic<c_type>& SwarmTopics::accessor() { return get(accessor##_, topicQos(&qos::topic_qos, lease_)); }
+#include "swarmnet/topics.def"
 
 } // namespace swarmnet::dds

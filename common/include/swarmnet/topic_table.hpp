@@ -20,7 +20,7 @@ struct TopicRow {
 /// Every topic, in the order of topics.def.
 inline const std::vector<TopicRow>& topicTable() {
   static const std::vector<TopicRow> table = {
-#define SWARMNET_TOPIC_ROW(c_type, name, idl_type, key, qos, partition, writers, readers) \
+#define SWARMNET_TOPIC_ROW(c_type, name, idl_type, key, qos, partition, writers, readers, ...) \
   {name, idl_type, key, #qos, partition, writers, readers},
 #include "swarmnet/topics.def"
   };

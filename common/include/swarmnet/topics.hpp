@@ -41,21 +41,14 @@ constexpr bool sameText(const char* a, const char* b) {
 /// Every topic of the system, each created on first use, once per participant, with its named QoS
 /// (qos.hpp). On first use only: under DDS Security a participant may create only the topics its
 /// permissions let it publish or subscribe (scripts/make_security.sh).
+/// The accessors (mission(), route(), ...) and their topics' QoS are topics.def's accessor and
+/// topic_qos columns (defined in common/src/qos.cpp).
 class SwarmTopics {
  public:
   SwarmTopics(const Participant& pp, dds_duration_t lease) : pp_(&pp), lease_(lease) {}
-  const Topic<swarmnet_msg_Mission>& mission();
-  const Topic<swarmnet_msg_Route>& route();
-  const Topic<swarmnet_msg_UavState>& uav_state();
-  const Topic<swarmnet_msg_SteeringCommand>& command();
-  const Topic<swarmnet_msg_WorldUavState>& world_state();
-  const Topic<swarmnet_msg_RadioFrame>& radio_frame();
-  const Topic<swarmnet_msg_HitEvent>& hit();
-  const Topic<swarmnet_msg_SwarmStatus>& status();
-  const Topic<swarmnet_msg_SlotRequest>& slot_request();
-  const Topic<swarmnet_msg_SlotGrant>& slot_grant();
-  const Topic<swarmnet_msg_FaultEvent>& fault();
-  const Topic<swarmnet_msg_ThreatPicture>& picture();
+#define SWARMNET_TOPIC_ROW(c_type, name, idl_type, key, qos, partition, writers, readers, accessor, topic_qos) \
+  const Topic<c_type>& accessor();
+#include "swarmnet/topics.def"
 
  private:
   template <typename T>
@@ -67,18 +60,9 @@ class SwarmTopics {
   }
   const Participant* pp_;
   dds_duration_t lease_;
-  std::optional<Topic<swarmnet_msg_Mission>> mission_;
-  std::optional<Topic<swarmnet_msg_Route>> route_;
-  std::optional<Topic<swarmnet_msg_UavState>> uav_state_;
-  std::optional<Topic<swarmnet_msg_SteeringCommand>> command_;
-  std::optional<Topic<swarmnet_msg_WorldUavState>> world_state_;
-  std::optional<Topic<swarmnet_msg_RadioFrame>> radio_frame_;
-  std::optional<Topic<swarmnet_msg_HitEvent>> hit_;
-  std::optional<Topic<swarmnet_msg_SwarmStatus>> status_;
-  std::optional<Topic<swarmnet_msg_SlotRequest>> slot_request_;
-  std::optional<Topic<swarmnet_msg_SlotGrant>> slot_grant_;
-  std::optional<Topic<swarmnet_msg_FaultEvent>> fault_;
-  std::optional<Topic<swarmnet_msg_ThreatPicture>> picture_;
+#define SWARMNET_TOPIC_ROW(c_type, name, idl_type, key, qos, partition, writers, readers, accessor, topic_qos) \
+  std::optional<Topic<c_type>> accessor##_;
+#include "swarmnet/topics.def"
 };
 
 /// [s] -> the DDS duration of a liveliness lease.
