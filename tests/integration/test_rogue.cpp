@@ -534,13 +534,13 @@ TEST_CASE("an agent state with a tick from the past is dropped by the agents",
     next += kRoguePeriod;
     std::this_thread::sleep_until(next); // the rogue's own publishing rate
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200)); // let the last samples land
-  // Every agent with a neighbour near enough to hear drops them, with a warning. UAV 1 starts alone
-  // inside T1, far from the others: its content filter (interest::filterRadius) keeps their states,
-  // the rogue's copies included, out before they reach it, so it has nothing to drop.
+  // Every agent with a neighbour near enough to hear drops them, with a warning: waited for in each
+  // agent's log (the last samples may still be on their way). UAV 1 starts alone inside T1, far from
+  // the others: its content filter (interest::filterRadius) keeps their states, the rogue's copies
+  // included, out before they reach it, so it has nothing to drop.
   for (std::uint32_t id = 2; id <= kUavs; ++id) {
     INFO("agent " << id);
-    CHECK(countLines(readFile(out + "/logs/agent-" + std::to_string(id) + ".log"), "dropped a bad sample") >= 1);
+    CHECK(waitForText(out + "/logs/agent-" + std::to_string(id) + ".log", "dropped a bad sample", 30.0));
   }
   // The world reads no agent state (it has the truth): nothing to drop there.
   CHECK(countLines(readFile(out + "/logs/world.log"), "dropped a bad sample") == 0);
