@@ -150,11 +150,7 @@ RunReport Run::report(const std::string& end_reason, double wall_time_s) const {
   if (route_) {
     report.route.present = true;
     report.route.waypoints = route_->waypoints;
-    report.route.cost = route_->cost;
-    report.route.length = route_->length;
-    report.route.threat_cost = route_->threat_cost;
-    report.route.k = route_->k;
-    report.route.length_scale = route_->length_scale;
+    copyRouteFigures(report.route, *route_);
     report.route.mode = route_->mode;
     report.route.version = route_->version;
   }
