@@ -9,7 +9,7 @@ function(swarmnet_unit_test name)
   catch_discover_tests(${name} PROPERTIES LABELS unit)
 endfunction()
 
-swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp unit/test_interest.cpp unit/test_wire_checks.cpp unit/test_topics.cpp
+swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp unit/test_interest.cpp unit/test_wire_checks.cpp unit/test_topics.cpp unit/test_event_kinds.cpp
   unit/test_output.cpp unit/test_cli.cpp)
 # swarmnet_dds for convert.hpp: the behaviour parameters' YAML -> mission message -> scenario round trip.
 target_link_libraries(unit_common PRIVATE swarmnet_core swarmnet_dds Boost::program_options) # program_options: test_cli.cpp

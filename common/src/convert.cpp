@@ -92,6 +92,35 @@ void fromIdl(swarmnet_msg_RadioModel v, RadioModel& out, const char* key) {
 }
 } // namespace
 
+// The kinds' C++ and IDL enumerators have the same values (each at its place in both lists), so
+// the conversion is a cast; a value from the wire past the end of the list is refused.
+#define SWARMNET_SAME_KIND(cpp, idl) \
+  static_assert(static_cast<int>(cpp) == static_cast<int>(idl), #cpp " and " #idl " must be at the same place")
+SWARMNET_SAME_KIND(FaultKind::Kill, swarmnet_msg_FAULT_KILL);
+SWARMNET_SAME_KIND(FaultKind::Restart, swarmnet_msg_FAULT_RESTART);
+SWARMNET_SAME_KIND(FaultKind::KillPlanner, swarmnet_msg_FAULT_KILL_PLANNER);
+SWARMNET_SAME_KIND(FaultKind::RestartPlanner, swarmnet_msg_FAULT_RESTART_PLANNER);
+SWARMNET_SAME_KIND(FaultKind::KillWorld, swarmnet_msg_FAULT_KILL_WORLD);
+SWARMNET_SAME_KIND(FaultKind::Pause, swarmnet_msg_FAULT_PAUSE);
+SWARMNET_SAME_KIND(FaultKind::Resume, swarmnet_msg_FAULT_RESUME);
+SWARMNET_SAME_KIND(FaultKind::Crash, swarmnet_msg_FAULT_CRASH);
+SWARMNET_SAME_KIND(HitKind::ThreatEntry, swarmnet_msg_HIT_THREAT_ENTRY);
+SWARMNET_SAME_KIND(HitKind::Collision, swarmnet_msg_HIT_COLLISION);
+#undef SWARMNET_SAME_KIND
+static_assert(swarmnet_msg_FAULT_CRASH + 1 == kFaultKinds.size(), "idl/FaultEvent.idl FaultKind: one enumerator per kind");
+static_assert(swarmnet_msg_HIT_COLLISION + 1 == kHitKinds.size(), "idl/HitEvent.idl HitKind: one enumerator per kind");
+
+swarmnet_msg_FaultKind toMsg(FaultKind k) { return static_cast<swarmnet_msg_FaultKind>(k); }
+std::optional<FaultKind> fromMsg(swarmnet_msg_FaultKind k) {
+  const auto v = static_cast<std::size_t>(k);
+  return v < kFaultKinds.size() ? std::optional<FaultKind>(static_cast<FaultKind>(v)) : std::nullopt;
+}
+swarmnet_msg_HitKind toMsg(HitKind k) { return static_cast<swarmnet_msg_HitKind>(k); }
+std::optional<HitKind> fromMsg(swarmnet_msg_HitKind k) {
+  const auto v = static_cast<std::size_t>(k);
+  return v < kHitKinds.size() ? std::optional<HitKind>(static_cast<HitKind>(v)) : std::nullopt;
+}
+
 MissionMessage::MissionMessage(const Scenario& s, std::uint64_t run_id) : name_(s.name) {
   for (const auto& t : s.threats) {
     threats_.push_back(swarmnet_msg_Threat{toMsg(t.center), t.radius});

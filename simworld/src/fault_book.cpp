@@ -8,7 +8,7 @@
 
 namespace swarmnet::world {
 
-FaultBook::Fault* FaultBook::find(const std::string& kind, std::uint32_t id) {
+FaultBook::Fault* FaultBook::find(FaultKind kind, std::uint32_t id) {
   for (auto it = faults_.rbegin(); it != faults_.rend(); ++it) {
     if (it->record.kind == kind && it->record.uav_id == id && it->record.t_detected < 0.0) {
       return &*it;
@@ -17,7 +17,7 @@ FaultBook::Fault* FaultBook::find(const std::string& kind, std::uint32_t id) {
   return nullptr;
 }
 
-const FaultBook::Fault* FaultBook::open(const std::string& kind, std::uint32_t id) const {
+const FaultBook::Fault* FaultBook::open(FaultKind kind, std::uint32_t id) const {
   return const_cast<FaultBook*>(this)->find(kind, id);
 }
 
@@ -27,7 +27,7 @@ void FaultBook::detected(Fault& f, double t, std::int64_t wall_now_ns) {
 }
 
 void FaultBook::add(Fault f, Run& run) {
-  if (f.record.kind == "crash") {
+  if (f.record.kind == FaultKind::Crash) {
     // The launcher saw the agent die of a signal of its own. Seen before its lease ran out, the
     // loss (onLost) names the crash; seen after, the loss is named again here.
     const std::uint32_t id = f.record.uav_id;
@@ -44,34 +44,34 @@ void FaultBook::add(Fault f, Run& run) {
 }
 
 const FaultBook::Fault* FaultBook::onLost(std::uint32_t id, Run& run, std::int64_t wall_now_ns) {
-  Fault* f = find("kill", id);
+  Fault* f = find(FaultKind::Kill, id);
   if (f == nullptr) {
-    f = find("pause", id);
+    f = find(FaultKind::Pause, id);
   }
-  if (f == nullptr && (f = find("crash", id)) != nullptr) {
+  if (f == nullptr && (f = find(FaultKind::Crash, id)) != nullptr) {
     run.setLossReason(id, crashedReason(f->detail));
   }
   if (f != nullptr) {
     detected(*f, run.sim().time(), wall_now_ns);
-    f->record.outcome = "lost, detected " + fmt::format("{:.3f}", f->record.detection_delay_s) + " s after the " + f->record.kind;
+    f->record.outcome = "lost, detected " + fmt::format("{:.3f}", f->record.detection_delay_s) + " s after the " + toString(f->record.kind);
   }
   return f;
 }
 
 const FaultBook::Fault* FaultBook::onReclaimed(std::uint32_t id, const Run& run, std::int64_t wall_now_ns) {
-  Fault* f = find("restart", id);
+  Fault* f = find(FaultKind::Restart, id);
   if (f == nullptr) {
-    f = find("resume", id);
+    f = find(FaultKind::Resume, id);
   }
   if (f != nullptr) {
     detected(*f, run.sim().time(), wall_now_ns);
-    f->record.outcome = f->record.kind == "restart" ? "the restarted agent took its UAV back" : "the agent took its UAV back";
+    f->record.outcome = f->record.kind == FaultKind::Restart ? "the restarted agent took its UAV back" : "the agent took its UAV back";
   }
   return f;
 }
 
 std::string FaultBook::absentReason(std::uint32_t id) const {
-  const Fault* crash = open("crash", id);
+  const Fault* crash = open(FaultKind::Crash, id);
   return crash != nullptr ? "its agent crashed (" + crash->detail + ") before the start" : "its agent never came";
 }
 
@@ -81,9 +81,9 @@ std::vector<FaultRecord> FaultBook::records(const std::optional<RouteData>& rout
     FaultRecord rec = f.record;
     if (rec.t_detected < 0.0) {
       // Faults the world does not see directly: say what the swarm did.
-      if (rec.kind == "kill-planner" || rec.kind == "restart-planner") {
+      if (rec.kind == FaultKind::KillPlanner || rec.kind == FaultKind::RestartPlanner) {
         rec.outcome = route ? fmt::format("the swarm kept route {:#010x}", route->version) : "no route was ever published";
-      } else if (rec.kind == "kill" || rec.kind == "pause") {
+      } else if (rec.kind == FaultKind::Kill || rec.kind == FaultKind::Pause) {
         rec.outcome = "not detected: the UAV was not flying (or the run ended first)";
       }
     }

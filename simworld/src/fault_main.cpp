@@ -3,7 +3,9 @@
 // (or to the PID in --pid-file) if one is given. Used by scripts/run_swarm.sh --kill/--restart.
 // --now tells the world at once (the launcher's word that an agent crashed: --kind crash);
 // --no-event signals without telling the world (a crash staged by a test).
+#include "swarmnet/convert.hpp"
 #include "swarmnet/dds_cli.hpp"
+#include "swarmnet/event_kinds.hpp"
 #include "swarmnet/logging.hpp"
 #include "swarmnet/qos.hpp"
 #include "swarmnet/shutdown.hpp"
@@ -17,7 +19,7 @@ namespace {
 
 struct FaultOptions {
   double at = -1.0;          // [s] simulated time (< 0: not given)
-  std::string kind = "kill";
+  swarmnet::FaultKind kind = swarmnet::FaultKind::Kill;
   std::uint32_t uav = 0;
   long pid = 0;
   std::string pid_file;
@@ -84,7 +86,7 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
   if (o.now) {
     t = std::max(t, 0.0);
   } else if (finished && t < o.at) {
-    log.error("the run finished before t = {:.2f} s: no {} injected", o.at, o.kind);
+    log.error("the run finished before t = {:.2f} s: no {} injected", o.at, toString(o.kind));
     return 1;
   }
   if (!o.no_event) {
@@ -98,12 +100,11 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
       ws.wait(DDS_MSECS(100));
     }
     if (w_fault.matchedReaders() == 0) {
-      log.warn("no reader of the fault events (is the world up?): the {} of UAV {} is told to nobody", o.kind, o.uav);
+      log.warn("no reader of the fault events (is the world up?): the {} of UAV {} is told to nobody", toString(o.kind), o.uav);
     }
     swarmnet_msg_FaultEvent e{};
-    std::string kind = o.kind;
     std::string detail = o.detail;
-    e.kind = kind.data();
+    e.kind = toMsg(o.kind);
     e.detail = detail.data();
     e.uav_id = o.uav;
     e.t = t;
@@ -119,7 +120,7 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
       return 1;
     }
   }
-  log.info("{} UAV {} at t = {:.2f} s{}", o.kind, o.uav, t, pid > 0 ? fmt::format(" (signal {} to PID {})", o.signal, pid) : "");
+  log.info("{} UAV {} at t = {:.2f} s{}", toString(o.kind), o.uav, t, pid > 0 ? fmt::format(" (signal {} to PID {})", o.signal, pid) : "");
   return 0;
 }
 
@@ -132,11 +133,12 @@ int main(int argc, char** argv) {
     swarmnet::cli::CommonOptions common;
     const char* synopsis = "--at T|--now [--kind K] [--uav ID] [--detail S] [--pid P|--pid-file F] [--no-event] [--domain N]";
     FaultOptions o;
+    std::string kind;
     po::options_description desc("swarm-fault options");
     desc.add_options()
         ("at", po::value<double>(&o.at), "[s] simulated time at which to inject")
         ("now", po::bool_switch(&o.now), "tell the world at once, whatever the run's time (instead of --at)")
-        ("kind", po::value<std::string>(&o.kind)->default_value("kill"),
+        ("kind", po::value<std::string>(&kind)->default_value(toString(o.kind)),
          "what is injected: kill, restart, kill-planner, restart-planner, kill-world, pause, resume; "
          "crash: the launcher saw an agent die of its own signal (recorded in the report)")
         ("detail", po::value<std::string>(&o.detail)->default_value(""), "what else the report should say (a crash's signal name)")
@@ -157,6 +159,12 @@ int main(int argc, char** argv) {
     }
     if (o.now) {
       o.at = 0.0;
+    }
+    if (const auto k = swarmnet::parseFaultKind(kind)) {
+      o.kind = *k;
+    } else {
+      return swarmnet::cli::usageError("swarm-fault", synopsis,
+                                       "option '--kind' must be one of " + swarmnet::faultKindNames() + ", got '" + kind + "'");
     }
     if (!(o.at >= 0.0) || !(o.timeout > 0.0)) {
       return swarmnet::cli::usageError("swarm-fault", synopsis, "--at must be >= 0 and --timeout > 0");

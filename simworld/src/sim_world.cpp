@@ -340,7 +340,7 @@ std::vector<Hazard> SimWorld::step() {
   auto events = hazards_.update(prev, pos, present, &min_separation_, &threats);
   for (const auto& e : events) {
     HitRecord h;
-    h.kind = e.kind == Hazard::Kind::ThreatEntry ? "threat_entry" : "collision";
+    h.kind = e.kind;
     h.uav_id = e.uav_id;
     h.other_id = e.other_id;
     h.t = time();

@@ -180,7 +180,7 @@ void WorldOut::hits(const SimWorld& sim, const std::vector<Hazard>& hits) {
   for (const auto& h : hits) {
     swarmnet_msg_HitEvent e{};
     e.run_id = run_id_;
-    e.kind = h.kind == Hazard::Kind::ThreatEntry ? swarmnet_msg_HIT_THREAT_ENTRY : swarmnet_msg_HIT_COLLISION;
+    e.kind = toMsg(h.kind);
     e.uav_id = h.uav_id;
     e.other_id = h.other_id;
     e.tick = sim.tick();

@@ -24,7 +24,7 @@ void WorldApp::Impl::agentGone(std::uint64_t nonce, const char* how) {
     log->warn("UAV {} lost at t = {:.2f} s: its agent {}; the airframe holds for {:.1f} s", g->id, sim.time(), how,
               sim.gracePeriod());
     if (g->fault != nullptr) {
-      log->info("fault {} of UAV {} detected after {:.3f} s (wall)", g->fault->record.kind, g->id,
+      log->info("fault {} of UAV {} detected after {:.3f} s (wall)", toString(g->fault->record.kind), g->id,
                 g->fault->record.detection_delay_s);
     }
     status_dirty = true;
@@ -101,17 +101,22 @@ void WorldApp::Impl::poll() {
     if (!info.valid_data || !std::isfinite(m.t)) {
       return;
     }
+    const std::optional<FaultKind> kind = fromMsg(m.kind);
+    if (!kind) {
+      dropSample("fault event: unknown kind " + std::to_string(static_cast<long long>(m.kind)));
+      return;
+    }
     FaultBook::Fault f;
-    f.record.kind = m.kind != nullptr ? m.kind : "";
+    f.record.kind = *kind;
     f.record.uav_id = m.uav_id;
     f.record.t_injected = m.t;
     f.record.outcome = "not detected";
     f.wall_time_ns = m.wall_time_ns;
     f.detail = m.detail != nullptr ? std::string(m.detail).substr(0, 64) : "";
-    if (f.record.kind == "crash") {
+    if (f.record.kind == FaultKind::Crash) {
       log->warn("UAV {}: its agent crashed ({}), the launcher says", m.uav_id, f.detail);
     } else {
-      log->info("fault injected: {} UAV {} at t = {:.2f} s", f.record.kind, m.uav_id, m.t);
+      log->info("fault injected: {} UAV {} at t = {:.2f} s", toString(f.record.kind), m.uav_id, m.t);
     }
     faults.add(std::move(f), core);
   });

@@ -35,7 +35,7 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${serial}")
 # Bad input: malformed scenarios and options, through the real binaries and the launcher.
 add_executable(integration_bad_input test_bad_input.cpp)
 target_link_libraries(integration_bad_input PRIVATE swarmnet_harness swarmnet_catch_main)
-add_dependencies(integration_bad_input swarm-world swarm-planner swarm-agent)
+add_dependencies(integration_bad_input swarm-world swarm-planner swarm-agent swarm-fault)
 swarmnet_integration_tests(integration_bad_input "integration;fault;sanitize" 300)
 
 # Bad samples on the wire, from the test's own rogue DDS writers, during a real mission.

@@ -219,6 +219,21 @@ TEST_CASE("bad options: swarm-agent gives a clear error and exit code 2", "[bad]
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
+TEST_CASE("bad options: swarm-fault gives a clear error and exit code 2", "[bad][options]") {
+  DomainLease domain;
+  const std::string d = " --domain " + std::to_string(domain.id());
+  // The kinds are a closed list (idl/FaultEvent.idl): a kind the world does not know is refused
+  // before anything is injected, with the kinds it does know.
+  const std::string kinds = "kill, restart, kill-planner, restart-planner, kill-world, pause, resume, crash";
+  checkBadOptions("swarm-fault",
+                  {
+                      {"--now --kind nonsense" + d, {"option '--kind' must be one of " + kinds + ", got 'nonsense'"}, true},
+                      {"--at 1 --kind KILL" + d, {"option '--kind' must be one of " + kinds + ", got 'KILL'"}, true},
+                      {"--now --kind ''" + d, {"option '--kind' must be one of " + kinds + ", got ''"}, true},
+                  });
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
 TEST_CASE("bad options: run_swarm.sh gives a clear error and exit code 2 and leaves no process", "[bad][launcher]") {
   DomainLease domain;
   const std::string d = std::to_string(domain.id());

@@ -427,7 +427,7 @@ TEST_CASE("SimWorld: min separation is the closest approach between ticks", "[dy
   CHECK(r.min_separation < tick_min);
   CHECK(r.collisions == 1);
   REQUIRE(r.hits.size() == 1);
-  CHECK(r.hits[0].kind == "collision");
+  CHECK(r.hits[0].kind == HitKind::Collision);
   CHECK(r.hits[0].t == tight(0.1));
 }
 

@@ -18,7 +18,7 @@ namespace {
 
 constexpr std::int64_t kSecond = 1000000000; ///< [ns]
 
-FaultBook::Fault fault(const std::string& kind, std::uint32_t id, double t, std::int64_t wall_ns,
+FaultBook::Fault fault(FaultKind kind, std::uint32_t id, double t, std::int64_t wall_ns,
                        const std::string& detail = "") {
   FaultBook::Fault f;
   f.record.kind = kind;
@@ -52,24 +52,24 @@ struct Fixture {
 
 TEST_CASE("fault book: a loss answers the newest open kill, then a pause, then a crash", "[fault_book]") {
   Fixture f;
-  f.book.add(fault("pause", 1, 0.5, 10 * kSecond), f.run);
-  f.book.add(fault("kill", 1, 0.8, 11 * kSecond), f.run);
-  f.book.add(fault("kill", 2, 0.8, 11 * kSecond), f.run);
-  REQUIRE(f.book.open("kill", 1) != nullptr);
+  f.book.add(fault(FaultKind::Pause, 1, 0.5, 10 * kSecond), f.run);
+  f.book.add(fault(FaultKind::Kill, 1, 0.8, 11 * kSecond), f.run);
+  f.book.add(fault(FaultKind::Kill, 2, 0.8, 11 * kSecond), f.run);
+  REQUIRE(f.book.open(FaultKind::Kill, 1) != nullptr);
 
   const FaultBook::Fault* k = f.lose(1, 13 * kSecond + 500000000);
   REQUIRE(k != nullptr);
-  CHECK(k->record.kind == "kill");
+  CHECK(k->record.kind == FaultKind::Kill);
   CHECK(k->record.t_detected == Approx(1.0));
   CHECK(k->record.detection_delay_s == Approx(2.5));
   CHECK(k->record.outcome == "lost, detected 2.500 s after the kill");
-  CHECK(f.book.open("kill", 1) == nullptr);
+  CHECK(f.book.open(FaultKind::Kill, 1) == nullptr);
   CHECK(f.run.lossReason(1) == "agent lost its liveliness"); // a kill does not rename the loss
 
   f.run.sim().reclaim(1);
   const FaultBook::Fault* p = f.lose(1, 14 * kSecond);
   REQUIRE(p != nullptr);
-  CHECK(p->record.kind == "pause");
+  CHECK(p->record.kind == FaultKind::Pause);
   CHECK(p->record.detection_delay_s == Approx(4.0));
 
   f.run.sim().reclaim(1);
@@ -79,8 +79,8 @@ TEST_CASE("fault book: a loss answers the newest open kill, then a pause, then a
 TEST_CASE("fault book: a crash names the loss, told before or after it", "[fault_book]") {
   Fixture f;
   // Before: the loss answers it and takes its name.
-  f.book.add(fault("crash", 1, 0.9, 10 * kSecond, "SIGSEGV"), f.run);
-  CHECK(f.book.open("crash", 1)->record.outcome == "agent crashed (SIGSEGV)");
+  f.book.add(fault(FaultKind::Crash, 1, 0.9, 10 * kSecond, "SIGSEGV"), f.run);
+  CHECK(f.book.open(FaultKind::Crash, 1)->record.outcome == "agent crashed (SIGSEGV)");
   const FaultBook::Fault* c = f.lose(1, 11 * kSecond);
   REQUIRE(c != nullptr);
   CHECK(f.run.lossReason(1) == "agent crashed (SIGSEGV)");
@@ -89,9 +89,9 @@ TEST_CASE("fault book: a crash names the loss, told before or after it", "[fault
   // After (the launcher told it once the lease had run out): the loss is named again, at its time.
   f.lose(2, 12 * kSecond);
   f.run.sim().step(); // t = 1.1 s
-  f.book.add(fault("crash", 2, 0.95, 12 * kSecond, "SIGKILL"), f.run);
+  f.book.add(fault(FaultKind::Crash, 2, 0.95, 12 * kSecond, "SIGKILL"), f.run);
   CHECK(f.run.lossReason(2) == "agent crashed (SIGKILL)");
-  CHECK(f.book.open("crash", 2) == nullptr); // detected: at the loss
+  CHECK(f.book.open(FaultKind::Crash, 2) == nullptr); // detected: at the loss
   const auto records = f.book.records(std::nullopt);
   REQUIRE(records.size() == 2);
   CHECK(records[1].t_detected == Approx(1.0));
@@ -100,11 +100,11 @@ TEST_CASE("fault book: a crash names the loss, told before or after it", "[fault
 
 TEST_CASE("fault book: a take-back answers a restart, else a resume", "[fault_book]") {
   Fixture f;
-  f.book.add(fault("resume", 1, 0.5, 10 * kSecond), f.run);
-  f.book.add(fault("restart", 1, 0.6, 10 * kSecond), f.run);
+  f.book.add(fault(FaultKind::Resume, 1, 0.5, 10 * kSecond), f.run);
+  f.book.add(fault(FaultKind::Restart, 1, 0.6, 10 * kSecond), f.run);
   const FaultBook::Fault* r = f.book.onReclaimed(1, f.run, 12 * kSecond);
   REQUIRE(r != nullptr);
-  CHECK(r->record.kind == "restart");
+  CHECK(r->record.kind == FaultKind::Restart);
   CHECK(r->record.outcome == "the restarted agent took its UAV back");
   CHECK(r->record.detection_delay_s == Approx(2.0));
   r = f.book.onReclaimed(1, f.run, 12 * kSecond);
@@ -115,13 +115,13 @@ TEST_CASE("fault book: a take-back answers a restart, else a resume", "[fault_bo
 
 TEST_CASE("fault book: why a UAV is absent, and what unseen faults say at the end", "[fault_book]") {
   Fixture f;
-  f.book.add(fault("crash", 2, 0.0, 0, "SIGABRT"), f.run);
+  f.book.add(fault(FaultKind::Crash, 2, 0.0, 0, "SIGABRT"), f.run);
   CHECK(f.book.absentReason(1) == "its agent never came");
   CHECK(f.book.absentReason(2) == "its agent crashed (SIGABRT) before the start");
 
-  f.book.add(fault("kill-planner", 0, 0.5, 0), f.run);
-  f.book.add(fault("kill", 1, 0.5, 0), f.run);
-  f.book.add(fault("partition", 1, 0.5, 0), f.run);
+  f.book.add(fault(FaultKind::KillPlanner, 0, 0.5, 0), f.run);
+  f.book.add(fault(FaultKind::Kill, 1, 0.5, 0), f.run);
+  f.book.add(fault(FaultKind::KillWorld, 0, 0.5, 0), f.run); // the world sees no fault of its own
   auto records = f.book.records(std::nullopt);
   REQUIRE(records.size() == 4);
   CHECK(records[1].outcome == "no route was ever published");

@@ -53,8 +53,8 @@ RunReport sampleReport() {
   r.route.version = 1;
   r.uavs.push_back({1, "arrived", true, 14.5, 220.0, 1, -1.0, ""});
   r.uavs.push_back({2, "lost", false, -1.0, 80.0, 0, 6.0, "agent crashed (SIGSEGV)"});
-  r.hits.push_back({"threat_entry", 1, 1, 0.0, Vec2(-50.0, -80.0), 15.0});
-  r.faults.push_back({"silence", 2, 5.0, -1.0, -1.0, "lost"});
+  r.hits.push_back({swarmnet::HitKind::ThreatEntry, 1, 1, 0.0, Vec2(-50.0, -80.0), 15.0});
+  r.faults.push_back({swarmnet::FaultKind::Pause, 2, 5.0, -1.0, -1.0, "lost"});
   r.slots.push_back({2, 0x2a24e7b6fe7c3fc4ull, 0.8125, 4.25});
   r.slots.push_back({2, 0xabcull, 5.0, -1.0});
   r.dropped_samples = 3;
@@ -365,7 +365,7 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
   CHECK(h["depth"].get<double>() == 15.0);
 
   REQUIRE(j["faults"].size() == 1);
-  CHECK(j["faults"][0]["kind"] == "silence");
+  CHECK(j["faults"][0]["kind"] == "pause");
   CHECK(j["faults"][0]["t_injected"].get<double>() == 5.0);
   CHECK(j["faults"][0]["detection_delay_s"].is_null());
   // Slot tenures: the agent's nonce as its logs write it, a slot still held released null.
@@ -1035,6 +1035,23 @@ TEST_CASE("report.json's reader: a missing key is its default, a key of the wron
                     "key 'uav_count' must be a whole number >= 0");
   CHECK_THROWS_WITH(ReportJson::parse(R"({"hits": [{"t": "soon"}]})").get<RunReport>(), "key 't' must be a number");
   CHECK_THROWS_WITH(ReportJson::parse(R"({"starts": 3})").get<SceneGeometry>(), "key 'starts' must be an array");
+  // Kinds are a closed list (event_kinds.hpp): every name reads back as its kind, others are named.
+  for (const auto& [kind, name] : swarmnet::kFaultKinds) {
+    const auto j = ReportJson::parse(std::string(R"({"faults": [{"kind": ")") + name + R"("}]})").get<RunReport>();
+    REQUIRE(j.faults.size() == 1);
+    CHECK(j.faults[0].kind == kind);
+  }
+  for (const auto& [kind, name] : swarmnet::kHitKinds) {
+    const auto j = ReportJson::parse(std::string(R"({"hits": [{"kind": ")") + name + R"("}]})").get<RunReport>();
+    REQUIRE(j.hits.size() == 1);
+    CHECK(j.hits[0].kind == kind);
+  }
+  CHECK_THROWS_WITH(ReportJson::parse(R"({"faults": [{"kind": "silence"}]})").get<RunReport>(),
+                    "key 'kind': unknown kind 'silence' (one of kill, restart, kill-planner, restart-planner, "
+                    "kill-world, pause, resume, crash)");
+  CHECK_THROWS_WITH(ReportJson::parse(R"({"hits": [{"kind": "near_miss"}]})").get<RunReport>(),
+                    "key 'kind': unknown kind 'near_miss' (one of threat_entry, collision)");
+  CHECK_THROWS_WITH(ReportJson::parse(R"({"hits": [{"kind": 1}]})").get<RunReport>(), "key 'kind' must be a string");
 }
 
 TEST_CASE("trajectory CSV read back: the samples written, empty fields NaN, bad rows named", "[report]") {

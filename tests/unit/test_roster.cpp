@@ -95,7 +95,7 @@ TEST_CASE("roster: at the start the UAVs without an agent are absent, and say wh
   Fixture f;
   f.request(0x11, 1);
   FaultBook::Fault crash;
-  crash.record.kind = "crash";
+  crash.record.kind = FaultKind::Crash;
   crash.record.uav_id = 3;
   crash.detail = "SIGSEGV";
   f.faults.add(crash, f.run);
@@ -120,7 +120,7 @@ TEST_CASE("roster: an agent gone loses the UAV it flew; one gone before the star
   f.slots.setRunning(true);
 
   FaultBook::Fault kill;
-  kill.record.kind = "kill";
+  kill.record.kind = FaultKind::Kill;
   kill.record.uav_id = 2;
   kill.wall_time_ns = 1000000000;
   f.faults.add(kill, f.run);

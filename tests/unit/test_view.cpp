@@ -173,8 +173,8 @@ TEST_CASE("the stream: the whole document first, then only what a client lacks",
   CHECK(m["uav_count"] == 2);
   CHECK(m["timeline"]["t"].size() == 1);
   CHECK(v.delta(c).is_null()); // up to date
-  v.addHit(HitMark{"collision", 1, 2, 0.5, 3.0, 4.0, 0.1});
-  v.addHit(HitMark{"threat_entry", 2, 1, 0.6, 3.0, 4.0, 0.2});
+  v.addHit(HitMark{HitKind::Collision, 1, 2, 0.5, 3.0, 4.0, 0.1});
+  v.addHit(HitMark{HitKind::ThreatEntry, 2, 1, 0.6, 3.0, 4.0, 0.2});
   StatusPoint s;
   s.t = 0.1;
   s.arrived = 1;
@@ -386,13 +386,12 @@ TEST_CASE("the stream: deltas as events; a client that does not read is closed, 
   int rcv = 4096;
   ::setsockopt(stalled.fd(), SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
   stalled.send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
-  const std::string big_name(1 << 14, 'n');
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
   std::uint64_t tick = 0;
   while (std::chrono::steady_clock::now() < until && !stalled.closed()) {
     s.state.update([&](RunView& rv) {
-      for (std::uint32_t k = 0; k < 20; ++k) {
-        rv.addHit(HitMark{big_name, 1, 2, 0.1 * static_cast<double>(tick), 0, 0, 0}); // 16 KiB each
+      for (std::uint32_t k = 0; k < 2000; ++k) {
+        rv.addHit(HitMark{HitKind::Collision, 1, 2, 0.1 * static_cast<double>(tick), 0, 0, 0}); // ~90 B each
       }
       rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{1, 0.1 * static_cast<double>(tick), 0, 1, 0, UavMark::Active});
       rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{2, 0, 0, 1, 0, UavMark::Active});

@@ -35,11 +35,11 @@ Json frameJson(const Frame& f) {
 }
 
 Json hitJson(const HitMark& h) {
-  return Json{{"kind", h.kind}, {"uav", h.uav}, {"other", h.other}, {"t", rounded(h.t, 9)},
+  return Json{{"kind", toString(h.kind)}, {"uav", h.uav}, {"other", h.other}, {"t", rounded(h.t, 9)},
               {"x", rounded(h.x)}, {"y", rounded(h.y)}, {"depth", rounded(h.depth, 4)}};
 }
 
-Json faultJson(const FaultMark& f) { return Json{{"kind", f.kind}, {"uav", f.uav}, {"t", rounded(f.t, 9)}}; }
+Json faultJson(const FaultMark& f) { return Json{{"kind", toString(f.kind)}, {"uav", f.uav}, {"t", rounded(f.t, 9)}}; }
 
 /// Items from..end of a list, each as JSON.
 template <typename T, typename F>

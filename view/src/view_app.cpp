@@ -227,7 +227,12 @@ struct ViewApp::Impl {
           dropped.drop("hit event: a number is not finite");
           return;
         }
-        HitMark mark{h.kind == swarmnet_msg_HIT_COLLISION ? "collision" : "threat_entry", h.uav_id, h.other_id, h.t, h.x, h.y, h.depth};
+        const std::optional<HitKind> kind = fromMsg(h.kind);
+        if (!kind) {
+          dropped.drop("hit event: unknown kind " + std::to_string(static_cast<long long>(h.kind)));
+          return;
+        }
+        HitMark mark{*kind, h.uav_id, h.other_id, h.t, h.x, h.y, h.depth};
         if (!ours || h.run_id != run) {
           keepEarly(early_hits, {h.run_id, std::move(mark)});
           return;
@@ -243,7 +248,12 @@ struct ViewApp::Impl {
           dropped.drop("fault event: time not finite");
           return;
         }
-        v.addFault(FaultMark{f.kind != nullptr ? f.kind : "", f.uav_id, f.t});
+        const std::optional<FaultKind> kind = fromMsg(f.kind);
+        if (!kind) {
+          dropped.drop("fault event: unknown kind " + std::to_string(static_cast<long long>(f.kind)));
+          return;
+        }
+        v.addFault(FaultMark{*kind, f.uav_id, f.t});
         changed = true;
       });
       // A tick whose fixes stopped coming (a UAV lost on it) or the run's last: shown as it is.

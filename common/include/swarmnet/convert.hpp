@@ -1,6 +1,7 @@
 #pragma once
 // IDL <-> core conversions. A *Message class owns the storage its C struct points into, so the
 // struct stays valid for dds_write while the object lives.
+#include "swarmnet/event_kinds.hpp"
 #include "swarmnet/route_data.hpp"
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/swarm_picture.hpp"
@@ -15,6 +16,13 @@ namespace swarmnet {
 
 inline Vec2 toVec2(const swarmnet_msg_Vec2& v) { return {v.x, v.y}; }
 inline swarmnet_msg_Vec2 toMsg(const Vec2& v) { return swarmnet_msg_Vec2{v.x(), v.y()}; }
+
+/// Fault and hit kinds on the wire. fromMsg: nullopt for a value this build does not know (a
+/// newer or a rogue writer): the sample is then a bad one, dropped by the reader.
+swarmnet_msg_FaultKind toMsg(FaultKind k);
+std::optional<FaultKind> fromMsg(swarmnet_msg_FaultKind k);
+swarmnet_msg_HitKind toMsg(HitKind k);
+std::optional<HitKind> fromMsg(swarmnet_msg_HitKind k);
 
 class MissionMessage {
  public:

@@ -434,15 +434,15 @@ std::string uavTable(const RunReport& r) {
 std::string eventTables(const RunReport& r) {
   std::vector<std::string> rows;
   for (const FaultRecord& f : r.faults) {
-    rows.push_back(cells({esc(f.kind), uavLabel(f.uav_id), num(f.t_injected, 2), timeOr(f.t_detected),
+    rows.push_back(cells({esc(toString(f.kind)), uavLabel(f.uav_id), num(f.t_injected, 2), timeOr(f.t_detected),
                           timeOr(f.detection_delay_s, 3), esc(f.outcome)}));
   }
   std::string out = "<h2>Faults</h2>\n" +
                     table("faults", {"kind", "UAV", "injected [s]", "detected [s]", "delay [s]", "outcome"}, rows);
   rows.clear();
   for (const HitRecord& h : r.hits) {
-    const std::string other = (h.kind == "collision" ? "U" : "T") + std::to_string(h.other_id);
-    rows.push_back(cells({esc(h.kind), uavLabel(h.uav_id), other, num(h.t, 2),
+    const std::string other = (h.kind == HitKind::Collision ? "U" : "T") + std::to_string(h.other_id);
+    rows.push_back(cells({esc(toString(h.kind)), uavLabel(h.uav_id), other, num(h.t, 2),
                           "(" + num(h.position.x(), 1) + ", " + num(h.position.y(), 1) + ")", num(h.depth, 2)}));
   }
   out += "<h2>Hits</h2>\n" + table("hits", {"kind", "UAV", "with", "t [s]", "position [m]", "depth [m]"}, rows);

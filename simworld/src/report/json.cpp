@@ -221,7 +221,7 @@ void to_json(Json& j, const RunReport& r) {
   Json hits = Json::array();
   for (const HitRecord& h : r.hits) {
     Json jh = Json::object();
-    jh["kind"] = h.kind;
+    jh["kind"] = toString(h.kind);
     jh["uav_id"] = h.uav_id;
     jh["other_id"] = h.other_id;
     jh["t"] = number(h.t);
@@ -234,7 +234,7 @@ void to_json(Json& j, const RunReport& r) {
   Json faults = Json::array();
   for (const FaultRecord& fr : r.faults) {
     Json jf = Json::object();
-    jf["kind"] = fr.kind;
+    jf["kind"] = toString(fr.kind);
     jf["uav_id"] = fr.uav_id;
     jf["t_injected"] = number(fr.t_injected);
     jf["t_detected"] = timeOrNull(fr.t_detected);

@@ -10,8 +10,10 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace swarmnet::world {
@@ -68,6 +70,21 @@ std::string textAt(const Json& j, const char* key) {
     wrongType(key, "a string");
   }
   return v->get<std::string>();
+}
+
+/// A kind by its name (event_kinds.hpp); missing or null: `if_null`; a name not in the list is
+/// refused with the names that are.
+template <typename K>
+K kindAt(const Json& j, const char* key, K if_null, std::optional<K> (*parse)(std::string_view), const std::string& names) {
+  if (field(j, key) == nullptr) {
+    return if_null;
+  }
+  const std::string name = textAt(j, key);
+  const std::optional<K> kind = parse(name);
+  if (!kind) {
+    throw std::runtime_error(std::string("key '") + key + "': unknown kind '" + name + "' (one of " + names + ")");
+  }
+  return *kind;
 }
 
 bool flagAt(const Json& j, const char* key) {
@@ -256,7 +273,7 @@ void from_json(const Json& j, RunReport& r) {
   }
   for (const Json& jh : listAt(j, "hits")) {
     HitRecord h;
-    h.kind = textAt(jh, "kind");
+    h.kind = kindAt(jh, "kind", h.kind, parseHitKind, hitKindNames());
     h.uav_id = countAt<std::uint32_t>(jh, "uav_id");
     h.other_id = countAt<std::uint32_t>(jh, "other_id");
     h.t = numberAt(jh, "t", 0.0);
@@ -268,7 +285,7 @@ void from_json(const Json& j, RunReport& r) {
   }
   for (const Json& jf : listAt(j, "faults")) {
     FaultRecord f;
-    f.kind = textAt(jf, "kind");
+    f.kind = kindAt(jf, "kind", f.kind, parseFaultKind, faultKindNames());
     f.uav_id = countAt<std::uint32_t>(jf, "uav_id");
     f.t_injected = numberAt(jf, "t_injected", 0.0);
     f.t_detected = timeAt(jf, "t_detected");

@@ -1,5 +1,6 @@
 #pragma once
 // World core: kinematics of the UAVs and hazard detection. No DDS.
+#include "swarmnet/event_kinds.hpp"
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/world/hazards.hpp"
@@ -27,7 +28,7 @@ Body step(const Body& body, const Vec2& accel_demand, double dt, const Limits& l
 
 /// A hazard the world detected within one step.
 struct Hazard {
-  enum class Kind { ThreatEntry, Collision };
+  using Kind = HitKind; // the hit the world reports (HitRecord, HitEvent)
   Kind kind = Kind::ThreatEntry;
   std::uint32_t uav_id = 0;   ///< UAV (collision: the smaller id)
   std::uint32_t other_id = 0; ///< threat id (entry: index + 1 of the scenario's threats, then the added ones) or the other UAV's id (collision)

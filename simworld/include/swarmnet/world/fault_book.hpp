@@ -35,7 +35,7 @@ class FaultBook {
   /// A fault told to the world ("not detected" until it is); a crash is noted at once (see above).
   void add(Fault f, Run& run);
   /// The newest fault of `kind` for UAV id not yet detected, or nullptr.
-  const Fault* open(const std::string& kind, std::uint32_t id) const;
+  const Fault* open(FaultKind kind, std::uint32_t id) const;
   /// UAV id was lost now (Run::markLost): the fault it answers, detected (nullptr: none).
   const Fault* onLost(std::uint32_t id, Run& run, std::int64_t wall_now_ns);
   /// UAV id was taken back by its agent now (SimWorld::reclaim): the fault it answers (nullptr: none).
@@ -47,7 +47,7 @@ class FaultBook {
   std::vector<FaultRecord> records(const std::optional<RouteData>& route) const;
 
  private:
-  Fault* find(const std::string& kind, std::uint32_t id);
+  Fault* find(FaultKind kind, std::uint32_t id);
   void detected(Fault& f, double t, std::int64_t wall_now_ns);
   std::vector<Fault> faults_;
 };

@@ -2,6 +2,7 @@
 // The run record: the data report.json, trajectories.csv and the pictures are made of (their
 // schema and the CSV are report_json.hpp; the pictures, report.html and the run folder are
 // report.hpp). Plain structs, no DDS.
+#include "swarmnet/event_kinds.hpp"
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/world/metrics.hpp"
@@ -24,7 +25,7 @@ struct TrajectorySample {
 
 /// A hazard event.
 struct HitRecord {
-  std::string kind;              ///< "threat_entry" or "collision"
+  HitKind kind = HitKind::ThreatEntry; ///< report.json: "threat_entry" or "collision"
   std::uint32_t uav_id = 0;      ///< the UAV concerned
   /// threat_entry: the threat's number (1-based, T1 = 1); collision: the other UAV's id.
   std::uint32_t other_id = 0;
@@ -51,7 +52,7 @@ struct UavRecord {
 
 /// An injected fault (for later fault-injection runs; the list may be empty).
 struct FaultRecord {
-  std::string kind;
+  FaultKind kind = FaultKind::Kill;  ///< report.json: its name ("kill", "pause", ...: event_kinds.hpp)
   std::uint32_t uav_id = 0;
   double t_injected = 0.0;           ///< [s]
   double t_detected = -1.0;          ///< [s] < 0: never detected (JSON null)

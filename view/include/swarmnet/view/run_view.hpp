@@ -15,6 +15,7 @@
 //    frame {tick, t, uavs [[id, x, y, vx, vy, status]...]} | null,
 //    frames [frame...] (replay only, in time order)}
 // status: 0 active, 1 arrived, 2 lost, 3 waiting or absent. A number that is not finite is null.
+#include "swarmnet/event_kinds.hpp"
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/swarm_picture.hpp"
@@ -59,13 +60,13 @@ struct StatusPoint {
 };
 
 struct HitMark {
-  std::string kind; ///< "threat_entry" or "collision"
+  HitKind kind = HitKind::ThreatEntry; ///< JSON: its name, "threat_entry" or "collision"
   std::uint32_t uav = 0, other = 0;
   double t = 0.0, x = 0.0, y = 0.0, depth = 0.0;
 };
 
 struct FaultMark {
-  std::string kind;
+  FaultKind kind = FaultKind::Kill; ///< JSON: its name ("kill", ...: event_kinds.hpp)
   std::uint32_t uav = 0;
   double t = 0.0;
 };
