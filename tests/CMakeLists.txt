@@ -3,10 +3,13 @@ include(Catch)
 add_library(swarmnet_catch_main STATIC unit/catch_main.cpp)
 target_link_libraries(swarmnet_catch_main PUBLIC Catch2::Catch2)
 
+# Each discovered test runs its binary with its name as the filter. --warn NoTests makes a filter that
+# matches nothing a failure, not a pass with no assertion: a name with ';' in it (CMake's list
+# separator) was split in two, and 17 test cases ran under no ctest name until 2026-12-23.
 function(swarmnet_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE swarmnet_catch_main)
-  catch_discover_tests(${name} PROPERTIES LABELS unit)
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoTests PROPERTIES LABELS unit)
 endfunction()
 
 swarmnet_unit_test(unit_common unit/test_geometry.cpp unit/test_scenario.cpp unit/test_interest.cpp unit/test_wire_checks.cpp unit/test_topics.cpp unit/test_event_kinds.cpp

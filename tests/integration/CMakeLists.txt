@@ -6,7 +6,7 @@
 # "skipped" (harness.hpp skipTest: a tool the test needs is missing here).
 # swarmnet_integration_tests(TARGET LABELS TIMEOUT [SERIAL]): SERIAL: every test of TARGET runs alone.
 function(swarmnet_integration_tests target labels timeout)
-  catch_discover_tests(${target} TEST_LIST ${target}_TESTS)
+  catch_discover_tests(${target} TEST_LIST ${target}_TESTS EXTRA_ARGS --warn NoTests) # tests/CMakeLists.txt says why
   set(props "${CMAKE_CURRENT_BINARY_DIR}/${target}_props.cmake")
   set(serial "")
   if("SERIAL" IN_LIST ARGN)

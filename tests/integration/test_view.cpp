@@ -201,7 +201,7 @@ TEST_CASE("the live view marks a UAV whose agent was killed as lost, where it wa
   CHECK(report["uavs"][2]["status"] == "lost");
 }
 
-TEST_CASE("under DDS Security the view reads the run with the monitor's identity; a plain view reads nothing", "[view][security]") {
+TEST_CASE("under DDS Security the view reads the run with the monitor's identity, a plain view reads nothing", "[view][security]") {
   DomainLease domain;
   const std::string out = freshDir("view_secure");
   const std::string log = out + "/run_swarm.log";

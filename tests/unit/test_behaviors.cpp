@@ -772,7 +772,7 @@ TEST_CASE("settle term: out of the inner disc, back into the outer one, zero bet
   }
 }
 
-TEST_CASE("SwarmBehavior: arrival latches; then no migration or path, settling instead", "[behaviors][settle]") {
+TEST_CASE("SwarmBehavior: arrival latches, then no migration or path, settling instead", "[behaviors][settle]") {
   const BehaviorParams p = handParams(); // d = 8, v = 15, path_radius 4, settle_margin 6, settle_gain 1
   const Vec2 target(200.0, 0.0);
   SwarmBehavior b = makeBehavior(p, {Vec2(0.0, 0.0), target});
@@ -1340,7 +1340,7 @@ TEST_CASE("switchRoute: a replanned route, progress from the UAV's nearest point
   CHECK(b.progress() == Approx(32.0));
 }
 
-TEST_CASE("neighbour term leaves a silent airframe out; separation keeps clear of it", "[behaviors][radio]") {
+TEST_CASE("neighbour term leaves a silent airframe out, separation keeps clear of it", "[behaviors][radio]") {
   swarmnet::BehaviorParams p;
   const swarmnet::Vec2 self(0.0, 0.0);
   // A flock mate 20 m east would pull; an obstacle 5 m north must not enter the mean.

@@ -79,7 +79,7 @@ TEST_CASE("heard table: a neighbour not heard is held for hold_ticks frames, the
   CHECK(n[0].id == 3);
 }
 
-TEST_CASE("heard table: with hold 0 only the frame counts; obstacles are never held", "[heard_table]") {
+TEST_CASE("heard table: with hold 0 only the frame counts, obstacles are never held", "[heard_table]") {
   HeardTable t;
   t.start(1, 0, 0.05);
   REQUIRE(t.onFrame(1, {heard(2, 1, {1.0, 0.0}, {0.0, 0.0})}));
@@ -96,7 +96,7 @@ TEST_CASE("heard table: with hold 0 only the frame counts; obstacles are never h
   CHECK(h.neighbours().empty()); // a silent airframe is sensed each tick it is there
 }
 
-TEST_CASE("heard table: older or repeated frames are refused; its own id and future states are left out", "[heard_table]") {
+TEST_CASE("heard table: older or repeated frames are refused, its own id and future states are left out", "[heard_table]") {
   HeardTable t;
   t.start(3, 1, 0.05);
   REQUIRE(t.onFrame(5, {heard(3, 5, {0.0, 0.0}, {0.0, 0.0}), heard(4, 6, {1.0, 0.0}, {0.0, 0.0}),

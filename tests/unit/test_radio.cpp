@@ -248,7 +248,7 @@ TEST_CASE("radio: the same ticks give the same decisions, whatever the order of 
   CHECK(differs > 100); // the seed matters
 }
 
-TEST_CASE("radio: draw is a fixed hash, uniform in [0, 1), its own per direction", "[radio]") {
+TEST_CASE("radio: draw is a fixed hash, uniform on 0 <= u < 1, its own per direction", "[radio]") {
   // Pinned: the same on every platform (computed independently from splitmix64's definition).
   CHECK(Radio::draw(1, 2, 3, 4) == 0.9564099868318626);
   CHECK(Radio::draw(1, 2, 4, 3) == 0.4698137540831322);
@@ -372,7 +372,7 @@ TEST_CASE("radio: log-distance arrival probability: Q(10 n log10(d / range) / si
   CHECK(p.arrivalProbability(31.0) == 0.0);
 }
 
-TEST_CASE("radio: nothing is heard beyond the range; near it, links arrive at the model's rate", "[radio]") {
+TEST_CASE("radio: nothing is heard beyond the range, near it, links arrive at the model's rate", "[radio]") {
   for (const double loss : {0.0, 0.3}) {
     CAPTURE(loss);
     constexpr double kRange = 20.0;
@@ -473,7 +473,7 @@ TEST_CASE("radio: a UAV that falls silent is sensed as an obstacle, not also hea
   CHECK(radio.stats().obstacles == 4);
 }
 
-TEST_CASE("radio: a receiver that stops flying drops what is due to it; what it sent still arrives", "[radio]") {
+TEST_CASE("radio: a receiver that stops flying drops what is due to it, what it sent still arrives", "[radio]") {
   Radio radio(disc(50.0, 0.0, 2), 30.0);
   const Fixes all = {{1, Vec2(0, 0), Vec2(1, 0)}, {2, Vec2(10, 0), Vec2(0, 1)}, {3, Vec2(0, 10), Vec2(-1, 0)}};
   const Fixes two = {all[0], all[1]};

@@ -107,7 +107,7 @@ TEST_CASE("roster: at the start the UAVs without an agent are absent, and say wh
   CHECK(f.run.lossReason(3) == "its agent crashed (SIGSEGV) before the start");
 }
 
-TEST_CASE("roster: an agent gone loses the UAV it flew; one gone before the start does not", "[roster]") {
+TEST_CASE("roster: an agent gone loses the UAV it flew, one gone before the start does not", "[roster]") {
   Fixture f;
   f.request(0x11, 1);
   f.request(0x22, 2);

@@ -221,7 +221,7 @@ TEST_CASE("planner.replan and planner.replan_motion: bad values name their key",
   CHECK_THAT(errorOfPlanner("{replan_motion: .nan}"), Contains("planner.replan_motion"));
 }
 
-TEST_CASE("a threat picture goes picture -> message -> picture exactly; unsound ones are refused", "[scenario][picture]") {
+TEST_CASE("a threat picture goes picture -> message -> picture exactly, unsound ones are refused", "[scenario][picture]") {
   using Catch::Matchers::Contains;
   swarmnet::SwarmPicture p;
   p.run_id = 9;

@@ -497,7 +497,7 @@ TEST_CASE("pop-ups keep the gap to the other threats when they can", "[scenario_
   CHECK(kept > 0);
 }
 
-TEST_CASE("pop-ups: same seed, same text; another seed, other pop-ups", "[scenario_gen][popups]") {
+TEST_CASE("pop-ups: same seed, same text, another seed, other pop-ups", "[scenario_gen][popups]") {
   const Scenario base = tools::defaultBase();
   const std::string a = yamlOf(options(7, 10, 8, 2), base);
   CHECK(a == yamlOf(options(7, 10, 8, 2), base));

@@ -215,7 +215,7 @@ TEST_CASE("slot authority: late joins, never-flown slots first", "[slot_authorit
   CHECK(g.slots.takeJoins().empty());
 }
 
-TEST_CASE("slot authority: every tenure is kept with its times; nonce 0 is no agent", "[slot_authority]") {
+TEST_CASE("slot authority: every tenure is kept with its times, nonce 0 is no agent", "[slot_authority]") {
   Fixture f;
   REQUIRE(f.slots.request(Request{0x11, 2, 0}, 1.5).granted);
   REQUIRE(f.slots.request(Request{0x22, 0, 0}, 2.0).granted);    // UAV 1 (the lowest free)

@@ -156,7 +156,7 @@ TEST_CASE("threatHistory: added, removed and moving threats with their tracks", 
   checkPoint(h[2], 2, 10.0, Vec2(18, 20));
 }
 
-TEST_CASE("threatHistory: a threat that never moves is one point; later events do not count", "[threat_picture]") {
+TEST_CASE("threatHistory: a threat that never moves is one point, later events do not count", "[threat_picture]") {
   const std::vector<Threat> initial = {{Vec2(0, 0), 10}, {Vec2(50, 0), 5}, {Vec2(-50, 0), 5}};
   // T1 removed at 3 s; T4 added at 6 s; T2 starts moving at the end (10 s): no motion before it;
   // T3 moves and T5 appears after the end.
@@ -256,7 +256,7 @@ std::vector<Hazard> fly(SimWorld& w, int steps, bool east = true) {
 }
 } // namespace
 
-TEST_CASE("SimWorld: a threat that pops up ahead is entered; the same flight without it is clean",
+TEST_CASE("SimWorld: a threat that pops up ahead is entered, the same flight without it is clean",
           "[threat_picture][dynamics]") {
   // Threat 2 appears at t = 0.5 s (tick 10, x = 20) at x = 30, radius 2: the step 26 -> 28 ends
   // on its rim (2 m, not strictly inside), the step 28 -> 30 enters it, to its centre.
@@ -313,7 +313,7 @@ TEST_CASE("SimWorld: a moving threat that runs over a hovering UAV is an entry",
   CHECK(live[1].disc.center.x() == Approx(-21.0 + 40.0 * 0.75).margin(1e-9)); // 15 ticks
 }
 
-TEST_CASE("SimWorld: a threat appearing on a UAV is not an entry; coming back into it is",
+TEST_CASE("SimWorld: a threat appearing on a UAV is not an entry, coming back into it is",
           "[threat_picture][dynamics]") {
   // Threat 2 appears at t = 0.1 (x = 4) centred at (5, 0), radius 3: the UAV is inside as it
   // appears, flies out (x = 8 at tick 4), then turns back west and re-enters.

@@ -132,7 +132,7 @@ TEST_CASE("threats over time: the page's corners give the picture's centres at e
   }
 }
 
-TEST_CASE("threats that appear and vanish get their times; a picture never goes back", "[view]") {
+TEST_CASE("threats that appear and vanish get their times, a picture never goes back", "[view]") {
   RunView v;
   v.setMission(twoUavs(), 3);
   SwarmPicture p;
@@ -314,7 +314,7 @@ ServerOptions quick() {
 
 } // namespace
 
-TEST_CASE("the server: page, files, run document; unknown paths, methods and huge headers refused", "[view][http]") {
+TEST_CASE("the server: page, files, run document, unknown paths, methods and huge headers refused", "[view][http]") {
   RunView v;
   v.setMission(twoUavs(), 9);
   Served s(std::move(v), quick());
@@ -357,7 +357,7 @@ TEST_CASE("the server: page, files, run document; unknown paths, methods and hug
   CHECK(status("GET / HTTP/1.1\r\n\r\n") == "HTTP/1.1 200 OK");
 }
 
-TEST_CASE("the stream: deltas as events; a client that does not read is closed, the others go on", "[view][http]") {
+TEST_CASE("the stream: deltas as events, a client that does not read is closed, the others go on", "[view][http]") {
   RunView v;
   v.setMission(twoUavs(), 9);
   ServerOptions o = quick();
