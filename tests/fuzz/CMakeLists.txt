@@ -35,7 +35,7 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
     target_link_libraries(${name} PRIVATE ${F_LIBS} Eigen3::Eigen spdlog::spdlog yaml-cpp)
   endfunction()
 
-  fuzz_target(fuzz_scenario fuzz_scenario.cpp SOURCES scenario.cpp params.cpp plain_threats.cpp geometry.cpp logging.cpp)
+  fuzz_target(fuzz_scenario fuzz_scenario.cpp SOURCES scenario.cpp scenario_check.cpp params.cpp plain_threats.cpp geometry.cpp logging.cpp)
 
   # fuzz_wire: the checks on received samples (common/src/convert.cpp), on the generated C types of
   # idl/ (idlc, as in the main build; the generated .c compiled as C, once).
@@ -47,10 +47,10 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   target_link_libraries(fuzz_msgs PRIVATE fuzz_idl_gen)
   target_include_directories(fuzz_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
   target_link_libraries(fuzz_msgs PUBLIC CycloneDDS::ddsc)
-  fuzz_target(fuzz_wire fuzz_wire.cpp SOURCES convert.cpp scenario.cpp params.cpp plain_threats.cpp swarm_picture.cpp geometry.cpp logging.cpp
+  fuzz_target(fuzz_wire fuzz_wire.cpp SOURCES convert.cpp scenario.cpp scenario_check.cpp params.cpp plain_threats.cpp swarm_picture.cpp geometry.cpp logging.cpp
               LIBS fuzz_msgs)
   # fuzz_slots: the slot protocol's core (world::SlotAuthority on a SimWorld), as the world's glue drives it.
-  fuzz_target(fuzz_slots fuzz_slots.cpp SOURCES convert.cpp scenario.cpp params.cpp plain_threats.cpp swarm_picture.cpp geometry.cpp logging.cpp
+  fuzz_target(fuzz_slots fuzz_slots.cpp SOURCES convert.cpp scenario.cpp scenario_check.cpp params.cpp plain_threats.cpp swarm_picture.cpp geometry.cpp logging.cpp
               WORLD_SOURCES slot_authority.cpp sim_world.cpp dynamics.cpp hazards.cpp metrics.cpp threat_picture.cpp
               LIBS fuzz_msgs)
   return()
