@@ -1,0 +1,93 @@
+#pragma once
+// SafetyFilter (issue 24, work in progress): the closest acceleration to the behaviours' one that
+// keeps every threat disc and every neighbour out of reach, on the world's own integrator. No DDS.
+//
+// The world holds a command u for one tick of dt: v' = clamp(v + clamp(u, a_max) dt, v_max),
+// p' = p + v' dt. For one obstacle at distance d (slack s = d - D, D the disc's radius or the
+// collision radius, each grown by its margin) and range rate w (> 0: opening), the barrier is
+//   B = s - (w-)^2 / (2 a)         (w- = max(0, -w); a: the braking the pair can do along the line)
+// the discrete form of Wang, Ames and Egerstedt's h = sqrt(2 a s) + w >= 0 (IEEE T-RO 2017).
+// With n the line of sight now and y = n.(v + u dt) the range rate the step gives along it:
+//   - the distance along the step is convex in time (the relative motion is a straight segment),
+//     so the next distance is at least s + y dt and the next range rate at least y; every point of
+//     the swept step is at least min(s, s + y dt) from D: the hazard check's continuous test;
+//   - so B' >= s + y dt - (y-)^2 / (2 a), which is increasing in y: B' >= (1 - gamma) B holds when
+//     y >= y* = a dt - sqrt(a^2 dt^2 + 2 a (s - (1 - gamma) B))   (for y* < 0; else y >= that bound),
+//     one half-plane in u: n.u >= (y* - n.v) / dt;
+//   - braking (u = a n) always meets it: B' >= B + a dt^2 / 2; the world's speed clamp only scales
+//     v' down, which never lowers y below 0 or below a negative y. So B >= 0 is invariant.
+// A pair of flying UAVs brakes together (a_rel = 2 a) and shares the half-plane, half each;
+// a threat or a silent airframe (an obstacle) is all the UAV's (a_rel = a). The airframe's limit
+// |u| <= a_max is an inscribed polygon, whose inradius is the braking a, so the world's
+// acceleration clamp never acts on a filtered command.
+//
+// The QP (2 variables): minimise |u - u_desired|^2 subject to the half-planes. Solved exactly: the
+// optimum is u_desired, or the projection on one constraint's line, or the vertex of two; every
+// candidate is tried and the closest feasible one kept. When none is feasible (boxed in), the
+// neighbours' half-planes go first, then the threats' are kept alone; the answer says which.
+#include "swarmnet/geometry.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace swarmnet::agent {
+
+struct SafetyParams {
+  double threat_margin = 1.0; ///< [m] added to each threat's radius
+  double uav_margin = 0.5;    ///< [m] added to the collision radius between two UAVs
+  double gain = 1.0;          ///< gamma in (0, 1]: B' >= (1 - gamma) B (1: only B' >= 0)
+  int polygon_sides = 16;     ///< the acceleration limit's inscribed polygon
+};
+
+/// A half-plane g.u >= c on the acceleration u.
+struct HalfPlane {
+  Vec2 g = Vec2::Zero();
+  double c = 0.0;
+};
+
+/// The exact 2-variable QP: the closest point to `desired` in the intersection of the half-planes
+/// (within `tol`), or nothing when they do not meet.
+std::optional<Vec2> closestFeasible(const Vec2& desired, const std::vector<HalfPlane>& planes, double tol = 1e-9);
+
+class SafetyFilter {
+ public:
+  struct Obstacle {
+    Vec2 position = Vec2::Zero(); ///< [m] (a threat's centre, a neighbour's fix)
+    Vec2 velocity = Vec2::Zero(); ///< [m/s]
+    double radius = 0.0;          ///< [m] D before the margin: the threat's radius, or the collision radius
+    bool shared = false;          ///< a flying UAV that filters its own command too (half each)
+    bool threat = false;          ///< a threat disc (kept first when the constraints conflict)
+  };
+  struct Answer {
+    Vec2 acceleration = Vec2::Zero();
+    bool changed = false;          ///< differs from the desired command
+    bool relaxed_neighbours = false; ///< boxed in: the neighbours' constraints were dropped
+    bool relaxed_threats = false;    ///< not even the threats' held together: braking from the nearest
+  };
+
+  void setParams(const SafetyParams& p) { params_ = p; }
+  /// The world's limits and tick.
+  void setLimits(double max_accel, double max_speed, double dt);
+
+  /// The braking the filter counts on: the polygon's inradius.
+  double braking() const;
+  /// The barrier B of the UAV at (p, v) against `o` (>= 0: it can still brake clear).
+  double barrier(const Vec2& p, const Vec2& v, const Obstacle& o) const;
+  /// The half-plane that keeps B' >= (1 - gain) B for this obstacle.
+  HalfPlane constraint(const Vec2& p, const Vec2& v, const Obstacle& o) const;
+
+  Answer filter(const Vec2& desired, const Vec2& p, const Vec2& v, const std::vector<Obstacle>& near) const;
+
+ private:
+  double relBraking(const Obstacle& o) const { return o.shared ? 2.0 * braking() : braking(); }
+  double margin(const Obstacle& o) const { return o.threat ? params_.threat_margin : params_.uav_margin; }
+  std::vector<HalfPlane> limitPolygon() const;
+
+  SafetyParams params_;
+  double max_accel_ = 1.0;
+  double max_speed_ = 1.0;
+  double dt_ = 0.05;
+};
+
+} // namespace swarmnet::agent
