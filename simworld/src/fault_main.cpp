@@ -89,6 +89,23 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
     log.error("the run finished before t = {:.2f} s: no {} injected", o.at, toString(o.kind));
     return 1;
   }
+  // The signal lands as soon as the run reaches --at: a lock-step world flies the paper's scenario at
+  // about 80x real time, so the event's matching and acknowledgement first (milliseconds) let it fly
+  // on by seconds of mission ("kill -9 of three agents": a kill due at 3 s landed at 5). The world
+  // takes a killed agent for gone only when its lease runs out (1 s), long after the event below
+  // has reached it. Only a killed world must have the event first: nobody would hear it after.
+  const long pid = !o.pid_file.empty() ? readPid(o.pid_file) : o.pid;
+  auto land = [&] {
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), o.signal) != 0) {
+      log.error("kill -{} {} failed: {}", o.signal, pid, std::strerror(errno));
+      return false;
+    }
+    return true;
+  };
+  const bool world_dies = o.kind == FaultKind::KillWorld;
+  if (!world_dies && !land()) {
+    return 1;
+  }
   if (!o.no_event) {
     // The event must reach the world: write it once a reader (the world's) is matched, or its
     // transient-local copy would go with this process before the world matched it (wait_for_acks
@@ -111,14 +128,10 @@ int run(const FaultOptions& o, const swarmnet::dds::DomainOptions& dds, swarmnet
     e.wall_time_ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
     w_fault.write(e);
-    dds_wait_for_acks(w_fault.get(), DDS_SECS(2)); // the world has it before the fault lands
+    dds_wait_for_acks(w_fault.get(), DDS_SECS(2)); // the world has it (before a killed world's end)
   }
-  const long pid = !o.pid_file.empty() ? readPid(o.pid_file) : o.pid;
-  if (pid > 0) {
-    if (::kill(static_cast<pid_t>(pid), o.signal) != 0) {
-      log.error("kill -{} {} failed: {}", o.signal, pid, std::strerror(errno));
-      return 1;
-    }
+  if (world_dies && !land()) {
+    return 1;
   }
   log.info("{} UAV {} at t = {:.2f} s{}", toString(o.kind), o.uav, t, pid > 0 ? fmt::format(" (signal {} to PID {})", o.signal, pid) : "");
   return 0;
