@@ -26,21 +26,23 @@ trap 'rm -rf "$work"' EXIT
 json_number() { sed -n "s/^  \"$2\": \([-0-9.eE+]*\),\{0,1\}$/\1/p" "$1" | head -1; }
 
 echo "bench: paper scenario, lock-step, $runs runs, $per_process UAV(s) per agent process (domain $domain);"
-echo "       each run followed by its own 5 s ddsperf ping/pong on loopback (this VM's speed drifts by the minute)"
+echo "       each run between two 3 s ddsperf ping/pongs on loopback, its reference their mean (this VM's speed drifts by the minute)"
 dt=$(sed -n 's/^ *dt: *\([0-9.]*\).*/\1/p' "$root/scenarios/paper2012.yaml" | head -1)
 : >"$work/pairs"
 for ((i = 1; i <= runs; i++)); do
+  rtt_before=$(swarmnet_ddsperf_rtt "$domain" "$work" 3)
   "$root/scripts/run_swarm.sh" "$root/scenarios/paper2012.yaml" --out "$work/run$i" --build-dir "$build" --no-build \
     --domain "$domain" --log-level warn --agents-per-process "$per_process" >"$work/run$i.log" 2>&1 || true
   [ -f "$work/run$i/report.json" ] || { cat "$work/run$i.log"; exit 1; }
   wall=$(json_number "$work/run$i/report.json" wall_time_s)
   sim=$(json_number "$work/run$i/report.json" mission_time_s)
-  rtt_us=$(swarmnet_ddsperf_rtt "$domain" "$work")
-  [ -n "$rtt_us" ] || { echo "bench: no ddsperf round trip measured"; cat "$work/ping.log"; exit 1; }
+  rtt_after=$(swarmnet_ddsperf_rtt "$domain" "$work" 3)
+  [ -n "$rtt_before" ] && [ -n "$rtt_after" ] || { echo "bench: no ddsperf round trip measured"; cat "$work/ping.log"; exit 1; }
+  rtt_us=$(awk -v a="$rtt_before" -v b="$rtt_after" 'BEGIN { printf "%.3f", (a + b) / 2 }')
   echo "$wall $sim $rtt_us" >>"$work/pairs"
-  awk -v wall="$wall" -v sim="$sim" -v dt="$dt" -v rtt="$rtt_us" -v i="$i" 'BEGIN {
+  awk -v wall="$wall" -v sim="$sim" -v dt="$dt" -v rtt="$rtt_us" -v i="$i" -v before="$rtt_before" -v after="$rtt_after" 'BEGIN {
     tick = wall / (sim / dt) * 1e6
-    printf "  run %d: %.2f s simulated in %.3f s wall: %.1f us a tick, round trip %.1f us, ratio %.1f\n", i, sim, wall, tick, rtt, tick / rtt }'
+    printf "  run %d: %.2f s simulated in %.3f s wall: %.1f us a tick, round trip %.1f us (%s before, %s after), ratio %.1f\n", i, sim, wall, tick, rtt, before, after, tick / rtt }'
 done
 
 awk -v dt="$dt" -v cores="$(nproc)" -v k="$per_process" '

@@ -44,14 +44,14 @@ swarmnet_lease_domain() {
   return 1
 }
 
-# swarmnet_ddsperf_rtt DOMAIN DIR: Cyclone's own ddsperf ping/pong round trip on loopback for 5 s
-# on DOMAIN (logs in DIR/ping.log, DIR/pong.log); prints the mean [us] of the per-second means
-# after the first (warm-up), or nothing when none was measured.
+# swarmnet_ddsperf_rtt DOMAIN DIR [SECONDS]: Cyclone's own ddsperf ping/pong round trip on loopback
+# for SECONDS (default 5) on DOMAIN (logs in DIR/ping.log, DIR/pong.log); prints the mean [us] of
+# the per-second means after the first (warm-up), or nothing when none was measured.
 swarmnet_ddsperf_rtt() {
-  local domain=$1 dir=$2 pong
-  ddsperf -i "$domain" -D 7 pong waitset >"$dir/pong.log" 2>&1 &
+  local domain=$1 dir=$2 secs=${3:-5} pong
+  ddsperf -i "$domain" -D $((secs + 2)) pong waitset >"$dir/pong.log" 2>&1 &
   pong=$!
-  ddsperf -i "$domain" -D 5 -Qminmatch:1 -Qinitwait:5 ping waitset >"$dir/ping.log" 2>&1 || true
+  ddsperf -i "$domain" -D "$secs" -Qminmatch:1 -Qinitwait:5 ping waitset >"$dir/ping.log" 2>&1 || true
   wait "$pong" 2>/dev/null || true
   awk '/ mean [0-9.]+us/ { for (i = 1; i <= NF; i++) if ($i == "mean") { v = $(i+1); sub("us", "", v); n++; if (n > 1) { s += v; m++ } } }
        END { if (m > 0) printf "%.3f", s / m; else if (n > 0) printf "%.3f", v }' "$dir/ping.log"
