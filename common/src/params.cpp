@@ -14,7 +14,15 @@ namespace swarmnet {
 
 // ---- behaviour parameters -----------------------------------------------------------------------
 
-const char* toString(Bound b) { return b == Bound::Positive ? "> 0" : ">= 0"; }
+const char* toString(Bound b) {
+  switch (b) {
+    case Bound::Positive: return "> 0";
+    case Bound::NonNegative: return ">= 0";
+    case Bound::Fraction: return "(0, 1]";
+    case Bound::Flag: return "true, false";
+  }
+  return "?";
+}
 
 const std::vector<BehaviorParamSpec>& behaviorParamTable() {
   static const std::vector<BehaviorParamSpec> table = {
@@ -50,8 +58,9 @@ std::string describeBehaviorParams() {
   os << "| key | unit | bound | default | meaning |\n";
   os << "|---|---|---|---|---|\n";
   for (const auto& p : behaviorParamTable()) {
+    const double v = defaults.*p.member;
     os << "| `behavior." << p.yaml_key << "` | " << p.unit << " | " << toString(p.bound) << " | "
-       << shortestNumber(defaults.*p.member) << " | " << p.doc << " |\n";
+       << (p.bound == Bound::Flag ? (v != 0.0 ? "true" : "false") : shortestNumber(v)) << " | " << p.doc << " |\n";
   }
   return os.str();
 }

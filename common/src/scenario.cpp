@@ -195,7 +195,7 @@ class Reader {
 void readBehaviorParams(const Reader& r, const YAML::Node& map, const std::string& path, const std::string& prefix,
                         BehaviorParams& bp) {
   std::set<std::string> allowed;
-  std::vector<std::pair<std::string, double BehaviorParams::*>> own; // this mapping's own rows
+  std::vector<const BehaviorParamSpec*> own; // this mapping's own rows
   std::vector<std::string> nested; // in table order of first appearance
   for (const auto& p : behaviorParamTable()) {
     const std::string key = p.yaml_key;
@@ -206,14 +206,23 @@ void readBehaviorParams(const Reader& r, const YAML::Node& map, const std::strin
     const std::string name = key.substr(prefix.size(), dot == std::string::npos ? std::string::npos : dot - prefix.size());
     const bool is_new = allowed.insert(name).second;
     if (dot == std::string::npos) {
-      own.emplace_back(name, p.member);
+      own.push_back(&p);
     } else if (is_new) {
       nested.push_back(name);
     }
   }
   r.checkKeys(map, path, allowed);
-  for (const auto& [name, member] : own) {
-    bp.*member = r.number(map, path, name, false, bp.*member);
+  for (const BehaviorParamSpec* p : own) {
+    const std::string name = std::string(p->yaml_key).substr(prefix.size());
+    if (p->bound != Bound::Flag) {
+      bp.*p->member = r.number(map, path, name, false, bp.*p->member);
+    } else if (const YAML::Node n = map[name]) {
+      const std::string t = r.text(n, path + "." + name);
+      if (t != "true" && t != "false") {
+        r.fail(path + "." + name, "expected true or false, got '" + t + "'", &n);
+      }
+      bp.*p->member = t == "true" ? 1.0 : 0.0;
+    }
   }
   for (const auto& name : nested) {
     if (const YAML::Node sub = map[name]) {

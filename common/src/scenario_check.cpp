@@ -205,6 +205,16 @@ void validateScenario(Scenario& s) {
     switch (p.bound) {
       case Bound::Positive: positive(b.*p.member, key); break;
       case Bound::NonNegative: nonNegative(b.*p.member, key); break;
+      case Bound::Fraction:
+        if (!std::isfinite(b.*p.member) || !(b.*p.member > 0.0) || b.*p.member > 1.0) {
+          fail(key, "must lie in (0, 1], got " + std::to_string(b.*p.member));
+        }
+        break;
+      case Bound::Flag:
+        if (b.*p.member != 0.0 && b.*p.member != 1.0) {
+          fail(key, "must be true (1) or false (0), got " + std::to_string(b.*p.member));
+        }
+        break;
     }
   }
   // Relations between behaviour parameters, once each one is within its own bound.

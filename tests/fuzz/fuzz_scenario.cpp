@@ -107,6 +107,16 @@ void checkAccepted(const swarmnet::Scenario& s) {
           broken("a behavior parameter that must be >= 0 is negative", row.yaml_key);
         }
         break;
+      case swarmnet::Bound::Fraction:
+        if (!(v > 0.0 && v <= 1.0)) {
+          broken("a behavior parameter that must lie in (0, 1] does not", row.yaml_key);
+        }
+        break;
+      case swarmnet::Bound::Flag:
+        if (v != 0.0 && v != 1.0) {
+          broken("a behavior switch that is neither 0 nor 1", row.yaml_key);
+        }
+        break;
     }
   }
   if (!(b.sense_radius > b.desired_distance)) {

@@ -123,7 +123,10 @@ TEST_CASE("every key of every parameter table goes toYaml -> parser -> mission -
     setOther(row, defaults_holder.radio, s.radio);
   }
   for (const auto& row : swarmnet::behaviorParamTable()) {
-    s.behavior.*row.member = 1.5 * (paper.behavior.*row.member) + 0.25;
+    const double v = paper.behavior.*row.member;
+    s.behavior.*row.member = row.bound == swarmnet::Bound::Flag       ? 1.0 - v
+                             : row.bound == swarmnet::Bound::Fraction ? 0.5 * v
+                                                                      : 1.5 * v + 0.25;
   }
   s.warnings.clear();
   REQUIRE_NOTHROW(swarmnet::validateScenario(s)); // the values chosen are valid together

@@ -75,8 +75,19 @@ std::string flowMapping(const KeyValues& kv) {
 /// kGood with a `behavior:` mapping holding `kv` (keys as in the table, e.g. "weights.path").
 std::string withBehavior(const KeyValues& kv) { return kGood + "behavior: " + flowMapping(kv) + "\n"; }
 
-/// The value the round trip gives row i: distinct, exact in binary, increasing (so r > d holds).
-double rowValue(std::size_t i) { return 1.5 + static_cast<double>(i); }
+/// The value the round trip gives row i: distinct, exact in binary, increasing (so r > d holds);
+/// a switch (Bound::Flag) off, a fraction 0.25 (in (0, 1], not its default).
+double rowValue(std::size_t i) {
+  switch (swarmnet::behaviorParamTable()[i].bound) {
+    case swarmnet::Bound::Flag: return 0.0;
+    case swarmnet::Bound::Fraction: return 0.25;
+    default: return 1.5 + static_cast<double>(i);
+  }
+}
+/// Row i's value as the file writes it.
+std::string rowText(std::size_t i) {
+  return swarmnet::behaviorParamTable()[i].bound == swarmnet::Bound::Flag ? std::string("false") : std::to_string(rowValue(i));
+}
 } // namespace
 
 TEST_CASE("the paper scenario loads with its values and one warning", "[scenario]") {
@@ -176,7 +187,7 @@ TEST_CASE("every behaviour parameter goes YAML -> scenario -> mission message ->
   const auto& table = swarmnet::behaviorParamTable();
   KeyValues kv;
   for (std::size_t i = 0; i < table.size(); ++i) {
-    kv.emplace_back(table[i].yaml_key, std::to_string(rowValue(i)));
+    kv.emplace_back(table[i].yaml_key, rowText(i));
   }
   const auto s = parseScenario(withBehavior(kv), "good.yaml");
   const swarmnet::MissionMessage message(s, 42);
@@ -271,6 +282,9 @@ TEST_CASE("a threat picture goes picture -> message -> picture exactly, unsound 
 TEST_CASE("every behaviour parameter's bound is enforced, naming its key", "[scenario][params]") {
   for (const auto& row : swarmnet::behaviorParamTable()) {
     const std::string key = std::string("behavior.") + row.yaml_key;
+    if (row.bound == swarmnet::Bound::Flag || row.bound == swarmnet::Bound::Fraction) {
+      continue; // the next test case
+    }
     const bool positive = row.bound == swarmnet::Bound::Positive;
     const std::string must = std::string("must be a finite number ") + (positive ? "> 0" : ">= 0") + ", got ";
     INFO(key);
@@ -291,6 +305,40 @@ TEST_CASE("every behaviour parameter's bound is enforced, naming its key", "[sce
     CHECK_THROWS_WITH(swarmnet::scenarioFromMission(message.msg()),
                       "mission topic: key '" + key + "': " + must + "-1.000000");
   }
+}
+
+TEST_CASE("a switch and a fraction among the behaviour parameters, their bounds enforced naming the key", "[scenario][params]") {
+  const auto& table = swarmnet::behaviorParamTable();
+  std::size_t flags = 0, fractions = 0;
+  for (const auto& row : table) {
+    const std::string key = std::string("behavior.") + row.yaml_key;
+    INFO(key);
+    auto s = parseScenario(kGood, "good.yaml");
+    if (row.bound == swarmnet::Bound::Flag) {
+      ++flags;
+      CHECK(parseScenario(withBehavior({{row.yaml_key, "false"}}), "good.yaml").behavior.*row.member == 0.0);
+      CHECK(parseScenario(withBehavior({{row.yaml_key, "true"}}), "good.yaml").behavior.*row.member == 1.0);
+      CHECK_THAT(errorOf(withBehavior({{row.yaml_key, "1"}})),
+                 Contains("bad.yaml:") && Contains(": key '" + key + "': expected true or false, got '1'"));
+      s.behavior.*row.member = 0.5;
+      const swarmnet::MissionMessage message(s, 1);
+      CHECK_THROWS_WITH(swarmnet::scenarioFromMission(message.msg()),
+                        "mission topic: key '" + key + "': must be true (1) or false (0), got 0.500000");
+    } else if (row.bound == swarmnet::Bound::Fraction) {
+      ++fractions;
+      CHECK(errorOf(withBehavior({{row.yaml_key, "1"}})) == "");
+      CHECK(errorOf(withBehavior({{row.yaml_key, "0"}})) == "bad.yaml: key '" + key + "': must lie in (0, 1], got 0.000000");
+      CHECK(errorOf(withBehavior({{row.yaml_key, "1.5"}})) == "bad.yaml: key '" + key + "': must lie in (0, 1], got 1.500000");
+      s.behavior.*row.member = 2.0;
+      const swarmnet::MissionMessage message(s, 1);
+      CHECK_THROWS_WITH(swarmnet::scenarioFromMission(message.msg()), "mission topic: key '" + key + "': must lie in (0, 1], got 2.000000");
+    }
+  }
+  CHECK(flags == 1);     // behavior.safety
+  CHECK(fractions == 1); // behavior.safety_gain
+  const swarmnet::BehaviorParams defaults;
+  CHECK(defaults.safety == 1.0); // on by default
+  CHECK_THAT(swarmnet::describeBehaviorParams(), Contains("| `behavior.safety` | - | true, false | true | "));
 }
 
 TEST_CASE("unknown behaviour keys list the table's keys of that mapping alphabetically", "[scenario][params]") {
@@ -316,8 +364,8 @@ TEST_CASE("unknown behaviour keys list the table's keys of that mapping alphabet
   CHECK_THAT(errorOf(kGood + "behavior: {weights: 3}\n"), Contains(": key 'behavior.weights': expected a mapping"));
   // The keys scenario files use, spelt out once: the table must not lose or rename one.
   for (const char* k : {"avoid_distance", "avoid_horizon", "d", "l", "max_accel", "max_speed", "migration_lookahead",
-                        "path_lookahead", "path_predict_time", "path_radius", "r", "response_time", "separation_brake_accel",
-                        "separation_gain", "separation_radius", "separation_stop", "settle_gain", "settle_margin",
+                        "path_lookahead", "path_predict_time", "path_radius", "r", "response_time", "safety", "safety_gain",
+                        "safety_threat_margin", "safety_uav_margin", "separation_brake_accel", "separation_gain", "separation_radius", "separation_stop", "settle_gain", "settle_margin",
                         "threat_gain", "threat_push_max", "v", "weights"}) {
     CHECK(top.count(k) == 1);
   }

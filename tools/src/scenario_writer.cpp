@@ -43,7 +43,8 @@ void writeBehavior(std::ostream& os, const BehaviorParams& b, const std::string&
     }
     const auto dot = key.find('.', prefix.size());
     if (dot == std::string::npos) {
-      os << indent << key.substr(prefix.size()) << ": " << num(b.*(p.member)) << "\n";
+      const double v = b.*(p.member);
+      os << indent << key.substr(prefix.size()) << ": " << (p.bound == Bound::Flag ? (v != 0.0 ? "true" : "false") : num(v)) << "\n";
     } else {
       const std::string name = key.substr(prefix.size(), dot - prefix.size());
       if (std::find(nested.begin(), nested.end(), name) == nested.end()) {

@@ -30,9 +30,11 @@ namespace swarmnet {
 enum class Bound {
   Positive,    ///< > 0
   NonNegative, ///< >= 0
+  Fraction,    ///< in (0, 1]
+  Flag,        ///< 1 (true) or 0 (false): the file writes true or false
 };
 
-/// "> 0", ">= 0".
+/// "> 0", ">= 0", "(0, 1]", "true, false".
 const char* toString(Bound b);
 
 struct BehaviorParamSpec {

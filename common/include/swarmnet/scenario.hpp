@@ -106,6 +106,11 @@ struct BehaviorParams {
   double settle_gain = 1.0;            ///< [1/s] settling push per metre outside the region
   double w_separation = 1.0;
   double w_settle = 1.0;
+  // Not in the paper (issue 24): the safety filter (agent::SafetyFilter) after the behaviours.
+  double safety = 1.0;               ///< [-] a flag (Bound::Flag): 1 on, 0 off (the file: true / false)
+  double safety_threat_margin = 1.0; ///< [m] the filter's growth of each threat disc
+  double safety_uav_margin = 0.5;    ///< [m] the filter's growth of the collision radius
+  double safety_gain = 1.0;          ///< [-] gamma in (0, 1]: B' >= (1 - gamma) B
 };
 
 /// A change of the threat picture during the flight (scenario `events:`, docs/running.md).

@@ -42,6 +42,10 @@ behavior:
   avoid_distance: 3
   settle_margin: 6
   settle_gain: 1
+  safety: true
+  safety_threat_margin: 1
+  safety_uav_margin: 0.5
+  safety_gain: 1
   weights:
     neighbour: 4
     threat: 1
