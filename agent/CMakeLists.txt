@@ -9,6 +9,7 @@ add_library(swarmnet_agent_core STATIC
   src/id_list.cpp
   src/pilot.cpp
   src/safety_filter.cpp
+  src/steering.cpp
   src/tick_barrier.cpp)
 target_include_directories(swarmnet_agent_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmnet_agent_core PUBLIC swarmnet_core)

@@ -22,6 +22,10 @@ usage: scripts/campaign.sh --seeds A..B|S --uavs LIST [options]
   --radio SPEC           the radio every scenario flies (scenario key radio:, docs/method.md):
                          perfect (default), disc:range=R[,loss=P][,latency=L][,hold=H][,seed=S] or
                          log_distance:range=R[,exponent=N][,shadowing=DB][,loss=P][,latency=L][,hold=H][,seed=S]
+  --safety on|off        the safety filter (behavior.safety, docs/method.md "The safety filter"):
+                         on (default, as generated) or off (each generated scenario's
+                         behavior.safety set to false after generation: the same field, the
+                         behaviours' commands alone)
   --engine ENGINE        dds (default): the processes over DDS (scripts/run_swarm.sh);
                          sim: the same cores in one process (swarm-sim), lock-step only, whose
                          trajectories are byte-identical to the processes' lock-step run
@@ -36,7 +40,7 @@ source "$root/scripts/lib.sh"
 die() { echo "campaign.sh: error: $*" >&2; usage >&2; exit 2; }
 # need OPTION ARGC WHAT NEXT: OPTION must be followed by a value (not by another option).
 need() { [ "$2" -ge 2 ] && [[ "$4" != --* ]] || die "$1 needs $3"; }
-seeds="" sizes_text="" threats=10 popups=0 out="" build="$root/build" no_build=0 mode=lockstep engine=dds radio=perfect
+seeds="" sizes_text="" threats=10 popups=0 out="" build="$root/build" no_build=0 mode=lockstep engine=dds radio=perfect safety=on
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) need "$1" $# "A..B or a seed" "${2-}"; seeds=$2; shift 2 ;;
@@ -48,6 +52,7 @@ while [ $# -gt 0 ]; do
     --no-build) no_build=1; shift ;;
     --mode) need "$1" $# "lockstep or realtime" "${2-}"; mode=$2; shift 2 ;;
     --engine) need "$1" $# "dds or sim" "${2-}"; engine=$2; shift 2 ;;
+    --safety) need "$1" $# "on or off" "${2-}"; safety=$2; shift 2 ;;
     --radio) need "$1" $# "a radio (perfect, disc:range=R,... or log_distance:range=R,...)" "${2-}"; radio=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) die "unknown option '$1'" ;;
@@ -82,6 +87,7 @@ threats=$((10#$threats))
 popups=$((10#$popups))
 case "$mode" in lockstep|realtime) ;; *) die "--mode must be lockstep or realtime, got '$mode'" ;; esac
 case "$engine" in dds|sim) ;; *) die "--engine must be dds or sim, got '$engine'" ;; esac
+case "$safety" in on|off) ;; *) die "--safety must be on or off, got '$safety'" ;; esac
 [ "$engine" = dds ] || [ "$mode" = lockstep ] || die "--engine sim flies lock-step only (got --mode $mode)"
 
 # --radio SPEC -> the scenario's radio: block (appended to each generated scenario; the scenario
@@ -125,7 +131,7 @@ json_string() { local s=${1//\\/\\\\}; s=${s//\"/\\\"}; printf '"%s"' "$s"; }
 interrupted=0
 trap 'interrupted=1' INT TERM
 total=$(( ${#sizes[@]} * (last - first + 1) ))
-echo "campaign: $total scenarios (UAVs ${sizes[*]}, seeds $first..$last, $threats threats, $popups pop-ups, radio $radio, $mode, engine $engine), output $out"
+echo "campaign: $total scenarios (UAVs ${sizes[*]}, seeds $first..$last, $threats threats, $popups pop-ups, radio $radio, $mode, engine $engine, safety filter $safety), output $out"
 runs=() i=0
 for n in "${sizes[@]}"; do
   for ((s = first; s <= last; s++)); do
@@ -139,6 +145,10 @@ for n in "${sizes[@]}"; do
     gen_rc=$?
     if [ "$gen_rc" -eq 0 ] && [ -n "$radio_yaml" ]; then
       printf '%s\n' "$radio_yaml" >>"$scenario"
+    fi
+    if [ "$gen_rc" -eq 0 ] && [ "$safety" = off ]; then
+      # The generator writes every behaviour key; the filter's switch is the line '  safety: true'.
+      sed -i 's/^  safety: true$/  safety: false/' "$scenario" && grep -q '^  safety: false$' "$scenario" || gen_rc=3
     fi
     rc=null
     if [ "$gen_rc" -eq 0 ]; then

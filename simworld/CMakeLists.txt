@@ -8,6 +8,7 @@ add_library(swarmnet_world_core STATIC
   src/radio.cpp
   src/roster.cpp
   src/run.cpp
+  src/safety_tally.cpp
   src/sim_world.cpp
   src/slot_authority.cpp
   src/threat_picture.cpp

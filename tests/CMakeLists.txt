@@ -50,9 +50,9 @@ swarmnet_unit_test(unit_agent unit/test_tick_barrier.cpp unit/test_id_list.cpp u
                    unit/test_pilot.cpp)
 target_link_libraries(unit_agent PRIVATE swarmnet_agent_core)
 target_compile_definitions(unit_agent PRIVATE SWARMNET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The safety filter against the world's own integrator and hazard check (issue 24, in progress).
-swarmnet_unit_test(unit_safety unit/test_safety_filter.cpp)
-target_link_libraries(unit_safety PRIVATE swarmnet_agent_core swarmnet_world_core)
+# The safety filter against the world's own integrator and hazard check, and in flight (issue 24).
+swarmnet_unit_test(unit_safety unit/test_safety_filter.cpp unit/test_safe_flight.cpp)
+target_link_libraries(unit_safety PRIVATE swarmnet_agent_core swarmnet_world_core swarmnet_offline)
 
 # swarm-view's core and web server (loopback sockets, no DDS).
 swarmnet_unit_test(unit_view unit/test_view.cpp)

@@ -81,8 +81,8 @@ struct PilotIo final : Pilot::Port {
   }
   void startMission(const Scenario& mission, const Vec2& start) override {
     s.setComms(mission.comms);
-    cells.emplace(interest::reach(mission.behavior, mission.world.dt));
-    near.radius = interest::filterRadius(mission.behavior, mission.world.dt);
+    cells.emplace(interest::reach(mission));
+    near.radius = interest::filterRadius(mission);
     near.set(start);
     if (cell) {
       detachCell(*cell);

@@ -394,13 +394,19 @@ void combineTerms(BehaviorTerms& t, const Vec2& velocity, const BehaviorParams& 
 }
 
 // ---------------------------------------------------------------------------------------------
-void SwarmBehavior::setThreats(std::vector<Threat> threats) {
-  threats.erase(std::remove_if(threats.begin(), threats.end(),
-                               [](const Threat& t) {
-                                 return !isFinite(t.center) || !std::isfinite(t.radius) || t.radius < 0.0;
-                               }),
-                threats.end());
-  threats_ = std::move(threats);
+void SwarmBehavior::setThreats(std::vector<Threat> threats) { assignThreats(std::move(threats), {}); }
+
+void SwarmBehavior::assignThreats(std::vector<Threat> threats, const std::vector<Vec2>& velocities) {
+  threats_.clear();
+  threat_velocities_.clear();
+  for (std::size_t i = 0; i < threats.size(); ++i) {
+    const Threat& t = threats[i];
+    const Vec2 v = i < velocities.size() ? velocities[i] : Vec2::Zero();
+    if (isFinite(t.center) && std::isfinite(t.radius) && t.radius >= 0.0 && isFinite(v)) {
+      threats_.push_back(t);
+      threat_velocities_.push_back(v);
+    }
+  }
 }
 
 void SwarmBehavior::setTarget(const Vec2& target) {
@@ -465,7 +471,12 @@ bool SwarmBehavior::setPicture(const SwarmPicture& p, double t) {
     picture_moves_ = p.moving(); // once per picture, not once a tick: a picture may hold many threats
   }
   if (fresh || picture_moves_) {
-    setThreats(p.discsAt(t));
+    std::vector<Vec2> velocities;
+    velocities.reserve(p.threats.size());
+    for (const ThreatTrack& k : p.threats) {
+      velocities.push_back(k.velocity);
+    }
+    assignThreats(p.discsAt(t), velocities);
     picture_version_ = p.version;
     picture_run_ = p.run_id;
   }

@@ -56,7 +56,8 @@ std::vector<Neighbour> HeardTable::neighbours() const {
     Neighbour n{e.state.id, e.state.position, e.state.velocity, e.state.obstacle};
     if (e.state.tick < tick_) {
       // Dead reckoning to this tick (only then: a state of this very tick is used bit for bit).
-      n.position += e.state.velocity * (static_cast<double>(tick_ - e.state.tick) * dt_);
+      n.age = static_cast<double>(tick_ - e.state.tick) * dt_;
+      n.position += e.state.velocity * n.age;
     }
     if (e.heard_at < tick_) {
       ++held_used_;

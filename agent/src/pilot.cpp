@@ -104,11 +104,7 @@ void Pilot::maybeStart() {
   radio_ = mission_->comms == CommsMode::Radio;
   heard_.start(id_, mission_->radio.hold_ticks, mission_->world.dt);
   frame_pending_ = false;
-  behavior_ = SwarmBehavior();
-  behavior_.setParams(mission_->behavior);
-  behavior_.setThreats(mission_->threats);
-  behavior_.setTarget(mission_->target);
-  behavior_.setArrival(mission_->world.target_radius, mission_->uavs.size());
+  steering_.start(*mission_);
   route_version_ = 0;
   routes_.clear();
   named_picture_ = 0;
@@ -141,9 +137,9 @@ void Pilot::applyRoute(const RouteData& r) {
     return; // the same route again (a restarted planner): keep the progress along it
   }
   if (flying_) {
-    behavior_.switchRoute(r.waypoints, position_); // mid-flight (no planner at the start, or a replan)
+    steering_.behavior().switchRoute(r.waypoints, position_); // mid-flight (no planner at the start, or a replan)
   } else {
-    behavior_.setRoute(r.waypoints);
+    steering_.behavior().setRoute(r.waypoints);
   }
   log_->info("route {:#010x}: {} waypoints, {:.1f} m", r.version, r.waypoints.size(), r.length);
   route_version_ = r.version;
@@ -211,7 +207,7 @@ std::string Pilot::missingInputs() const {
 /// The behaviour's threats and route for the command of time `at`: the newest picture of this run
 /// (its threats where they are at `at`), and in lock-step the route the world named.
 void Pilot::syncInputs(double at) {
-  if (picture_ && picture_->run_id == run_id_ && behavior_.setPicture(*picture_, at)) {
+  if (picture_ && picture_->run_id == run_id_ && steering_.behavior().setPicture(*picture_, at)) {
     log_->info("UAV {}: threat picture {} ({}), {} threats", id_, picture_->version, picture_->reason,
                picture_->threats.size());
   }
@@ -392,8 +388,8 @@ void Pilot::maybeCommand(Clock::time_point now) {
 /// The behaviour's command for tick k from these neighbours, sent.
 void Pilot::command(std::uint64_t k, const std::vector<Neighbour>& neighbours, Clock::time_point now) {
   syncInputs(t_);
-  const BehaviorTerms terms = behavior_.update(id_, Kinematics{position_, velocity_}, neighbours);
-  const CommandOut c{id_, nonce_, run_id_, k, terms.acceleration, behavior_.pictureVersion(), route_version_};
+  const Steering::Command s = steering_.command(id_, Kinematics{position_, velocity_}, neighbours);
+  const CommandOut c{id_, nonce_, run_id_, k, s.acceleration, steering_.behavior().pictureVersion(), route_version_, s.safety};
   port_.sendCommand(c);
   ++commands_;
   last_cmd_ = c;

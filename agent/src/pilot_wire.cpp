@@ -80,6 +80,8 @@ swarmnet_msg_SteeringCommand toMsg(const CommandOut& c) {
   m.ay = c.acceleration.y();
   m.picture_version = c.picture_version;
   m.route_version = c.route_version;
+  m.safety_change = c.safety.change;
+  m.safety_relaxed = c.safety.relaxed;
   return m;
 }
 

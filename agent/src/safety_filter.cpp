@@ -56,6 +56,15 @@ void SafetyFilter::setLimits(double max_accel, double max_speed, double dt) {
   dt_ = dt;
 }
 
+void SafetyFilter::configure(const BehaviorParams& b, const WorldParams& w) {
+  SafetyParams p = params_;
+  p.threat_margin = b.safety_threat_margin;
+  p.uav_margin = b.safety_uav_margin;
+  p.gain = b.safety_gain;
+  setParams(p);
+  setLimits(b.max_accel, b.max_speed, w.dt);
+}
+
 double SafetyFilter::braking() const {
   return max_accel_ * std::cos(M_PI / static_cast<double>(std::max(params_.polygon_sides, 3)));
 }
@@ -76,10 +85,11 @@ HalfPlane SafetyFilter::constraint(const Vec2& p, const Vec2& v, const Obstacle&
   const double s = d - (o.radius + margin(o));
   const double w = n.dot(v - o.velocity);
   const double a = relBraking(o);
-  const double target = (1.0 - params_.gain) * barrier(p, v, o);
-  const double room = s - target;
+  const double b = barrier(p, v, o);
+  const double target = std::min(b, (1.0 - params_.gain) * b); // decay by gamma; outside (B < 0): no worse
+  const double room = std::max(0.0, s - target);                // s >= B >= target
   // The least range rate y along n after the step with s + y dt - (y-)^2 / (2 a) >= target.
-  const double y_min = room >= 0.0 ? a * dt_ - std::sqrt(a * a * dt_ * dt_ + 2.0 * a * room) : -room / dt_;
+  const double y_min = a * dt_ - std::sqrt(a * a * dt_ * dt_ + 2.0 * a * room);
   const double need = (y_min - w) / dt_; // n.(u - u_other) >= need
   return HalfPlane{n, o.shared ? 0.5 * need : need};
 }
@@ -95,11 +105,54 @@ std::vector<HalfPlane> SafetyFilter::limitPolygon() const {
   return out;
 }
 
+double SafetyFilter::leastSlack(const Vec2& desired, const std::vector<HalfPlane>& hard,
+                                const std::vector<HalfPlane>& soft) const {
+  // Feasibility grows with sigma; at hi every soft half-plane holds on the whole disc |u| <= a_max,
+  // which holds the polygon, so the set is `hard`'s (not empty: the caller's condition).
+  double hi = 0.0;
+  for (const HalfPlane& h : soft) {
+    hi = std::max(hi, h.c + h.g.norm() * max_accel_);
+  }
+  std::vector<HalfPlane> all = hard;
+  all.insert(all.end(), soft.begin(), soft.end());
+  auto fits = [&](double sigma) {
+    for (std::size_t i = 0; i < soft.size(); ++i) {
+      all[hard.size() + i].c = soft[i].c - sigma;
+    }
+    return closestFeasible(desired, all).has_value();
+  };
+  double lo = 0.0;
+  for (int it = 0; it < 60 && hi - lo > 1e-9 * (1.0 + hi); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (fits(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+namespace {
+
+std::vector<HalfPlane> shifted(std::vector<HalfPlane> planes, double sigma) {
+  for (HalfPlane& h : planes) {
+    h.c -= sigma;
+  }
+  return planes;
+}
+
+std::vector<HalfPlane> joined(std::vector<HalfPlane> a, const std::vector<HalfPlane>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+} // namespace
+
 SafetyFilter::Answer SafetyFilter::filter(const Vec2& desired, const Vec2& p, const Vec2& v,
                                           const std::vector<Obstacle>& near) const {
   std::vector<HalfPlane> threats, neighbours;
   for (const Obstacle& o : near) {
-    (o.threat ? threats : neighbours).push_back(constraint(p, v, o));
+    const HalfPlane h = constraint(p, v, o);
+    if (h.c > -h.g.norm() * max_accel_) { // else every |u| <= a_max meets it: left out
+      (o.threat ? threats : neighbours).push_back(h);
+    }
   }
   Answer out;
   // Far from every constraint the behaviours fly unchanged: the command as the world will apply it
@@ -110,33 +163,29 @@ SafetyFilter::Answer SafetyFilter::filter(const Vec2& desired, const Vec2& p, co
     out.acceleration = desired;
     return out;
   }
-  std::vector<HalfPlane> all = limitPolygon();
-  all.insert(all.end(), threats.begin(), threats.end());
-  const std::size_t kept = all.size();
-  all.insert(all.end(), neighbours.begin(), neighbours.end());
-  std::optional<Vec2> u = closestFeasible(desired, all);
+  const std::vector<HalfPlane> polygon = limitPolygon();
+  std::vector<HalfPlane> kept = joined(polygon, threats);
+  std::optional<Vec2> u = closestFeasible(desired, joined(kept, neighbours));
   if (!u) {
-    out.relaxed_neighbours = true;
-    all.resize(kept);
-    u = closestFeasible(desired, all);
-  }
-  if (!u) {
-    // Not even the threats together: brake from the one nearest to its barrier.
-    out.relaxed_threats = true;
-    double worst = std::numeric_limits<double>::infinity();
-    Vec2 away = Vec2::Zero();
-    for (const Obstacle& o : near) {
-      const double b = o.threat ? barrier(p, v, o) : worst;
-      if (b < worst) {
-        worst = b;
-        const Vec2 dp = p - o.position;
-        away = dp.norm() > 0.0 ? Vec2(dp.normalized() * braking()) : Vec2::Zero();
-      }
+    out.relaxed_neighbours = !neighbours.empty();
+    if (!closestFeasible(desired, kept)) {
+      // Not even the threats fit in the polygon: their least common slack first.
+      out.relaxed_threats = true;
+      out.slack = leastSlack(desired, polygon, threats);
+      kept = joined(polygon, shifted(threats, out.slack));
     }
-    u = away;
+    const double sigma = neighbours.empty() ? 0.0 : leastSlack(desired, kept, neighbours);
+    out.slack = std::max(out.slack, sigma);
+    u = closestFeasible(desired, joined(kept, shifted(neighbours, sigma)));
+    if (!u) {
+      u = closestFeasible(desired, kept); // the bisection's tolerance; kept is not empty
+    }
+    if (!u) {
+      u = Vec2::Zero(); // unreachable: the polygon alone holds 0
+    }
   }
   out.acceleration = *u;
-  out.changed = true;
+  out.changed = out.acceleration != desired;
   return out;
 }
 

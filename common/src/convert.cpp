@@ -1,6 +1,7 @@
 #include "swarmnet/convert.hpp"
 
 #include "swarmnet/params.hpp"
+#include "swarmnet/safety_note.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -352,6 +353,16 @@ bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count
   }
   if (std::hypot(c.ax, c.ay) > 2.0 * max_accel) {
     *why = "acceleration demand of UAV " + std::to_string(c.id) + " far beyond the limit";
+    return false;
+  }
+  // The filter's change: |filtered - desired| <= |filtered| + |desired|, each within max_accel.
+  if (!std::isfinite(c.safety_change) || c.safety_change < 0.0 || c.safety_change > 2.0 * max_accel * (1.0 + 1e-9)) {
+    *why = "safety change of UAV " + std::to_string(c.id) + " not in [0, 2 max_accel]";
+    return false;
+  }
+  if (c.safety_relaxed > SafetyNote::kThreats) {
+    *why = "safety relaxation code " + std::to_string(static_cast<int>(c.safety_relaxed)) + " of UAV " + std::to_string(c.id) +
+           " unknown (0, 1 or 2)";
     return false;
   }
   return true;

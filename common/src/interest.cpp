@@ -21,6 +21,34 @@ double hearingRange(const BehaviorParams& b) { return b.sense_radius * (1.0 + 1e
 
 double filterRadius(const BehaviorParams& b, double dt) { return reach(b, dt) + 2.0 * b.max_speed * dt; }
 
+double safetyReach(const Scenario& s) {
+  const BehaviorParams& b = s.behavior;
+  if (b.safety == 0.0) {
+    return 0.0;
+  }
+  const double dt = s.world.dt, v = b.max_speed, am = b.max_accel, g = b.safety_gain;
+  const double a = am * std::cos(M_PI / 16.0);
+  const double lead = 2.0 * v + 2.0 * (am + a) * dt;
+  const double r0 = (lead * lead - 4.0 * a * a * dt * dt) / (4.0 * a);
+  const double slack = std::max(0.0, (r0 - (1.0 - g) * (4.0 * v * v) / (4.0 * a)) / g);
+  const double stale = 2.0 * v * static_cast<double>(s.radio.latency_ticks + s.radio.hold_ticks) * dt;
+  return s.world.collision_radius + b.safety_uav_margin + slack + stale;
+}
+
+double neighbourRange(const Scenario& s) { return std::max(s.behavior.sense_radius, safetyReach(s)); }
+
+namespace {
+BehaviorParams withRange(const Scenario& s) {
+  BehaviorParams b = s.behavior;
+  b.sense_radius = neighbourRange(s);
+  return b;
+}
+} // namespace
+
+double reach(const Scenario& s) { return reach(withRange(s), s.world.dt); }
+double hearingRange(const Scenario& s) { return hearingRange(withRange(s)); }
+double filterRadius(const Scenario& s) { return filterRadius(withRange(s), s.world.dt); }
+
 double cellSize(double reach) { return 1.5 * reach; }
 
 std::string processPartition(std::uint64_t process_nonce) {

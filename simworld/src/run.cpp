@@ -11,9 +11,9 @@ namespace swarmnet::world {
 
 Run::Run(const Scenario& scenario)
     : sim_(scenario),
-      radio_(scenario.radio, interest::hearingRange(scenario.behavior)),
+      radio_(scenario.radio, interest::hearingRange(scenario)),
       loss_reason_(scenario.uavs.size()),
-      reach_radius_(interest::reach(scenario.behavior, scenario.world.dt)) {}
+      reach_radius_(interest::reach(scenario)) {}
 
 void Run::markLost(std::uint32_t id, std::string reason) {
   sim_.markLost(id);

@@ -55,6 +55,7 @@ SimWorld::SimWorld(const Scenario& scenario)
       limits_{scenario.behavior.max_speed, scenario.behavior.max_accel},
       bodies_(scenario.uavs.size()),
       commands_(scenario.uavs.size(), Vec2::Zero()),
+      safety_tally_(scenario.uavs.size()),
       status_(scenario.uavs.size(), UavStatus::Waiting),
       arrival_time_(scenario.uavs.size(), -1.0),
       lost_time_(scenario.uavs.size(), -1.0),
@@ -203,6 +204,7 @@ bool SimWorld::reclaim(std::uint32_t id) {
   }
   status_[id - 1] = arrival_time_[id - 1] >= 0.0 ? UavStatus::Arrived : UavStatus::Active;
   commands_[id - 1] = Vec2::Zero();
+  safety_tally_.hold(id, {});
   return true;
 }
 
@@ -221,8 +223,9 @@ void SimWorld::markAbsent(std::uint32_t id) {
   }
 }
 
-void SimWorld::setCommand(std::uint32_t id, const Vec2& accel) {
+void SimWorld::setCommand(std::uint32_t id, const Vec2& accel, const SafetyNote& safety) {
   commands_.at(id - 1) = isFinite(accel) ? accel : Vec2(Vec2::Zero());
+  safety_tally_.hold(id, safety);
 }
 
 void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpan>& threats) {
@@ -253,6 +256,7 @@ void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpa
   }
   TimelineSample sample;
   sample.t = time();
+  sample.intervening = intervening_;
   sample.order = m.order;
   sample.safety = m.safety;
   sample.union_ = m.union_;
@@ -311,6 +315,7 @@ std::vector<Hazard> SimWorld::step() {
     record(prev, threatSpans(0.0)); // tick 0: a zero-length step
   }
   const std::vector<ThreatSpan> threats = threatSpans(dt); // the threats over this step
+  intervening_ = 0;
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     auto& b = bodies_[id - 1];
     Vec2 demand = commands_[id - 1];
@@ -318,6 +323,8 @@ std::vector<Hazard> SimWorld::step() {
       demand = -b.velocity / dt; // failsafe: brake (clamped to max_accel) and hover
     } else if (!flying(id)) {
       continue;
+    } else if (safety_tally_.count(id)) {
+      ++intervening_;
     }
     const Body next = world::step(b, demand, dt, limits_);
     path_length_[id - 1] += (next.position - b.position).norm();
@@ -401,6 +408,7 @@ RunReport SimWorld::report() const {
     u.lost_time_s = lost_time_[id - 1];
     r.uavs.push_back(u);
   }
+  safety_tally_.fill(r, scenario_.behavior.safety != 0.0);
   r.hits = hits_;
   r.warnings = scenario_.warnings;
   // Success: no threat entry, no collision, and every UAV arrived but those lost in flight (an

@@ -153,7 +153,7 @@ void WorldApp::Impl::takeCommands() {
       case CommandBook::Verdict::Late: // a repeat answering a re-offered frame, or overtaken
         return;
       case CommandBook::Verdict::Taken:
-        sim.setCommand(c.id, {c.ax, c.ay});
+        sim.setCommand(c.id, {c.ax, c.ay}, SafetyNote{c.safety_change, c.safety_relaxed});
         got_command = true;
         return;
     }

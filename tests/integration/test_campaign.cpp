@@ -159,10 +159,13 @@ TEST_CASE("campaign.sh --popups: pop-ups on the route, replanned around, every r
       CHECK(p["latency_ticks"] == 0);
       CHECK(p["route_version"].is_number());
     }
-    // Without replanning the pop-ups are entered.
-    const auto n = run(kBin + "swarm-sim --no-replan --scenario '" + dir + "/scenario.yaml' --out '" + dir + "/no-replan'");
+    // Without replanning, and without the safety filter (issue 24), the pop-ups are entered.
+    const auto n = run("sed 's/^  safety: true$/  safety: false/' '" + dir + "/scenario.yaml' > '" + dir +
+                       "/unfiltered.yaml' && " + kBin + "swarm-sim --no-replan --scenario '" + dir +
+                       "/unfiltered.yaml' --out '" + dir + "/no-replan'");
     CHECK(n.exit_code == 1);
     const json nr = readJson(dir + "/no-replan/report.json");
+    CHECK(nr["safety_filter"]["enabled"] == false);
     CHECK(nr["threat_entries_total"].get<int>() > 0);
     const int threats = e["threats"].get<int>(); // the scenario's own: 1..threats; pop-ups after
     for (const json& h : nr["hits"]) {
@@ -170,7 +173,31 @@ TEST_CASE("campaign.sh --popups: pop-ups on the route, replanned around, every r
         CHECK(h["other_id"].get<int>() > threats); // only into the pop-ups
       }
     }
+    // With the filter, not replanning, none is entered.
+    const auto k = run(kBin + "swarm-sim --no-replan --scenario '" + dir + "/scenario.yaml' --out '" + dir + "/no-replan-filtered'");
+    const json kr = readJson(dir + "/no-replan-filtered/report.json");
+    CHECK(kr["threat_entries_total"] == 0);
+    CHECK(kr["collisions"] == 0);
+    CHECK(kr["safety_filter"]["ticks_changed"].get<int>() > 0);
   }
+}
+
+TEST_CASE("campaign.sh --safety off: the same generated fields, the filter off in each", "[campaign]") {
+  const std::string out = freshDir("campaign-safety-off");
+  const auto r = run("timeout -k 10 600 scripts/campaign.sh --seeds 1..2 --uavs 5 --engine sim --safety off --out '" + out +
+                     "' --no-build --build-dir '" SWARMNET_BUILD_DIR "'");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("safety filter off"));
+  const json c = readJson(out + "/campaign.json");
+  REQUIRE(c["runs"].size() == 2);
+  for (const json& e : c["runs"]) {
+    const json rep = readJson(e["run"].get<std::string>() + "/report.json");
+    CHECK(rep["safety_filter"]["enabled"] == false);
+  }
+  const auto bad = run("scripts/campaign.sh --seeds 1 --uavs 5 --safety maybe --no-build");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Contains("--safety must be on or off"));
 }
 
 TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options with exit 2", "[campaign]") {

@@ -342,9 +342,18 @@ TEST_CASE("a pop-up threat on the route: replanned, every agent on the new route
   CHECK(rsj["routes"].size() == 2);
   CHECK(rsj["routes"][1]["version"] == r["routes"][1]["version"]);
   // Without replanning the swarm keeps the start's route: the threat behaviour alone does not keep
-  // it out of T11.
+  // it out of T11 (behavior.safety false); the safety filter does (issue 24), though two UAVs are
+  // held in front of it and the run ends at its time limit.
+  const auto unsafe = dir + "/popup-unfiltered.yaml";
+  {
+    std::string text = readFile(scenario);
+    const auto at = text.find("\nbehavior:\n");
+    REQUIRE(at != std::string::npos);
+    text.insert(at + 11, "  safety: false\n");
+    std::ofstream(unsafe) << text;
+  }
   const auto no = dir + "/no-replan";
-  const auto rn = runSwarm(scenario, no, domain.id(), "--no-replan");
+  const auto rn = runSwarm(unsafe, no, domain.id(), "--no-replan");
   INFO(rn.output);
   CHECK(rn.exit_code == 1);
   const auto n = readJson(no + "/report.json");
@@ -353,6 +362,15 @@ TEST_CASE("a pop-up threat on the route: replanned, every agent on the new route
   CHECK(n["routes"].size() == 1);
   REQUIRE(n["replans"].size() == 1);
   CHECK(n["replans"][0]["route_version"].is_null());
+  CHECK(n["safety_filter"]["enabled"] == false);
+  const auto kept = dir + "/no-replan-filtered";
+  const auto rk = runSwarm(scenario, kept, domain.id(), "--no-replan");
+  INFO(rk.output);
+  const auto k = readJson(kept + "/report.json");
+  CHECK(k["threat_entries_total"].get<int>() == 0);
+  CHECK(k["collisions"].get<int>() == 0);
+  CHECK(k["min_threat_clearance"].get<double>() >= 0.0);
+  CHECK(k["safety_filter"]["ticks_changed"].get<int>() > 0);
   CHECK(processesOnDomain(domain.id()).empty());
 }
 

@@ -282,7 +282,7 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
       "timeline",     "scene",                "route",          "routes",
       "replans",      "uavs",
       "hits",         "faults",               "slots",           "dropped_samples", "radio",
-      "commands",     "success",              "end_reason",      "warnings"};
+      "commands",     "safety_filter",        "success",         "end_reason",      "warnings"};
   REQUIRE(j.is_object());
   CHECK(j.size() == keys.size());
   for (const auto& k : keys) {
@@ -340,9 +340,15 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
   REQUIRE(j["uavs"].size() == 2);
   const json& u1 = j["uavs"][0];
   for (const char* field : {"id", "status", "arrived", "arrival_time_s", "path_length",
-                            "threat_entries", "lost_time_s", "loss_reason"}) {
+                            "threat_entries", "lost_time_s", "loss_reason", "safety_filter"}) {
     CHECK(u1.contains(field));
   }
+  for (const char* field : {"ticks_changed", "change_sum", "change_max", "ticks_relaxed", "ticks_relaxed_threats"}) {
+    CHECK(u1["safety_filter"].contains(field));
+    CHECK(j["safety_filter"].contains(field));
+  }
+  CHECK(j["safety_filter"]["enabled"].is_boolean());
+  CHECK(j["safety_filter"]["uavs_changed"].is_number_unsigned());
   CHECK(u1["id"] == 1);
   CHECK(u1["status"] == "arrived");
   CHECK(u1["arrived"] == true);
@@ -803,16 +809,16 @@ TEST_CASE("reportJson writes the timeline and the scene", "[report][timeline]") 
   RunReport r = sampleReport();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  r.timeline = {{0.0, 0.123456, 1.0, 0.8888888, 0.5, 7.0710678, -0.25, 0, 2},
-                {0.1 + 0.2, 0.99996, 0.75, 1.0, nan, 4.31765, 5.6155281, 1, 2},
-                {0.35, -0.5, 1.0, 1.0, 0.0123456, inf, inf, 1, 1}};
+  r.timeline = {{0.0, 0.123456, 1.0, 0.8888888, 0.5, 7.0710678, -0.25, 0, 2, 0},
+                {0.1 + 0.2, 0.99996, 0.75, 1.0, nan, 4.31765, 5.6155281, 1, 2, 2},
+                {0.35, -0.5, 1.0, 1.0, 0.0123456, inf, inf, 1, 1, 1}};
   const SceneGeometry scene = replannedScene();
   const std::string text = reportJson(r, scene);
   CHECK_FALSE(hasNonFiniteText(text));
   const json j = json::parse(text);
   const json& tl = j["timeline"];
   const std::vector<std::string> keys = {"t", "order", "safety", "union", "algebraic_connectivity",
-                                         "min_separation", "min_clearance", "arrived", "active"};
+                                         "min_separation", "min_clearance", "arrived", "active", "intervening"};
   std::vector<std::string> got;
   const nlohmann::ordered_json ordered = nlohmann::ordered_json::parse(text);
   for (auto it = ordered["timeline"].begin(); it != ordered["timeline"].end(); ++it) {
@@ -832,6 +838,7 @@ TEST_CASE("reportJson writes the timeline and the scene", "[report][timeline]") 
   CHECK(tl["min_clearance"] == json::parse("[-0.25, 5.616, null]"));
   CHECK(tl["arrived"] == json::parse("[0, 1, 1]"));
   CHECK(tl["active"] == json::parse("[2, 2, 1]"));
+  CHECK(tl["intervening"] == json::parse("[0, 2, 1]"));
   // Each array on one line, the rest pretty.
   CHECK(text.find("\n    \"order\": [0.1235, 1.0, -0.5],\n") != std::string::npos);
   CHECK(text.find("\n  },\n  \"scene\": {\n") != std::string::npos);
@@ -993,7 +1000,9 @@ TEST_CASE("report.json read back through its schema is what was written (metrics
   r.replans = {ReplanRecord{3, "T2 moved 6.3 m", 15.0, 300}}; // no route came: route_version, t_flown, ... null
   r.timeline.push_back({0.1 + 0.2, 0.123456, 1.0, 1.0, std::numeric_limits<double>::quiet_NaN(),
                         std::numeric_limits<double>::infinity(), -0.25, 0, 2});
-  r.timeline.push_back({0.35, 0.9, 0.5, 1.0, 0.25, 3.5, 1.0, 1, 2});
+  r.timeline.push_back({0.35, 0.9, 0.5, 1.0, 0.25, 3.5, 1.0, 1, 2, 1});
+  r.safety_filter = SafetyRecord{true, 40, 12.5, 3.25, 3, 1, 2};
+  r.uavs[0].safety_filter = SafetyRecord{true, 25, 7.5, 3.25, 2, 1, 0};
   const SceneGeometry g = replannedScene();
   const ReportJson written = ReportJson::parse(reportJson(r, g));
 
@@ -1010,6 +1019,11 @@ TEST_CASE("report.json read back through its schema is what was written (metrics
   CHECK(back.timeline[0].order == 0.1235);     // 4 significant digits
   CHECK(std::isnan(back.timeline[0].connectivity));
   CHECK(std::isinf(back.timeline[0].min_separation));
+  CHECK(back.timeline[1].intervening == 1);
+  CHECK(back.safety_filter.ticks_changed == 40);
+  CHECK(back.safety_filter.change_max == 3.25);
+  CHECK(back.safety_filter.uavs_changed == 2);
+  CHECK(back.uavs[0].safety_filter.ticks_relaxed_threats == 1);
   const auto scene = written.at("scene").get<SceneGeometry>();
   CHECK(scene.threats.size() == g.threats.size());
   CHECK(scene.threat_history[3].track[1].second == Vec2(60, 2));

@@ -192,7 +192,7 @@ TEST_CASE("the run's route is current when it answers the newest picture told", 
 
 TEST_CASE("the run's reach lists: the flying UAVs within reach, decided at each call", "[run]") {
   Scenario s = field();
-  const double r = swarmnet::interest::reach(s.behavior, s.world.dt); // sense radius + 2 v_max dt
+  const double r = swarmnet::interest::reach(s); // the neighbour range (sense radius or safety reach) + 2 v_max dt
   // UAV 2 is 0.5 R from UAV 1, UAV 3 0.7 R from UAV 2 and 1.2 R from UAV 1.
   s.uavs = {{0.0, 0.0}, {0.5 * r, 0.0}, {1.2 * r, 0.0}};
   Run run(s);

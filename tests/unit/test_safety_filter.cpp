@@ -1,7 +1,11 @@
-// SafetyFilter (agent/include/swarmnet/agent/safety_filter.hpp), work in progress of issue 24: the
-// QP against an independent solver, hand-computed barriers, and the invariance law on the world's
-// own integrator (world::step) and its swept hazard check (world::closestApproach).
+// SafetyFilter (agent/include/swarmnet/agent/safety_filter.hpp, issue 24): the QP against an
+// independent solver, hand-computed barriers and half-planes (one case per constraint kind: a
+// threat, a moving threat, a UAV inside a disc, a pair, a stale neighbour), the relaxations, the
+// invariance law on the world's own integrator (world::step) and its swept hazard check
+// (world::closestApproach), the safety reach, and Steering (the behaviours, then the filter).
 #include "swarmnet/agent/safety_filter.hpp"
+#include "swarmnet/agent/steering.hpp"
+#include "swarmnet/interest.hpp"
 #include "swarmnet/world/dynamics.hpp"
 #include "swarmnet/world/hazards.hpp"
 
@@ -208,4 +212,237 @@ TEST_CASE("safety filter: invariance on the world's integrator, threats and pair
       c = nc;
     }
   }
+}
+
+TEST_CASE("safety filter: inside a grown disc the half-plane asks for no worse, by hand", "[safety]") {
+  const SafetyFilter f = filterOf(0.5);
+  const double a = f.braking();
+  SafetyFilter::Obstacle threat;
+  threat.radius = 5.0; // D = 6
+  threat.threat = true;
+  // 4 m from the centre (s = -2), closing at 1 m/s: B = -2 - 1 / (2 a) < 0. The target is B itself
+  // (min(B, (1 - gamma) B)), so room = s - B = 1 / (2 a) and y* = a dt - sqrt(a^2 dt^2 + 1).
+  const double b = -2.0 - 1.0 / (2.0 * a);
+  CHECK(f.barrier(Vec2(4, 0), Vec2(-1, 0), threat) == Approx(b).epsilon(1e-12));
+  const HalfPlane h = f.constraint(Vec2(4, 0), Vec2(-1, 0), threat);
+  const double y_star = a * kDt - std::sqrt(a * a * kDt * kDt + 1.0);
+  CHECK(h.g.x() == Approx(1.0));
+  CHECK(h.c == Approx((y_star + 1.0) / kDt).epsilon(1e-12)); // about 2.1 m/s^2 outward
+  CHECK(h.c <= a); // braking meets it: never infeasible alone
+  // Opening already (w = +1): y* = 0, n.u >= -1 / dt: anything but reversing harder than that.
+  const HalfPlane open = f.constraint(Vec2(4, 0), Vec2(1, 0), threat);
+  CHECK(open.c == Approx(-1.0 / kDt).epsilon(1e-12));
+  // Gain 0.5 outside: target (1 - 0.5) B. 10 m out at rest: s = B = 4, room = 2.
+  const HalfPlane g = f.constraint(Vec2(10, 0), Vec2(0, 0), threat);
+  CHECK(g.c == Approx((a * kDt - std::sqrt(a * a * kDt * kDt + 2.0 * a * 2.0)) / kDt).epsilon(1e-12));
+}
+
+TEST_CASE("safety filter: a moving threat, by hand", "[safety]") {
+  const SafetyFilter f = filterOf();
+  const double a = f.braking();
+  SafetyFilter::Obstacle threat;
+  threat.radius = 5.0; // D = 6
+  threat.threat = true;
+  threat.velocity = Vec2(3, 0); // coming at the UAV, which hovers 10 m east of it
+  // w = n.(v - v_threat) = -3: B = 4 - 9 / (2 a); gain 1: target min(B, 0) = 0 (B > 0), room = s = 4.
+  CHECK(f.barrier(Vec2(10, 0), Vec2(0, 0), threat) == Approx(4.0 - 9.0 / (2.0 * a)).epsilon(1e-12));
+  const HalfPlane h = f.constraint(Vec2(10, 0), Vec2(0, 0), threat);
+  const double y_star = a * kDt - std::sqrt(a * a * kDt * kDt + 2.0 * a * 4.0);
+  CHECK(h.c == Approx((y_star + 3.0) / kDt).epsilon(1e-12));
+  // The same threat standing still asks for less: its own motion is what the UAV must outrun.
+  SafetyFilter::Obstacle still = threat;
+  still.velocity = Vec2::Zero();
+  CHECK(f.constraint(Vec2(10, 0), Vec2(0, 0), still).c == Approx(y_star / kDt).epsilon(1e-12));
+}
+
+namespace {
+
+/// A threat disc, or a flying neighbour (shared), at p moving at v.
+SafetyFilter::Obstacle obstacleAt(const Vec2& p, const Vec2& v, double radius, bool threat) {
+  SafetyFilter::Obstacle o;
+  o.position = p;
+  o.velocity = v;
+  o.radius = radius;
+  o.threat = threat;
+  o.shared = !threat;
+  return o;
+}
+
+} // namespace
+
+TEST_CASE("safety filter: boxed in, the neighbours relaxed by their least common slack, the threats kept", "[safety]") {
+  const SafetyFilter f = filterOf();
+  // Two neighbours closing from both sides along x: their half-planes n1.u >= c1 (n1 = -x) and
+  // n2.u >= c2 (n2 = +x) cannot both hold when c1 + c2 > 0. The least common slack is (c1 + c2) / 2,
+  // met only at u.x = (c2 - c1) / 2; u.y stays the desired one (within the polygon).
+  const auto east = obstacleAt(Vec2(2.2, 0), Vec2(-3, 0), 1.0, false);
+  const auto west = obstacleAt(Vec2(-2.0, 0), Vec2(3, 0), 1.0, false);
+  const Vec2 p(0, 0), v(0, 0), desired(0.5, 0.25);
+  const HalfPlane he = f.constraint(p, v, east), hw = f.constraint(p, v, west);
+  CHECK(he.g.x() == Approx(-1.0));
+  CHECK(hw.g.x() == Approx(1.0));
+  REQUIRE(he.c + hw.c > 0.0); // they conflict
+  const auto ans = f.filter(desired, p, v, {east, west});
+  CHECK(ans.relaxed_neighbours);
+  CHECK_FALSE(ans.relaxed_threats);
+  CHECK(ans.changed);
+  CHECK(ans.slack == Approx(0.5 * (he.c + hw.c)).epsilon(1e-6));
+  CHECK(ans.acceleration.x() == Approx(0.5 * (hw.c - he.c)).margin(1e-6));
+  CHECK(ans.acceleration.y() == Approx(0.25).margin(1e-6));
+  // A threat to the north on top of that is kept as it is: u.y >= its c, exactly.
+  SafetyFilter::Obstacle north;
+  north.position = Vec2(0, 7.2);
+  north.velocity = Vec2(0, -4);
+  north.radius = 5.0;
+  north.threat = true;
+  const HalfPlane hn = f.constraint(p, v, north);
+  REQUIRE(hn.g.y() == Approx(-1.0));
+  REQUIRE(hn.g.dot(desired) < hn.c); // the desired command breaks it
+  const auto kept = f.filter(desired, p, v, {east, west, north});
+  CHECK(kept.relaxed_neighbours);
+  CHECK_FALSE(kept.relaxed_threats);
+  CHECK(hn.g.dot(kept.acceleration) >= hn.c - 1e-9);
+  CHECK(kept.acceleration.norm() <= kAmax + 1e-12); // the polygon is never relaxed
+}
+
+TEST_CASE("safety filter: threats that do not fit in the polygon, relaxed by their least common slack", "[safety]") {
+  const SafetyFilter f = filterOf();
+  // Squeezed between two discs, closing on both at 4 m/s (each as seen from the UAV): each asks for
+  // more than the braking the polygon allows in opposite directions.
+  const auto east = obstacleAt(Vec2(6.1, 0), Vec2(-4, 0), 5.0, true);
+  const auto west = obstacleAt(Vec2(-6.1, 0), Vec2(4, 0), 5.0, true);
+  const Vec2 p(0, 0), v(0, 0), desired(1.0, -2.0);
+  const HalfPlane he = f.constraint(p, v, east), hw = f.constraint(p, v, west);
+  REQUIRE(he.c + hw.c > 0.0);
+  const auto ans = f.filter(desired, p, v, {east, west});
+  CHECK(ans.relaxed_threats);
+  // Symmetric: the least slack is (c_e + c_w) / 2 and u.x = 0; u.y the desired one.
+  CHECK(ans.slack == Approx(0.5 * (he.c + hw.c)).epsilon(1e-6));
+  CHECK(ans.acceleration.x() == Approx(0.0).margin(1e-6));
+  CHECK(ans.acceleration.y() == Approx(-2.0).margin(1e-6));
+}
+
+namespace {
+
+Scenario steeringMission(bool safety) {
+  Scenario s;
+  s.world.dt = kDt;
+  s.world.collision_radius = 1.0;
+  s.behavior.max_accel = kAmax;
+  s.behavior.max_speed = kVmax;
+  s.behavior.safety = safety ? 1.0 : 0.0;
+  s.behavior.w_separation = 0.0; // the behaviours steer at the target alone: the filter has work
+  s.behavior.w_neighbour = 0.0;
+  s.behavior.w_threat = 0.0;
+  s.behavior.safety_margin = 0.0; // l: the pulls do not yield to a threat 5 m beyond its edge
+  s.target = Vec2(100, 0);
+  s.uavs = {Vec2(0, 0), Vec2(10, 0)};
+  return s;
+}
+
+} // namespace
+
+TEST_CASE("steering: the filter after the behaviours, a stale neighbour widened by max_speed x its age", "[safety]") {
+  Steering on, off;
+  on.start(steeringMission(true));
+  off.start(steeringMission(false));
+  CHECK(on.filtering());
+  CHECK_FALSE(off.filtering());
+  // UAV 1 flies east at 3 m/s at a neighbour 5 m ahead, heard 0.25 s ago (dead-reckoned as the
+  // HeardTable does: heard at 5.5 m, moving west at 2 m/s). Stale: D = 1 + 0.5 + 8 x 0.25 = 3.5,
+  // s = 2, B = 2 - 25 / (4 a) > 0, the half-plane u.x <= 2.25 m/s^2 binds on the desired a_max east.
+  // Fresh: s = 3.5, nothing binds.
+  const Kinematics self{Vec2(0, 0), Vec2(3, 0)};
+  Neighbour stale{2, Vec2(5.0, 0), Vec2(-2, 0)};
+  stale.age = 0.25;
+  const auto a = on.command(1, self, {stale});
+  const auto b = off.command(1, self, {stale});
+  CHECK(b.acceleration == b.desired); // off: the behaviours' command, bit for bit
+  CHECK(b.safety.change == 0.0);
+  CHECK(a.desired == b.desired);      // the same behaviours underneath
+  // On: the filter's answer for the neighbour where it was heard, its collision radius + max_speed x age.
+  SafetyFilter f;
+  f.configure(steeringMission(true).behavior, steeringMission(true).world);
+  SafetyFilter::Obstacle o;
+  o.position = Vec2(5.5, 0);
+  o.velocity = Vec2(-2, 0);
+  o.radius = 1.0 + kVmax * 0.25;
+  o.shared = true;
+  const auto want = f.filter(a.desired, self.position, self.velocity, {o});
+  REQUIRE(want.changed);
+  CHECK(a.acceleration.x() == Approx(want.acceleration.x()).margin(1e-12));
+  CHECK(a.acceleration.y() == Approx(want.acceleration.y()).margin(1e-12));
+  CHECK(a.safety.change == Approx((want.acceleration - a.desired).norm()).margin(1e-12));
+  // The same neighbour fresh (age 0, at the same dead-reckoned place) leaves more room.
+  Neighbour fresh{2, Vec2(5.0, 0), Vec2(-2, 0)};
+  const auto c = on.command(1, self, {fresh});
+  CHECK(c.acceleration.x() > a.acceleration.x() + 1.0);
+}
+
+TEST_CASE("steering: a moving threat of the picture is filtered with its track's velocity", "[safety]") {
+  Steering s;
+  s.start(steeringMission(true));
+  SwarmPicture p;
+  p.run_id = 1;
+  p.version = 2;
+  ThreatTrack k;
+  k.id = 1;
+  k.base = Vec2(20, 0);
+  k.radius = 5.0;
+  k.velocity = Vec2(-6, 0); // at the UAV
+  p.threats = {k};
+  s.behavior().setPicture(p, 1.0); // centre at (14, 0) at t = 1
+  REQUIRE(s.behavior().threatVelocities().size() == 1);
+  CHECK(s.behavior().threatVelocities()[0] == Vec2(-6, 0));
+  const Kinematics self{Vec2(0, 0), Vec2(1.8, 0)};
+  const auto cmd = s.command(1, self, {});
+  SafetyFilter f;
+  f.configure(steeringMission(true).behavior, steeringMission(true).world);
+  SafetyFilter::Obstacle o;
+  o.position = Vec2(14, 0);
+  o.velocity = Vec2(-6, 0);
+  o.radius = 5.0;
+  o.threat = true;
+  const auto want = f.filter(cmd.desired, self.position, self.velocity, {o});
+  INFO("desired " << cmd.desired.transpose() << " got " << cmd.acceleration.transpose());
+  REQUIRE(want.changed); // closing at 7.8 m/s with s = 14 - 6 = 8 m: B = 8 - 7.8^2 / (2 a) ~ 0.25, u.x <= -1.4
+  CHECK_FALSE(want.relaxed_threats);
+  CHECK(cmd.acceleration == want.acceleration);
+  CHECK(cmd.acceleration.x() < 0.0);
+}
+
+TEST_CASE("safety reach: beyond it no pair's half-plane binds, so hearing that far is enough", "[safety][property]") {
+  Scenario s = steeringMission(true);
+  s.behavior.safety_gain = 0.4;
+  const double reach = interest::safetyReach(s);
+  const double r0 = s.behavior.sense_radius;
+  CHECK(interest::neighbourRange(s) == std::max(r0, reach));
+  s.behavior.safety = 0.0;
+  CHECK(interest::safetyReach(s) == 0.0);
+  CHECK(interest::neighbourRange(s) == r0);
+  s.behavior.safety = 1.0;
+  SafetyFilter f;
+  f.configure(s.behavior, s.world);
+  std::mt19937_64 rng(24);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int near_binding = 0;
+  for (int k = 0; k < 20000; ++k) {
+    // Any two states within the speed limit, the neighbour just beyond the reach (or just inside).
+    Vec2 v1, v2;
+    do {
+      v1 = Vec2(u(rng), u(rng)) * kVmax;
+      v2 = Vec2(u(rng), u(rng)) * kVmax;
+    } while (v1.norm() > kVmax || v2.norm() > kVmax);
+    const double phi = M_PI * u(rng);
+    SafetyFilter::Obstacle o;
+    o.position = Vec2(std::cos(phi), std::sin(phi)) * (reach * (1.0 + 1e-9));
+    o.velocity = v2;
+    o.radius = 1.0;
+    o.shared = true;
+    const HalfPlane h = f.constraint(Vec2(0, 0), v1, o);
+    REQUIRE(h.c <= -kAmax * h.g.norm() + 1e-9); // every |u| <= a_max meets it
+    o.position *= 0.9;
+    near_binding += f.constraint(Vec2(0, 0), v1, o).c > -kAmax ? 1 : 0;
+  }
+  CHECK(near_binding > 0); // 10 % closer it can bind: the reach is not loose by that much
 }

@@ -1,7 +1,7 @@
 #include "swarmnet/tools/offline.hpp"
 
-#include "swarmnet/agent/behaviors.hpp"
 #include "swarmnet/agent/heard_table.hpp"
+#include "swarmnet/agent/steering.hpp"
 #include "swarmnet/interest.hpp"
 #include "swarmnet/planner/route_planner.hpp"
 #include "swarmnet/world/radio.hpp"
@@ -60,14 +60,11 @@ OfflineRun flyOffline(const Scenario& scenario, const OfflineOptions& options) {
   // Bottom level, as swarm-agent: one behaviour per UAV, the route known before tick 0; each
   // tick's command on the newest picture (threats where they are at the tick) and the route the
   // world names (a replanned route from the tick it comes, progress projected from where the UAV is).
-  std::vector<agent::SwarmBehavior> behaviors(n);
+  std::vector<agent::Steering> steering(n); // the behaviours, then the safety filter, as in agent::Pilot
   std::vector<std::uint32_t> flown_route(n, planner.version());
-  for (auto& b : behaviors) {
-    b.setParams(s.behavior);
-    b.setThreats(s.threats);
-    b.setTarget(s.target);
-    b.setArrival(s.world.target_radius, s.uavs.size());
-    b.setRoute(planner.route().waypoints);
+  for (auto& b : steering) {
+    b.start(s);
+    b.behavior().setRoute(planner.route().waypoints);
   }
 
   // The radio, as swarm-world models it (comms radio): each UAV's behaviour steers by what its
@@ -78,7 +75,7 @@ OfflineRun flyOffline(const Scenario& scenario, const OfflineOptions& options) {
     heard[id - 1].start(id, s.radio.hold_ticks, s.world.dt);
   }
   std::vector<agent::HeardTable::Heard> frame;
-  std::vector<Vec2> commands(n, Vec2::Zero());
+  std::vector<agent::Steering::Command> commands(n);
   std::uint64_t applied = 0;
   std::string end_reason;
   while (end_reason.empty()) {
@@ -115,16 +112,16 @@ OfflineRun flyOffline(const Scenario& scenario, const OfflineOptions& options) {
     }
     for (std::uint32_t id : ids) {
       const auto& b = sim.body(id);
-      agent::SwarmBehavior& beh = behaviors[id - 1];
+      agent::SwarmBehavior& beh = steering[id - 1].behavior();
       beh.setPicture(picture, sim.time());
       if (flown_route[id - 1] != planner.version()) {
         beh.switchRoute(planner.route().waypoints, b.position);
         flown_route[id - 1] = planner.version();
       }
-      commands[id - 1] = beh.update(id, agent::Kinematics{b.position, b.velocity}, heard[id - 1].neighbours()).acceleration;
+      commands[id - 1] = steering[id - 1].command(id, agent::Kinematics{b.position, b.velocity}, heard[id - 1].neighbours());
     }
     for (std::uint32_t id : ids) {
-      sim.setCommand(id, commands[id - 1]);
+      sim.setCommand(id, commands[id - 1].acceleration, commands[id - 1].safety);
     }
     applied += ids.size();
     sim.step();

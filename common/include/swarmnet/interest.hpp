@@ -39,6 +39,26 @@ double hearingRange(const BehaviorParams& b);
 /// tick k is then within R + v_max dt of it, so the filter never drops a state the tick waits for.
 double filterRadius(const BehaviorParams& b, double dt);
 
+/// [m] the safety filter's reach (issue 24; 0 with behavior.safety false): beyond it no
+/// neighbour's constraint can bind, whatever the two UAVs do. The pair's half-plane (agent::
+/// SafetyFilter) holds for every |u| <= a_max once its slack s = d - D (D = collision_radius +
+/// safety_uav_margin) satisfies gamma s + (1 - gamma) w^2 / (4 a) >= R0 for the fastest closing
+/// w = 2 v_max, R0 = ((2 v_max + 2 (a_max + a) dt)^2 - 4 a^2 dt^2) / (4 a), a = a_max cos(pi / 16)
+/// the filter's braking (its 16-gon's inradius). Plus D, and what a stale state can hide:
+/// 2 v_max (radio.latency_ticks + radio.hold_ticks) dt. docs/method.md, "The safety filter".
+double safetyReach(const Scenario& s);
+
+/// [m] how far a UAV must hear its neighbours: the sense radius r, or the safety reach when larger.
+/// The behaviours use only those within r (so more neighbours change nothing there); the filter
+/// needs every one within safetyReach().
+double neighbourRange(const Scenario& s);
+
+/// reach(), hearingRange() and filterRadius() with neighbourRange(s) in place of r: what the world's
+/// radio, the reach lists, the cells and the content filters use.
+double reach(const Scenario& s);
+double hearingRange(const Scenario& s);
+double filterRadius(const Scenario& s);
+
 /// True when a UAV at `other` is within `radius` of one at `self` (the content filter's test).
 inline bool mayMatter(const Vec2& self, const Vec2& other, double radius) {
   return (other - self).squaredNorm() <= radius * radius;

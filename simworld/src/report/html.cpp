@@ -322,6 +322,7 @@ std::string charts(const RunReport& r, const SceneGeometry& scene) {
   arrivals.y_max = 1.05 * std::max(1.0, static_cast<double>(r.uav_count));
   arrivals.lines.push_back({"arrived", "#2e7d32", countColumn(tl, &TimelineSample::arrived), true});
   arrivals.lines.push_back({"flying", "#1565c0", countColumn(tl, &TimelineSample::active), true});
+  arrivals.lines.push_back({"intervening (safety filter)", "#c62828", countColumn(tl, &TimelineSample::intervening), true});
   all.push_back(arrivals);
 
   std::string out = "<div class=\"plots\">\n";
@@ -366,6 +367,14 @@ std::string header(const RunReport& r) {
   h += card("wall-time", "wall time [s]", num(r.wall_time_s, 2));
   if (r.dropped_samples > 0) {
     h += card("dropped", "dropped samples", std::to_string(r.dropped_samples), true);
+  }
+  const SafetyRecord& f = r.safety_filter;
+  h += card("safety-filter", "safety filter: ticks changed (UAVs)",
+            f.enabled ? std::to_string(f.ticks_changed) + " (" + std::to_string(f.uavs_changed) + ")" : std::string("off"));
+  if (f.enabled) {
+    h += card("safety-change", "filter |Δu| max / sum [m/s²]", num(f.change_max, 2) + " / " + num(f.change_sum, 1));
+    h += card("safety-relaxed", "filter relaxations (threats)",
+              std::to_string(f.ticks_relaxed) + " (" + std::to_string(f.ticks_relaxed_threats) + ")", f.ticks_relaxed_threats > 0);
   }
   return h + "</div>\n</header>\n";
 }
@@ -425,10 +434,13 @@ std::string uavTable(const RunReport& r) {
   for (const UavRecord& u : r.uavs) {
     rows.push_back(cells({uavLabel(u.id), "<span class=\"st-" + esc(u.status) + "\">" + esc(u.status) + "</span>",
                           timeOr(u.arrival_time_s), num(u.path_length, 1), std::to_string(u.threat_entries),
-                          timeOr(u.lost_time_s), u.loss_reason.empty() ? "&#8211;" : esc(u.loss_reason)},
+                          timeOr(u.lost_time_s), u.loss_reason.empty() ? "&#8211;" : esc(u.loss_reason),
+                          std::to_string(u.safety_filter.ticks_changed), num(u.safety_filter.change_max, 2),
+                          std::to_string(u.safety_filter.ticks_relaxed)},
                          "data-uav=\"" + std::to_string(u.id) + "\""));
   }
-  return table("uavs", {"UAV", "status", "arrival [s]", "path length [m]", "threat entries", "lost at [s]", "why"}, rows);
+  return table("uavs", {"UAV", "status", "arrival [s]", "path length [m]", "threat entries", "lost at [s]", "why",
+                        "filter ticks", "filter max |Δu| [m/s²]", "filter relaxed"}, rows);
 }
 
 std::string eventTables(const RunReport& r) {

@@ -77,13 +77,31 @@ std::string timelineText(const std::vector<TimelineSample>& samples) {
          timelineLine("min_separation", samples, metric(&TimelineSample::min_separation)) + ",\n" +
          timelineLine("min_clearance", samples, metric(&TimelineSample::min_clearance)) + ",\n" +
          timelineLine("arrived", samples, count(&TimelineSample::arrived)) + ",\n" +
-         timelineLine("active", samples, count(&TimelineSample::active)) + "\n  }";
+         timelineLine("active", samples, count(&TimelineSample::active)) + ",\n" +
+         timelineLine("intervening", samples, count(&TimelineSample::intervening)) + "\n  }";
 }
 
 Json points(const std::vector<Vec2>& ps) {
   Json j = Json::array();
   for (const Vec2& p : ps) {
     j.push_back(point(p));
+  }
+  return j;
+}
+
+/// What the safety filter did (SafetyRecord): the swarm's with `enabled` and `uavs_changed`.
+Json safetyJson(const SafetyRecord& f, bool swarm) {
+  Json j = Json::object();
+  if (swarm) {
+    j["enabled"] = f.enabled;
+  }
+  j["ticks_changed"] = f.ticks_changed;
+  j["change_sum"] = number(f.change_sum);
+  j["change_max"] = number(f.change_max);
+  j["ticks_relaxed"] = f.ticks_relaxed;
+  j["ticks_relaxed_threats"] = f.ticks_relaxed_threats;
+  if (swarm) {
+    j["uavs_changed"] = f.uavs_changed;
   }
   return j;
 }
@@ -214,6 +232,7 @@ void to_json(Json& j, const RunReport& r) {
     ju["threat_entries"] = u.threat_entries;
     ju["lost_time_s"] = timeOrNull(u.lost_time_s);
     ju["loss_reason"] = u.loss_reason.empty() ? Json(nullptr) : Json(u.loss_reason);
+    ju["safety_filter"] = safetyJson(u.safety_filter, false);
     uavs.push_back(std::move(ju));
   }
   j["uavs"] = std::move(uavs);
@@ -282,6 +301,7 @@ void to_json(Json& j, const RunReport& r) {
   commands["ticks_without_fresh"] = Json{{"median", c.stale_median}, {"p99", c.stale_p99}, {"max", c.stale_max}};
   j["commands"] = std::move(commands);
 
+  j["safety_filter"] = safetyJson(r.safety_filter, true);
   j["success"] = r.success;
   j["end_reason"] = r.end_reason;
   j["warnings"] = r.warnings;

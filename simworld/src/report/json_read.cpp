@@ -163,8 +163,26 @@ std::vector<TimelineSample> timelineOf(const Json& tl) {
     s.min_clearance = entry("min_clearance", i, inf);
     s.arrived = static_cast<std::uint32_t>(std::max(0.0, entry("arrived", i, 0.0)));
     s.active = static_cast<std::uint32_t>(std::max(0.0, entry("active", i, 0.0)));
+    s.intervening = static_cast<std::uint32_t>(std::max(0.0, entry("intervening", i, 0.0)));
   }
   return out;
+}
+
+/// A `safety_filter` object (missing: a report from before the filter, all 0 and not enabled).
+SafetyRecord safetyOf(const Json& j) {
+  SafetyRecord f;
+  const Json* o = field(j, "safety_filter");
+  if (o == nullptr) {
+    return f;
+  }
+  f.enabled = flagAt(*o, "enabled");
+  f.ticks_changed = countAt<std::uint64_t>(*o, "ticks_changed");
+  f.change_sum = numberAt(*o, "change_sum", 0.0);
+  f.change_max = numberAt(*o, "change_max", 0.0);
+  f.ticks_relaxed = countAt<std::uint64_t>(*o, "ticks_relaxed");
+  f.ticks_relaxed_threats = countAt<std::uint64_t>(*o, "ticks_relaxed_threats");
+  f.uavs_changed = countAt<std::uint32_t>(*o, "uavs_changed");
+  return f;
 }
 
 } // namespace
@@ -269,6 +287,7 @@ void from_json(const Json& j, RunReport& r) {
     u.threat_entries = countAt<std::uint32_t>(ju, "threat_entries");
     u.lost_time_s = timeAt(ju, "lost_time_s");
     u.loss_reason = textAt(ju, "loss_reason");
+    u.safety_filter = safetyOf(ju);
     r.uavs.push_back(std::move(u));
   }
   for (const Json& jh : listAt(j, "hits")) {
@@ -339,6 +358,7 @@ void from_json(const Json& j, RunReport& r) {
     c.stale_p99 = countAt<std::uint64_t>(stale ? *stale : none, "p99");
     c.stale_max = countAt<std::uint64_t>(stale ? *stale : none, "max");
   }
+  r.safety_filter = safetyOf(j);
   r.success = flagAt(j, "success");
   r.end_reason = textAt(j, "end_reason");
   for (const Json& w : listAt(j, "warnings")) {

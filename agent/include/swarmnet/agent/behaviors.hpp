@@ -28,6 +28,10 @@ struct Neighbour {
   /// A silent airframe (its agent is gone, it hovers): kept clear of by separation, never flocked
   /// with (the neighbour term leaves it out).
   bool obstacle = false;
+  /// [s] how old the state heard is (radio latency, or held through lost packets): position is
+  /// dead-reckoned from it over `age` (HeardTable); the safety filter widens its margin by what
+  /// the neighbour could have moved since. 0: the state of this very tick.
+  double age = 0.0;
 };
 
 struct BehaviorTerms {
@@ -167,9 +171,11 @@ class SwarmBehavior {
   void setParams(const BehaviorParams& p) { params_ = p; }
   const BehaviorParams& params() const { return params_; }
 
-  /// Threats with a non-finite centre or radius, or a negative radius, are dropped.
+  /// Threats with a non-finite centre or radius, or a negative radius, are dropped. They stand still.
   void setThreats(std::vector<Threat> threats);
   const std::vector<Threat>& threats() const { return threats_; }
+  /// [m/s] each threat's velocity (threats()' order): its track's, from setPicture(); 0 from setThreats().
+  const std::vector<Vec2>& threatVelocities() const { return threat_velocities_; }
 
   /// Final target [m]. A non-finite target is ignored (the previous one is kept).
   void setTarget(const Vec2& target);
@@ -224,7 +230,10 @@ class SwarmBehavior {
 
  private:
   BehaviorParams params_;
+  void assignThreats(std::vector<Threat> threats, const std::vector<Vec2>& velocities);
+
   std::vector<Threat> threats_;
+  std::vector<Vec2> threat_velocities_; ///< [m/s] threats_' order
   std::uint32_t picture_version_ = 0;
   std::uint64_t picture_run_ = 0;
   bool picture_moves_ = false; ///< the picture of picture_version_ holds a moving threat

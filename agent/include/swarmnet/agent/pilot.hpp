@@ -19,6 +19,7 @@
 // Time comes in as `now`: the unit tests drive it without sleeps.
 #include "swarmnet/agent/behaviors.hpp"
 #include "swarmnet/agent/heard_table.hpp"
+#include "swarmnet/agent/steering.hpp"
 #include "swarmnet/agent/tick_barrier.hpp"
 #include "swarmnet/geometry.hpp"
 #include "swarmnet/logging.hpp"
@@ -103,6 +104,7 @@ struct CommandOut {
   Vec2 acceleration = Vec2::Zero(); ///< [m/s^2]
   std::uint32_t picture_version = 0;
   std::uint32_t route_version = 0;
+  SafetyNote safety; ///< what the safety filter did to it
 };
 
 struct StateOut {
@@ -229,7 +231,7 @@ class Pilot {
   std::uint64_t offered_run_id_ = 0;
   std::shared_ptr<const Scenario> mission_;
   std::uint64_t run_id_ = 0;
-  SwarmBehavior behavior_;
+  Steering steering_; ///< the behaviours, then the safety filter
   std::uint32_t route_version_ = 0;        ///< the route the behaviour flies
   std::optional<RouteData> pending_route_; ///< a route seen before its mission
   /// The routes of this run held, by version (the newest few): in lock-step the world names the one

@@ -36,6 +36,19 @@ struct HitRecord {
   double depth = 0.0;
 };
 
+/// What the safety filter (issue 24) did to the commands applied, for one UAV or the whole swarm
+/// (report.json `safety_filter`, and each UAV's). Counts are over (tick, UAV): a tick on which a UAV's
+/// applied command was changed by its filter.
+struct SafetyRecord {
+  bool enabled = false;               ///< behavior.safety
+  std::uint64_t ticks_changed = 0;    ///< ticks on which the filter changed the command
+  double change_sum = 0.0;            ///< [m/s^2] sum of |filtered - desired| over those ticks
+  double change_max = 0.0;            ///< [m/s^2] the largest |filtered - desired|
+  std::uint64_t ticks_relaxed = 0;    ///< of those, ticks boxed in (constraints relaxed)
+  std::uint64_t ticks_relaxed_threats = 0; ///< of those, ticks on which even the threats' were relaxed
+  std::uint32_t uavs_changed = 0;     ///< the swarm's: UAVs whose command it changed at least once (per UAV: 0)
+};
+
 /// One UAV's outcome.
 struct UavRecord {
   std::uint32_t id = 0;
@@ -48,6 +61,7 @@ struct UavRecord {
   /// Why a lost or absent UAV is: "agent gone (left, or its lease ran out)", "agent crashed
   /// (SIGSEGV)", "its agent never came", ... (empty otherwise: JSON null).
   std::string loss_reason;
+  SafetyRecord safety_filter;        ///< what its safety filter did (uavs_changed unused)
 };
 
 /// An injected fault (for later fault-injection runs; the list may be empty).
@@ -129,6 +143,7 @@ struct TimelineSample {
   double min_clearance = std::numeric_limits<double>::infinity();
   std::uint32_t arrived = 0;         ///< UAVs that have arrived by the tick
   std::uint32_t active = 0;          ///< UAVs flying (Active or Arrived) at the tick
+  std::uint32_t intervening = 0;     ///< UAVs whose command of the step to this tick their safety filter changed
 };
 
 /// How the agents heard each other, and how fresh the applied commands were (report.json `radio`
@@ -176,6 +191,7 @@ struct RunReport {
   std::vector<SlotRecord> slots;     ///< every slot tenure, in the order of the grants
   std::uint64_t dropped_samples = 0; ///< bad samples on the wire that the world dropped
   CommsRecord comms;
+  SafetyRecord safety_filter;        ///< the safety filter's interventions over the swarm
   bool success = false;
   std::string end_reason;
   std::vector<std::string> warnings;

@@ -29,7 +29,7 @@ using ReportJson = nlohmann::ordered_json;
 ///   threat_entries_total, collisions, min_separation, min_threat_clearance,
 ///   metrics {order, safety, union, algebraic_connectivity: {min, mean, final}},
 ///   timeline {t, order, safety, union, algebraic_connectivity, min_separation, min_clearance,
-///             arrived, active: [one value per TimelineSample]},
+///             arrived, active, intervening: [one value per TimelineSample]},
 ///   scene {target [x, y], target_radius, collision_radius, threats [{id, center [x, y], radius}],
 ///          starts [[x, y]...], voronoi_edges [[[ax, ay], [bx, by]]...],
 ///          threat_history [{id, radius, t_appeared, t_removed, added, track [[t, x, y]...]}]}
@@ -38,7 +38,8 @@ using ReportJson = nlohmann::ordered_json;
 ///   routes [{version, picture_version, reason, t, tick, length, cost, waypoints [[x, y]...]}],
 ///   replans [{picture_version, reason, t, tick, route_version, t_flown, tick_flown,
 ///             latency_ticks, latency_wall_ms}],
-///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s, loss_reason}],
+///   uavs [{id, status, arrived, arrival_time_s, path_length, threat_entries, lost_time_s, loss_reason,
+///          safety_filter {ticks_changed, change_sum, change_max, ticks_relaxed, ticks_relaxed_threats}}],
 ///   hits [{kind, uav_id, other_id, t, position [x, y], depth}],
 ///   faults [{kind, uav_id, t_injected, t_detected, detection_delay_s, outcome}],
 ///   slots [{uav, agent, granted_s, released_s}] (agent: the nonce as "0x" and 16 hex digits),
@@ -46,6 +47,8 @@ using ReportJson = nlohmann::ordered_json;
 ///   radio {comms, model, range, loss, latency_ticks, seed, hold_ticks, path_loss_exponent, shadowing_db,
 ///          offered, heard, lost, late_dropped, obstacles, loss_rate} (the counts null under comms direct),
 ///   commands {applied, late, age_ticks {median, p99, max}, ticks_without_fresh {median, p99, max}},
+///   safety_filter {enabled, ticks_changed, change_sum, change_max, ticks_relaxed, ticks_relaxed_threats,
+///                  uavs_changed} (issue 24: SafetyRecord; change_* in m/s^2),
 ///   success, end_reason, warnings [string...].
 /// Null: an empty metric series' min/mean/final, an infinite min_separation or
 /// min_threat_clearance, a negative arrival_time_s / lost_time_s / t_detected /
@@ -54,7 +57,8 @@ using ReportJson = nlohmann::ordered_json;
 /// The timeline's arrays have equal lengths: t rounded to the microsecond; the metrics and the
 /// distances to 4 significant digits (kTimelineDigits), null where not measured (connectivity at a
 /// tick it was not sampled, min_separation with fewer than 2 flying UAVs, min_clearance with no
-/// threat counting); arrived and active are counts. The scene is what a viewer needs to draw the
+/// threat counting); arrived, active and intervening (UAVs whose command the safety filter changed
+/// on the step to the tick) are counts. The scene is what a viewer needs to draw the
 /// map from report.json and trajectories.csv alone (the route versions are `routes`): threats are
 /// the scenario's T1..Tn where they start (id = index + 1); threat_history lists the threats that
 /// are not simply there for the whole run (added, removed or moving; t_removed null when never),

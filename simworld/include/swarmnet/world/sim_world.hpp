@@ -6,6 +6,7 @@
 #include "swarmnet/world/dynamics.hpp"
 #include "swarmnet/world/metrics.hpp"
 #include "swarmnet/world/report.hpp"
+#include "swarmnet/world/safety_tally.hpp"
 #include "swarmnet/world/threat_picture.hpp"
 
 #include <cstdint>
@@ -50,8 +51,9 @@ class SimWorld {
   double gracePeriod() const { return grace_s_; }
   /// The UAV's agent never came.
   void markAbsent(std::uint32_t id);
-  /// The acceleration demand for the next step (held until replaced).
-  void setCommand(std::uint32_t id, const Vec2& accel);
+  /// The acceleration demand for the next step (held until replaced), with what the UAV's safety
+  /// filter did to it (counted on every step it is applied: SafetyTally).
+  void setCommand(std::uint32_t id, const Vec2& accel, const SafetyNote& safety = {});
 
   /// Advances one tick: integrates every flying UAV, detects arrivals and hazards, records samples.
   /// Hazards, the minimum separation and the threat clearance are checked continuously over the
@@ -104,6 +106,8 @@ class SimWorld {
   Limits limits_;
   std::vector<Body> bodies_;
   std::vector<Vec2> commands_;
+  SafetyTally safety_tally_;
+  std::uint32_t intervening_ = 0; ///< UAVs whose applied command of the last step the filter changed
   std::vector<UavStatus> status_;
   std::vector<double> arrival_time_;
   std::vector<double> lost_time_;
