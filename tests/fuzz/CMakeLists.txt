@@ -51,7 +51,7 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
               LIBS fuzz_msgs)
   # fuzz_slots: the slot protocol's core (world::SlotAuthority on a SimWorld), as the world's glue drives it.
   fuzz_target(fuzz_slots fuzz_slots.cpp SOURCES convert.cpp scenario.cpp scenario_check.cpp params.cpp plain_threats.cpp swarm_picture.cpp geometry.cpp logging.cpp
-              WORLD_SOURCES slot_authority.cpp sim_world.cpp dynamics.cpp hazards.cpp metrics.cpp threat_picture.cpp
+              WORLD_SOURCES slot_authority.cpp sim_world.cpp safety_tally.cpp dynamics.cpp hazards.cpp metrics.cpp threat_picture.cpp
               LIBS fuzz_msgs)
   return()
 endif()
