@@ -23,7 +23,7 @@ add_library(swarmnet_world_core STATIC
   src/report/outputs.cpp)
 target_include_directories(swarmnet_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src) # src/report/*.hpp: the report writers' private headers
-target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core nlohmann_json::nlohmann_json) # nlohmann: report_json.hpp
+target_link_libraries(swarmnet_world_core PUBLIC swarmnet_core swarmnet_agent_core nlohmann_json::nlohmann_json) # nlohmann: report_json.hpp
 
 # Glue: scenario in, mission out; commands in, states, hits and status out.
 add_library(swarmnet_world_app STATIC src/world_app.cpp src/world_samples.cpp src/world_out.cpp)

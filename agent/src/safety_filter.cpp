@@ -54,6 +54,7 @@ void SafetyFilter::setLimits(double max_accel, double max_speed, double dt) {
   max_accel_ = max_accel;
   max_speed_ = max_speed;
   dt_ = dt;
+  updateBraking();
 }
 
 void SafetyFilter::configure(const BehaviorParams& b, const WorldParams& w) {
@@ -65,8 +66,13 @@ void SafetyFilter::configure(const BehaviorParams& b, const WorldParams& w) {
   setLimits(b.max_accel, b.max_speed, w.dt);
 }
 
-double SafetyFilter::braking() const {
-  return max_accel_ * std::cos(M_PI / static_cast<double>(std::max(params_.polygon_sides, 3)));
+void SafetyFilter::updateBraking() {
+  braking_ = max_accel_ * std::cos(M_PI / static_cast<double>(std::max(params_.polygon_sides, 3)));
+}
+
+void SafetyFilter::setParams(const SafetyParams& p) {
+  params_ = p;
+  updateBraking();
 }
 
 double SafetyFilter::barrier(const Vec2& p, const Vec2& v, const Obstacle& o) const {
@@ -150,7 +156,7 @@ SafetyFilter::Answer SafetyFilter::filter(const Vec2& desired, const Vec2& p, co
   std::vector<HalfPlane> threats, neighbours;
   for (const Obstacle& o : near) {
     const HalfPlane h = constraint(p, v, o);
-    if (h.c > -h.g.norm() * max_accel_) { // else every |u| <= a_max meets it: left out
+    if (binds(h)) { // else every |u| <= a_max meets it: left out
       (o.threat ? threats : neighbours).push_back(h);
     }
   }

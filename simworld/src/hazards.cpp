@@ -86,9 +86,26 @@ std::vector<PairApproach> sweptPairsWithinBruteForce(const std::vector<Vec2>& pr
   return out;
 }
 
+namespace {
+/// sweptPairsWithin() (ordered) or pairsWithin() (not: the pairs in the grid's order).
+std::vector<PairApproach> gridPairs(const std::vector<Vec2>& prev, const std::vector<Vec2>& next,
+                                    const std::vector<bool>& present, double within, bool ordered);
+} // namespace
+
 std::vector<PairApproach> sweptPairsWithin(const std::vector<Vec2>& prev, const std::vector<Vec2>& next,
                                            const std::vector<bool>& present, double within) {
   checkSizes(prev, next, present, "sweptPairsWithin");
+  return gridPairs(prev, next, present, within, true);
+}
+
+std::vector<PairApproach> pairsWithin(const std::vector<Vec2>& at, const std::vector<bool>& present, double within) {
+  checkSizes(at, at, present, "pairsWithin");
+  return gridPairs(at, at, present, within, false);
+}
+
+namespace {
+std::vector<PairApproach> gridPairs(const std::vector<Vec2>& prev, const std::vector<Vec2>& next,
+                                    const std::vector<bool>& present, double within, bool ordered) {
   if (!(within > 0.0)) {
     return {};
   }
@@ -146,7 +163,9 @@ std::vector<PairApproach> sweptPairsWithin(const std::vector<Vec2>& prev, const 
         }
       }
     }
-    std::sort(candidates.begin(), candidates.end());
+    if (ordered) {
+      std::sort(candidates.begin(), candidates.end());
+    }
     for (std::size_t j : candidates) {
       const Approach a = closestApproach(prev[i], next[i], prev[j], next[j]);
       if (a.distance < within) {
@@ -156,5 +175,7 @@ std::vector<PairApproach> sweptPairsWithin(const std::vector<Vec2>& prev, const 
   }
   return out;
 }
+
+} // namespace
 
 } // namespace swarmnet::world

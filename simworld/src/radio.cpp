@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace swarmnet::world {
 namespace {
@@ -71,6 +72,14 @@ Radio::Radio(const RadioParams& params, double reach) : params_(params), reach_(
   }
   in_flight_.resize(static_cast<std::size_t>(latency_) + 1);
   in_flight_tick_.assign(in_flight_.size(), kEmptySlot);
+}
+
+void Radio::setRelevance(double within, Relevance relevant) {
+  if (params_.model != RadioModel::Perfect) {
+    throw std::invalid_argument("world::Radio::setRelevance: the perfect radio only");
+  }
+  within_ = within;
+  relevant_ = std::move(relevant);
 }
 
 void Radio::record(CommsRecord& c) const {
@@ -218,7 +227,7 @@ void Radio::update(std::uint64_t tick, const std::vector<Fix>& transmitters, con
     sensed_[receiver].push_back(Heard{obstacle, tick, f.position, f.velocity, true});
     ++stats_.obstacles;
   };
-  for (const PairApproach& p : sweptPairsWithin(positions_, positions_, present_, within)) {
+  for (const PairApproach& p : pairsWithin(positions_, present_, within)) {
     const auto a = static_cast<std::uint32_t>(p.i + 1);
     const auto b = static_cast<std::uint32_t>(p.j + 1);
     const double d = p.approach.distance;
@@ -226,8 +235,18 @@ void Radio::update(std::uint64_t tick, const std::vector<Fix>& transmitters, con
     const bool tb = role_[b] == kTransmitter;
     if (ta && tb) {
       if (d <= max_range_) {
-        link(a, b, d); // each direction is its own link, with its own draw
-        link(b, a, d);
+        // Each direction is its own link, with its own draw (and, beyond within_, its own need).
+        if (!relevant_ || d <= within_) {
+          link(a, b, d);
+          link(b, a, d);
+        } else {
+          if (relevant_(*fix_[b], *fix_[a])) {
+            link(a, b, d);
+          }
+          if (relevant_(*fix_[a], *fix_[b])) {
+            link(b, a, d);
+          }
+        }
       }
     } else if (ta && d <= reach_) {
       sight(a, b); // b is silent (an obstacle-obstacle pair senses nothing)

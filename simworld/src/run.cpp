@@ -1,5 +1,6 @@
 #include "swarmnet/world/run.hpp"
 
+#include "swarmnet/agent/safety_filter.hpp"
 #include "swarmnet/interest.hpp"
 #include "swarmnet/world/hazards.hpp"
 
@@ -13,7 +14,26 @@ Run::Run(const Scenario& scenario)
     : sim_(scenario),
       radio_(scenario.radio, interest::hearingRange(scenario)),
       loss_reason_(scenario.uavs.size()),
-      reach_radius_(interest::reach(scenario)) {}
+      reach_radius_(interest::reach(scenario)) {
+  // The perfect radio hears every neighbour within the sense radius, and out to the safety filter's
+  // reach (about three times as far) only the ones whose constraint binds: exactly the ones the
+  // filter would keep (agent::SafetyFilter::binds, on the fixes the frame carries), so the
+  // trajectories are those of hearing them all, and a frame of a dense swarm stays a few states.
+  if (scenario.behavior.safety != 0.0 && scenario.radio.model == RadioModel::Perfect) {
+    agent::SafetyFilter filter;
+    filter.configure(scenario.behavior, scenario.world);
+    const double collision_radius = scenario.world.collision_radius;
+    radio_.setRelevance(interest::hearingRange(scenario.behavior), [filter, collision_radius](const Radio::Fix& rx,
+                                                                                        const Radio::Fix& tx) {
+      agent::SafetyFilter::Obstacle o;
+      o.position = tx.position;
+      o.velocity = tx.velocity;
+      o.radius = collision_radius;
+      o.shared = true;
+      return filter.binds(filter.constraint(rx.position, rx.velocity, o));
+    });
+  }
+}
 
 void Run::markLost(std::uint32_t id, std::string reason) {
   sim_.markLost(id);

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -602,4 +603,34 @@ TEST_CASE("SimWorld: the timeline has one sample per recorded tick, as computeMe
     CHECK(std::isinf(w1.latestSample()->min_clearance));
     CHECK(w1.latestSample()->active == 1);
   }
+}
+
+TEST_CASE("pairs within: the same pairs and distances as the swept search of a standing swarm, in any order",
+          "[dynamics][hazards]") {
+  std::mt19937_64 rng(2312);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t found = 0;
+  for (int k = 0; k < 40; ++k) {
+    std::vector<Vec2> at(300);
+    std::vector<bool> present(at.size());
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      at[i] = Vec2(u(rng), u(rng)) * 400.0 - Vec2(100.0, 50.0);
+      present[i] = u(rng) > 0.1;
+    }
+    const double within = 5.0 + 40.0 * u(rng);
+    auto got = pairsWithin(at, present, within);
+    const auto want = sweptPairsWithinBruteForce(at, at, present, within);
+    std::sort(got.begin(), got.end(), [](const PairApproach& a, const PairApproach& b) {
+      return a.i != b.i ? a.i < b.i : a.j < b.j;
+    });
+    REQUIRE(got.size() == want.size());
+    for (std::size_t n = 0; n < got.size(); ++n) {
+      REQUIRE(got[n].i == want[n].i);
+      REQUIRE(got[n].j == want[n].j);
+      REQUIRE(got[n].approach.distance == want[n].approach.distance); // bit for bit
+    }
+    found += got.size();
+  }
+  CHECK(found > 10000);
+  CHECK_THROWS_AS(pairsWithin(std::vector<Vec2>(3), std::vector<bool>(2), 1.0), std::invalid_argument);
 }

@@ -520,3 +520,39 @@ TEST_CASE("radio: bad arguments are refused", "[radio]") {
   CHECK_FALSE(radio.heard(1)[0].obstacle);
   CHECK(idsOf(radio.heard(2)) == std::vector<std::uint32_t>{1});
 }
+
+TEST_CASE("radio: the perfect radio's relevance: within it all, beyond it only whom each receiver needs", "[radio]") {
+  constexpr double kWithin = 15.0, kReach = 45.0;
+  std::mt19937_64 rng(77);
+  Radio radio(RadioParams{}, kReach);
+  // A receiver needs a sender beyond kWithin when the sender closes on it (a direction of its own).
+  const auto closing = [](const Radio::Fix& rx, const Radio::Fix& tx) {
+    return (tx.position - rx.position).dot(tx.velocity - rx.velocity) < 0.0;
+  };
+  radio.setRelevance(kWithin, closing);
+  std::uint64_t far_links = 0, near_links = 0;
+  for (std::uint64_t tick = 1; tick <= 3; ++tick) {
+    const Fixes fixes = randomFixes(rng, 200, 300.0);
+    radio.update(tick, fixes);
+    for (const auto& r : fixes) {
+      std::vector<std::uint32_t> want;
+      for (const auto& t : fixes) {
+        const double d = (t.position - r.position).norm();
+        if (t.id != r.id && d <= kReach && (d <= kWithin || closing(r, t))) {
+          want.push_back(t.id);
+          (d <= kWithin ? near_links : far_links) += 1;
+        }
+      }
+      std::sort(want.begin(), want.end());
+      REQUIRE(idsOf(radio.heard(r.id)) == want);
+    }
+  }
+  CHECK(near_links > 100);
+  CHECK(far_links > 100);
+  CHECK(radio.stats().offered == radio.stats().heard); // a link left out is not tried, so not lost
+  RadioParams disc;
+  disc.model = RadioModel::Disc;
+  disc.range = 30.0;
+  Radio other(disc, kWithin);
+  CHECK_THROWS_AS(other.setRelevance(kWithin, closing), std::invalid_argument);
+}

@@ -446,3 +446,54 @@ TEST_CASE("safety reach: beyond it no pair's half-plane binds, so hearing that f
   }
   CHECK(near_binding > 0); // 10 % closer it can bind: the reach is not loose by that much
 }
+
+TEST_CASE("safety filter: leaving out the neighbours whose half-plane does not bind gives the same command, bit for bit",
+          "[safety][property]") {
+  // What the perfect radio does beyond the sense radius (world::Run, Radio::setRelevance): a
+  // neighbour is sent only when SafetyFilter::binds() its half-plane. Law: the filter's answer with
+  // every neighbour within the safety reach equals the one with only those, whatever the desired
+  // command. Random crowds: 30 neighbours each within the reach, random velocities within v_max.
+  Scenario s = steeringMission(true);
+  SafetyFilter f;
+  f.configure(s.behavior, s.world);
+  const double reach = interest::safetyReach(s);
+  std::mt19937_64 rng(2412);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto speed = [&] {
+    Vec2 v;
+    do {
+      v = Vec2(u(rng), u(rng)) * kVmax;
+    } while (v.norm() > kVmax);
+    return v;
+  };
+  int pruned = 0, changed = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 v = speed();
+    std::vector<SafetyFilter::Obstacle> all, kept;
+    for (int j = 0; j < 30; ++j) {
+      SafetyFilter::Obstacle o;
+      do {
+        o.position = Vec2(u(rng), u(rng)) * reach;
+      } while (o.position.norm() > reach || o.position.norm() < 2.0);
+      o.velocity = speed();
+      o.radius = s.world.collision_radius;
+      o.shared = true;
+      all.push_back(o);
+      if (f.binds(f.constraint(Vec2::Zero(), v, o))) {
+        kept.push_back(o);
+      }
+    }
+    pruned += static_cast<int>(all.size() - kept.size());
+    const Vec2 desired = Vec2(u(rng), u(rng)) * (1.5 * kAmax);
+    const SafetyFilter::Answer a = f.filter(desired, Vec2::Zero(), v, all);
+    const SafetyFilter::Answer b = f.filter(desired, Vec2::Zero(), v, kept);
+    REQUIRE(a.acceleration.x() == b.acceleration.x());
+    REQUIRE(a.acceleration.y() == b.acceleration.y());
+    REQUIRE(a.changed == b.changed);
+    REQUIRE(a.relaxed_neighbours == b.relaxed_neighbours);
+    REQUIRE(a.slack == b.slack);
+    changed += a.changed ? 1 : 0;
+  }
+  CHECK(pruned > 3000 * 10); // most far neighbours do not bind: the radio leaves them out
+  CHECK(changed > 300);      // and the filter acts on many of these crowds: the law is tested
+}

@@ -62,6 +62,7 @@ std::optional<Vec2> closestFeasible(const Vec2& desired, const std::vector<HalfP
 
 class SafetyFilter {
  public:
+  SafetyFilter() { updateBraking(); }
   struct Obstacle {
     Vec2 position = Vec2::Zero(); ///< [m] (a threat's centre, a neighbour's fix)
     Vec2 velocity = Vec2::Zero(); ///< [m/s]
@@ -77,7 +78,7 @@ class SafetyFilter {
     double slack = 0.0;              ///< [m/s^2] the largest common slack used (0: none)
   };
 
-  void setParams(const SafetyParams& p) { params_ = p; }
+  void setParams(const SafetyParams& p);
   const SafetyParams& params() const { return params_; }
   /// The world's limits and tick.
   void setLimits(double max_accel, double max_speed, double dt);
@@ -86,11 +87,15 @@ class SafetyFilter {
   void configure(const BehaviorParams& b, const WorldParams& w);
 
   /// The braking the filter counts on: the polygon's inradius.
-  double braking() const;
+  double braking() const { return braking_; }
   /// The barrier B of the UAV at (p, v) against `o` (>= 0: it can still brake clear).
   double barrier(const Vec2& p, const Vec2& v, const Obstacle& o) const;
   /// The half-plane that keeps B' >= (1 - gain) B for this obstacle.
   HalfPlane constraint(const Vec2& p, const Vec2& v, const Obstacle& o) const;
+
+  /// Whether half-plane `h` can exclude any |u| <= a_max (filter() leaves out one that cannot, so
+  /// an obstacle whose constraint does not bind changes nothing: the perfect radio leaves it out too).
+  bool binds(const HalfPlane& h) const { return h.c > -h.g.norm() * max_accel_; }
 
   Answer filter(const Vec2& desired, const Vec2& p, const Vec2& v, const std::vector<Obstacle>& near) const;
 
@@ -105,6 +110,8 @@ class SafetyFilter {
   double max_accel_ = 1.0;
   double max_speed_ = 1.0;
   double dt_ = 0.05;
+  double braking_ = 1.0; ///< braking(), kept: a cosine per constraint was 13 % of a 1000-UAV flight
+  void updateBraking();
 };
 
 } // namespace swarmnet::agent

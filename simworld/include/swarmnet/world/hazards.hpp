@@ -52,6 +52,11 @@ struct PairApproach {
 std::vector<PairApproach> sweptPairsWithin(const std::vector<Vec2>& prev, const std::vector<Vec2>& next,
                                            const std::vector<bool>& present, double within);
 
+/// The pairs of sweptPairsWithin(at, at, present, within) (UAVs that stand still: the distance
+/// apart), with the same values, in no stated order (the perfect radio's search: it sorts what
+/// each receiver hears by id, and a sort of the candidates was a tenth of a 1000-UAV flight).
+std::vector<PairApproach> pairsWithin(const std::vector<Vec2>& at, const std::vector<bool>& present, double within);
+
 /// The same as sweptPairsWithin() by examining all pairs (the reference for tests; O(N^2)).
 std::vector<PairApproach> sweptPairsWithinBruteForce(const std::vector<Vec2>& prev, const std::vector<Vec2>& next,
                                                      const std::vector<bool>& present, double within);

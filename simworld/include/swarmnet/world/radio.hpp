@@ -7,7 +7,8 @@
 //
 // Models (RadioParams, scenario key `radio:`):
 //  - Perfect: every transmitter within `reach` (interest::hearingRange: the sense radius) is heard, at once,
-//    never lost. The behaviours then see exactly what they saw when every agent heard every other
+//    never lost. With the safety filter on, `reach` is the filter's (about 3 r), and beyond r only
+//    the neighbours whose constraint binds are heard (setRelevance, world::Run). The behaviours then see exactly what they saw when every agent heard every other
 //    agent's own state: lock-step trajectories are byte-identical to `--comms direct`.
 //  - Disc: heard within `range`; each link (sender, receiver) each tick is lost with probability
 //    `loss`, independently; a state sent at tick k is heard at tick k + latency_ticks.
@@ -32,6 +33,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace swarmnet::world {
@@ -66,6 +68,14 @@ class Radio {
   /// `params`: validated (validateScenario); `reach` [m] > 0: what the behaviours use
   /// (interest::hearingRange), the perfect radio's range and the obstacles' sensing range.
   Radio(const RadioParams& params, double reach);
+
+  /// Whether `receiver` needs `sender`'s state of this tick (both flying, at distance d with
+  /// within < d <= reach).
+  using Relevance = std::function<bool(const Fix& receiver, const Fix& sender)>;
+  /// The perfect radio only: every transmitter within `within` [m] is heard, and one farther out
+  /// (to `reach`) only when `relevant` says so. The safety filter's reach is about three times the
+  /// sense radius, but a neighbour there matters only when its constraint binds (world::Run).
+  void setRelevance(double within, Relevance relevant);
 
   /// Tick `tick` (increasing from call to call): the fixes of the UAVs that transmit and receive
   /// (flying), and of the silent airframes, each in any order with unique ids (an id in both lists
@@ -103,6 +113,8 @@ class Radio {
 
   RadioParams params_;
   double reach_;
+  double within_ = 0.0;  ///< setRelevance()'s: heard without asking `relevant_`
+  Relevance relevant_;   ///< empty: every pair within max_range_ is tried
   double max_range_;
   Stats stats_;
   std::uint64_t tick_ = 0;
