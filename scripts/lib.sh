@@ -53,6 +53,12 @@ swarmnet_ddsperf_rtt() {
   pong=$!
   ddsperf -i "$domain" -D 5 -Qminmatch:1 -Qinitwait:5 ping waitset >"$dir/ping.log" 2>&1 || true
   wait "$pong" 2>/dev/null || true
+  swarmnet_ddsperf_mean "$dir/ping.log"
+}
+
+# swarmnet_ddsperf_mean PING_LOG: the mean [us] of a ddsperf ping's per-second mean round trips
+# after the first (warm-up), or the only one, or nothing when none was measured.
+swarmnet_ddsperf_mean() {
   awk '/ mean [0-9.]+us/ { for (i = 1; i <= NF; i++) if ($i == "mean") { v = $(i+1); sub("us", "", v); n++; if (n > 1) { s += v; m++ } } }
-       END { if (m > 0) printf "%.3f", s / m; else if (n > 0) printf "%.3f", v }' "$dir/ping.log"
+       END { if (m > 0) printf "%.3f", s / m; else if (n > 0) printf "%.3f", v }' "$1"
 }

@@ -48,7 +48,14 @@ usage: scripts/run_swarm.sh SCENARIO [options]
                          (default 8080; 0: any free port), printed once it serves; it stops with the run
   --time-limit S         end the run after S wall seconds: the world stops and writes its report
                          (end reason 'wall time limit'); everything is killed S + 60 s in
-DDS stays on loopback unless CYCLONEDDS_URI points elsewhere.
+One host's share of a swarm across machines (docs/hosts.md):
+  --part world           this host runs the world and the planner (and --view): the run's report is here
+  --part agents          this host runs agents only (--ids A-B, default every UAV); it ends when they have
+  --ids A-B              the UAVs of --part agents (with --agents-per-process K: K to a process)
+  --dds-config FILE      the host's Cyclone configuration (scripts/make_dds_config.sh; its domain is used)
+  --interface IF --peers HOST,...
+                         or make that configuration here (OUT/cyclonedds.xml) for this host's processes
+DDS stays on loopback unless CYCLONEDDS_URI, --dds-config or --interface points elsewhere.
 USAGE
 }
 
@@ -59,11 +66,18 @@ source "$root/scripts/lib.sh"
 die() { echo "run_swarm.sh: error: $*" >&2; exit 2; }
 scenario="" out="" mode="" comms="" discovery="" domain="" build="$root/build" start_timeout=30 cost="" level=info no_build=0
 order=normal planner=1 replan=1 secure=0 secure_dir="" loss="" grace="" faults=() per_process=1 cells=0 time_limit= view=""
-storm=""
+storm="" part="" ids="" dds_config="" interface="" peers=""
+declare -A world_only=()  # options given that only the world's host takes (parts.sh)
 # need OPTION WHAT ARGC NEXT: OPTION must be followed by a value.
 need() { [ "$3" -ge 2 ] && [[ "$4" != --* ]] || { echo "run_swarm.sh: error: $1 needs $2" >&2; usage >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
+    --mode|--comms|--cost|--grace|--start-timeout|--no-planner|--no-replan|--view|--time-limit) world_only[$1]=1 ;;&
+    --part) need "$1" "world or agents" $# "${2-}"; part=$2; shift 2 ;;
+    --ids) need "$1" "A-B" $# "${2-}"; ids=$2; shift 2 ;;
+    --dds-config) need "$1" "a file" $# "${2-}"; dds_config=$2; shift 2 ;;
+    --interface) need "$1" "an interface name or address" $# "${2-}"; interface=$2; shift 2 ;;
+    --peers) need "$1" "HOST,HOST,..." $# "${2-}"; peers=$2; shift 2 ;;
     --out) need "$1" "a folder" $# "${2-}"; out=$2; shift 2 ;;
     --mode) need "$1" "lockstep or realtime" $# "${2-}"; mode=$2; shift 2 ;;
     --comms) need "$1" "radio or direct" $# "${2-}"; comms=$2; shift 2 ;;
@@ -119,6 +133,9 @@ if [ -n "$storm" ]; then
   storm_count=${BASH_REMATCH[1]} storm_seconds=${BASH_REMATCH[3]:-5} storm_seed=${BASH_REMATCH[6]:-1}
   [ "$per_process" -eq 1 ] || die "--storm restarts single agents: it needs --agents-per-process 1"
 fi
+# shellcheck source=parts.sh
+source "$root/scripts/parts.sh"
+parts_check
 for f in "${faults[@]}"; do
   what=${f%% *} spec=${f#* }
   who=${spec%@*} at=${spec#*@}
@@ -143,9 +160,13 @@ done
 [ -n "$domain" ] || swarmnet_lease_domain domain || exit 2
 
 name=$(basename "$scenario" .yaml)
-[ -n "$out" ] || out="$root/runs/$name"
+if [ -z "$out" ]; then
+  out="$root/runs/$name"
+  [ "$part" != agents ] || out+="-agents${ids:+-$ids}"
+fi
 mkdir -p "$out/logs" "$out/pids"
-rm -f "$out/report.json" "$out/processes.json" "$out/storm.json" "$out"/pids/*.pid "$out"/logs/*.log "$out"/logs/*.jsonl
+[ "$part" = agents ] || rm -f "$out/report.json"
+rm -f "$out/processes.json" "$out/storm.json" "$out"/pids/*.pid "$out"/logs/*.log "$out"/logs/*.jsonl
 # The scenario is checked (and its UAVs counted) before anything starts.
 uavs=$("$bin/swarm-world" --check --scenario "$scenario" 2>"$out/logs/validate.log") || {
   cat "$out/logs/validate.log" >&2; exit 2; }
@@ -154,6 +175,7 @@ for f in "${faults[@]}"; do
   if [[ "$who" =~ ^[0-9]+$ ]] && [ "$who" -gt "$uavs" ]; then die "fault '$f': the scenario has UAVs 1..$uavs"; fi
 done
 if [ -n "$storm" ] && [ "$storm_count" -gt "$uavs" ]; then die "--storm $storm: the scenario has $uavs UAVs, fewer than $storm_count"; fi
+parts_ids
 
 if [ -n "$loss" ]; then
   cat >"$out/cyclonedds-lossy.xml" <<XML
@@ -169,7 +191,16 @@ fi
 
 # --secure: each process gets the base configuration and its role's security fragment.
 base_uri=$CYCLONEDDS_URI
-if [ "$secure" -eq 1 ]; then
+parts_dds_config
+if [ "$secure" -eq 1 ] && [ -n "$part" ]; then
+  secure_dir=$(cd "$secure_dir" && pwd)
+  if [ "$part" = world ]; then
+    parts_security world planner
+  else
+    for ((first = ids_from; first <= ids_to; first += per_process)); do roles+=("agent-$first"); done
+    parts_security "${roles[@]}"
+  fi
+elif [ "$secure" -eq 1 ]; then
   if [ -z "$secure_dir" ]; then
     secure_dir="$out/security"
     rm -rf "$secure_dir"
@@ -191,7 +222,7 @@ fi
 # 46 867 and 75 615 in two runs of 300, 8 921 and 1 759 with it; docs/performance.md).
 if [ -z "$discovery" ]; then
   discovery=all
-  [ "$comms" != direct ] && [ $(( (uavs + per_process - 1) / per_process )) -gt 50 ] && discovery=star
+  [ -z "$part$dds_config$interface" ] && [ "$comms" != direct ] && [ $(( (uavs + per_process - 1) / per_process )) -gt 50 ] && discovery=star
 fi
 if [ "$discovery" = star ]; then
   hub_port() { echo $((7410 + 250 * domain + 2 * $1)); }
@@ -339,7 +370,7 @@ start_agents() {
 }
 start_all_agents() {
   local first ids=()
-  for ((first = 1; first <= uavs; first += per_process)); do ids+=("$first"); done
+  for ((first = ids_from; first <= ids_to; first += per_process)); do ids+=("$first"); done
   [ "$order" = reverse ] && ids=($(printf '%s\n' "${ids[@]}" | sort -rn))
   for first in "${ids[@]}"; do
     # A world that already ended (its time limit, during a slow start of hundreds) needs no more agents.
@@ -348,12 +379,13 @@ start_all_agents() {
       break
     fi
     local last=$((first + per_process - 1))
-    [ "$last" -le "$uavs" ] || last=$uavs
+    [ "$last" -le "$ids_to" ] || last=$ids_to
     start_agents "$first" "$last"
   done
 }
 
-echo "swarm: $scenario, $uavs UAVs, domain $domain, output $out${loss:+, transmit loss $loss/1000}"
+echo "swarm: $scenario, $uavs UAVs, domain $domain, output $out${loss:+, transmit loss $loss/1000}${part:+, this host: }$(
+  [ "$part" = world ] && echo "world"; [ "$part" = agents ] && echo "UAVs $ids_from-$ids_to")"
 # --view: the monitor first, so that it sees the run from its start; the page's URL once it serves.
 if [ -n "$view" ]; then
   CYCLONEDDS_URI=$(uri monitor) "$bin/swarm-view" --port "$view" "${common[@]}" >"$out/logs/view.out" 2>>"$out/logs/view.log" &
@@ -369,9 +401,9 @@ if [ -n "$view" ]; then
   echo "swarm: live view at $url"
 fi
 if [ "$order" = normal ]; then
-  start_world
-  [ "$planner" -eq 1 ] && start_planner
-  start_all_agents
+  [ "$part" = agents ] || start_world
+  [ "$planner" -eq 1 ] && [ "$part" != agents ] && start_planner
+  [ "$part" = world ] || start_all_agents
 else
   start_all_agents
   [ "$planner" -eq 1 ] && start_planner
@@ -467,11 +499,13 @@ while [ -z "$rc" ]; do
   ended=
   wait -n -p ended
   st=$?
-  if [ -z "$ended" ]; then
+  if [ -z "${ended:-}" ] && [ "$part" = agents ]; then
+    rc=0; break  # every agent of this host has ended (how: below)
+  elif [ -z "$ended" ]; then
     wait "$world"; st=$? ended=$world  # no child left to wait for (cannot happen while the world runs)
   fi
   note_end "$ended" "$st"
-  [ "$ended" = "$world" ] && rc=$st
+  [ "$ended" = "${world:-}" ] && rc=$st
 done
 cleanup
 # Processes that a restart job started and that outlived it: stopped by cleanup, their exit status
@@ -498,6 +532,13 @@ fi
 echo "swarm: processes: $(sed -n 's/.*"how": "\([a-z]*\).*/\1/p' "$out/logs/processes.jsonl" 2>/dev/null | sort | uniq -c |
   awk '{ printf "%s%d %s", (NR > 1 ? ", " : ""), $1, $2 }') ($out/processes.json)"
 for c in "${crashed[@]}"; do echo "swarm: CRASHED: $c"; done
+if [ "$part" = agents ]; then
+  # An agent ends 0 when the world's run has finished; one killed by a fault asked for is no failure.
+  grep -E '"name": "agent-' "$out/logs/processes.jsonl" 2>/dev/null | grep -vE '"how": "(exited 0|killed \(SIGKILL\))"' >/dev/null && rc=1
+  [ "$rc" -eq 0 ] && echo "swarm: UAVs $ids_from-$ids_to: every agent ended with the run (the run's report is the world's host's)"
+  [ "$rc" -eq 0 ] || echo "swarm: UAVs $ids_from-$ids_to: an agent did not end with the run (see $out/processes.json)"
+  exit "$rc"
+fi
 case $rc in
   0) echo "swarm: mission succeeded" ;;
   1) echo "swarm: mission FAILED (see $out/report.json)" ;;

@@ -33,6 +33,7 @@ target_include_directories(unit_world PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/suppor
 add_subdirectory(integration)
 add_subdirectory(fuzz)
 add_subdirectory(docker)
+add_subdirectory(hosts)
 
 swarmnet_unit_test(unit_tools unit/test_scenario_gen.cpp unit/test_campaign.cpp)
 target_link_libraries(unit_tools PRIVATE swarmnet_scenario_gen swarmnet_planner_core swarmnet_offline swarmnet_campaign nlohmann_json::nlohmann_json)

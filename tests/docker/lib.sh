@@ -191,28 +191,11 @@ dk_agent_uav() {
   docker logs "$1" 2>&1 | sed -n 's/.*: UAV \([0-9]*\) of [0-9]*.*/\1/p' | tail -n 1
 }
 
-# The report is pretty-printed JSON (two spaces a level); read without jq or python.
-# report_top KEY: a top-level scalar of report.json ("arrived_count" -> 10).
-report_top() {
-  sed -n "s/^  \"$1\": \(.*\)/\1/p" "$dk_out/out/report.json" | head -n 1 | sed 's/,$//; s/^"//; s/"$//'
-}
-
-# report_uav ID KEY: a scalar of the UAV's entry in report.json's "uavs" ("status" -> arrived).
-report_uav() {
-  awk -v want="$1" -v key="$2" '
-    /^  "uavs": \[/ { in_uavs = 1; next }
-    in_uavs && /^  \]/ { exit }
-    in_uavs && /^    \{/ { id = ""; delete v; next }
-    in_uavs && /^      "/ {
-      line = $0; sub(/^      "/, "", line)
-      k = line; sub(/".*/, "", k)
-      val = line; sub(/^[^"]*": /, "", val); sub(/,$/, "", val); gsub(/^"|"$/, "", val)
-      v[k] = val
-      if (k == "id") id = val
-    }
-    in_uavs && /^    \}/ { if (id == want) { print v[key]; exit } }
-  ' "$dk_out/out/report.json"
-}
+# shellcheck source=../support/report.sh
+source "$dk_root/tests/support/report.sh"
+# report_top KEY, report_uav ID KEY: of the test's report.json (tests/support/report.sh).
+report_top() { report_json_top "$dk_out/out/report.json" "$1"; }
+report_uav() { report_json_uav "$dk_out/out/report.json" "$1" "$2"; }
 
 # report_statuses: "id:status" of every UAV, for messages.
 report_statuses() {
