@@ -14,13 +14,15 @@
 #           byte for byte the plain one-host run
 #   direct  --comms direct: the agents read each other's states across the hosts, byte for byte
 #           the one-host direct run
+#   realtime  --mode realtime: the mission flies in real time across the hosts (no one-host run:
+#           a realtime flight is not reproducible)
 #   tests/hosts/test_hosts.sh BUILD_DIR CASE
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/lib.sh"
 build=${1:?usage: test_hosts.sh BUILD_DIR CASE}
 case=${2:?usage: test_hosts.sh BUILD_DIR paper|cut|secure|direct}
-case "$case" in paper|cut|secure|direct) ;; *) echo "test_hosts.sh: unknown case '$case'" >&2; exit 2 ;; esac
+case "$case" in paper|cut|secure|direct|realtime) ;; *) echo "test_hosts.sh: unknown case '$case'" >&2; exit 2 ;; esac
 hn_init "$case" "$build"
 scenario=$hn_root/scenarios/paper2012.yaml
 peers="$(hn_addr a),$(hn_addr b),$(hn_addr c)"
@@ -52,11 +54,14 @@ mission_ok() { # mission_ok DIR
 # The one-host run: every process on host a, on a configuration made there for 14 processes.
 world_opts=()
 [ "$case" = direct ] && world_opts+=(--comms direct)
-hn_config a "$hn_out/one-host.xml" --peers "$(hn_addr a)" --processes 14
-hn_launch a one-host "$scenario" --dds-config "$hn_out/one-host.xml" --out "$hn_out/one-host" "${world_opts[@]}"
-hn_wait "$hn_pid" 300; rc=$hn_rc
-[ "$rc" = 0 ] || { tail -n 20 "$hn_out/one-host.out" >&2; hn_fail "the one-host run ended with $rc"; }
-mission_ok "$hn_out/one-host"
+[ "$case" = realtime ] && world_opts+=(--mode realtime)
+if [ "$case" != realtime ]; then
+  hn_config a "$hn_out/one-host.xml" --peers "$(hn_addr a)" --processes 14
+  hn_launch a one-host "$scenario" --dds-config "$hn_out/one-host.xml" --out "$hn_out/one-host" "${world_opts[@]}"
+  hn_wait "$hn_pid" 300; rc=$hn_rc
+  [ "$rc" = 0 ] || { tail -n 20 "$hn_out/one-host.out" >&2; hn_fail "the one-host run ended with $rc"; }
+  mission_ok "$hn_out/one-host"
+fi
 
 # The three hosts' configurations, each made on its own host: a runs the world, the planner (and a
 # swarm-fault), b and c five agent processes each; every host lists all three as peers.
@@ -150,6 +155,10 @@ for p in "$agents_b" "$agents_c"; do
   hn_expect "an agents host's exit code (its agents ended with the run)" "$rc" 0
 done
 mission_ok "$flown"
+if [ "$case" = realtime ]; then
+  hn_expect "mode" "$(report_json_top "$flown/report.json" mode)" realtime
+  exit 0
+fi
 same_flight "three hosts${world_opts[*]:+ ${world_opts[*]}}${sec_a[*]:+ --secure}" "$hn_out/one-host" "$flown"
 for h in a b c; do
   hn_expect "processes left on host $h" "$(ip netns pids "$(hn_ns "$h")" | wc -l)" 0
