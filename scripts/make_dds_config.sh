@@ -100,7 +100,9 @@ fi
 
 # Participant indices and the ports they give (Cyclone's DDSI port mapping, defaults PB 7400,
 # DG 250, PG 2, offsets d0 0, d1 10, d2 1, d3 11).
-max_index=$(( (processes > peer_processes ? processes : peer_processes) ))  # one spare: 0 .. max
+# Cyclone takes (and tries peers at) the indices below MaxAutoParticipantIndex: 0 .. max_index,
+# room for the busiest host's processes and one spare.
+max_index=$(( (processes > peer_processes ? processes : peer_processes) ))
 base=$((7400 + 250 * domain))
 first=$((base + 10)) last=$((base + 11 + 2 * max_index))
 [ "$last" -le 65535 ] || die "domain $domain with $((max_index + 1)) participant indices needs UDP ports up to $last, past 65535: a smaller --domain or fewer processes"
@@ -158,12 +160,12 @@ XML
            ("none") the ports would be the kernel's random ones: no firewall rule, and no peer
            could be found by its host alone. -->
       <ParticipantIndex>auto</ParticipantIndex>
-      <!-- $max_index: indices 0..$max_index, room for the $(( processes > peer_processes ? processes : peer_processes )) DDS processes of the busiest host
+      <!-- $((max_index + 1)): indices 0..$max_index (Cyclone takes those below this number), room for the $(( processes > peer_processes ? processes : peer_processes )) DDS processes of the busiest host
            (this one: $processes, a peer: $peer_processes), and a spare for a process restarted before
            its predecessor's ports are free. A process that finds no free index fails to start
            ("Failed to find a free participant index"). Each peer below is tried at the ports of
            every index 0..$max_index, so the peers' processes must fit in it too. -->
-      <MaxAutoParticipantIndex>$max_index</MaxAutoParticipantIndex>
+      <MaxAutoParticipantIndex>$((max_index + 1))</MaxAutoParticipantIndex>
 XML
   if [ ${#peer_lines[@]} -gt 0 ]; then
     cat <<XML

@@ -22,7 +22,7 @@ if [ "$tests" -eq 1 ]; then
   packages+=(catch2                 # the unit and integration tests (Catch2 v2)
              clang libclang-rt-14-dev  # the libFuzzer targets (tests/fuzz)
              tcpdump                # the secure run's wire test
-             iproute2 iputils-ping  # the hosts tests: network namespaces as hosts (tests/hosts)
+             iproute2 iputils-ping nftables  # the hosts tests: network namespaces as hosts (tests/hosts)
              chromium               # swarm-view's page in a real browser (tests/integration/test_view.cpp)
              libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless)  # the interop test (tools/interop: Fast DDS 2.9)
 fi

@@ -116,6 +116,17 @@ hn_in() {
   ip netns exec "$(hn_ns "$h")" "$@"
 }
 
+# hn_bg HOST OUT CMD...: CMD in HOST's namespace in the background, its output in OUT; sets hn_pid
+# (the command itself: ip netns exec execs it, so a TERM reaches it; a shell function run in the
+# background would be a subshell that dies of it, leaving the command running).
+hn_bg() {
+  local h=$1 o=$2
+  shift 2
+  ip netns exec "$(hn_ns "$h")" "$@" >"$o" 2>&1 &
+  hn_pid=$!
+  hn_launchers+=("$hn_pid")
+}
+
 # hn_config HOST FILE ARGS...: make_dds_config.sh run in HOST's namespace, for its eth0.
 hn_config() {
   local h=$1 f=$2
@@ -129,12 +140,7 @@ hn_config() {
 hn_launch() {
   local h=$1 name=$2
   shift 2
-  # ip netns exec execs the command: $! is the launcher itself, which a TERM reaches (a function
-  # run in the background would be a subshell that dies of it, leaving the launcher running).
-  ip netns exec "$(hn_ns "$h")" bash "$hn_root/scripts/run_swarm.sh" "$@" --build-dir "${hn_bin%/bin}" --no-build \
-    >"$hn_out/$name.out" 2>&1 &
-  hn_pid=$!
-  hn_launchers+=("$hn_pid")
+  hn_bg "$h" "$hn_out/$name.out" bash "$hn_root/scripts/run_swarm.sh" "$@" --build-dir "${hn_bin%/bin}" --no-build
 }
 
 # hn_wait PID TIMEOUT_S: waits for a launcher (a child of this shell) to end; sets hn_rc to its

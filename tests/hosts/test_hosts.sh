@@ -102,9 +102,8 @@ if [ "$case" = cut ]; then
   # The cut: a helper in the router's namespace takes host c's link down (c's end loses its
   # carrier, as a pulled cable) when it gets SIGUSR1, and notes the wall time; swarm-fault on host a
   # sends that signal as soon as the swarm's status (over DDS) says the run has reached 5 s.
-  ip netns exec "$(hn_ns r)" bash -c 'trap "ip link set rc down && date +%H:%M:%S.%3N >\"$0\"; exit 0" USR1
-    echo $$ >"$1"; while :; do sleep 0.05 & wait $!; done' "$hn_out/cut.at" "$hn_out/cutter.pid" &
-  hn_launchers+=($!)
+  hn_bg r "$hn_out/cutter.out" bash -c 'trap "ip link set rc down && date +%H:%M:%S.%3N >\"$0\"; exit 0" USR1
+    echo $$ >"$1"; while :; do sleep 0.05 & wait $!; done' "$hn_out/cut.at" "$hn_out/cutter.pid"
   hn_wait_text "$hn_out/cutter.pid" . 10 || hn_fail "the cutter did not start"
   hn_in a env CYCLONEDDS_URI="file://$hn_out/a.xml" "$hn_bin/swarm-fault" --at 5 --no-event --pid-file "$hn_out/cutter.pid" \
     --signal 10 --domain "$hn_domain" --timeout 120 >"$hn_out/cut.out" 2>&1 ||
@@ -177,15 +176,13 @@ if [ "$case" = paper ]; then
   hn_config a "$hn_out/a-mc.xml" --multicast --processes 2
   hn_config b "$hn_out/b-mc.xml" --multicast --processes 2
   # The control: on one link (host a alone) the same configuration does find its pong.
-  hn_in a env CYCLONEDDS_URI="file://$hn_out/a-mc.xml" ddsperf -i "$hn_domain" -D 4 pong >"$hn_out/mc-pong-a.log" 2>&1 &
-  pong=$!
-  hn_launchers+=("$pong")
+  hn_bg a "$hn_out/mc-pong-a.log" env CYCLONEDDS_URI="file://$hn_out/a-mc.xml" ddsperf -i "$hn_domain" -D 4 pong
+  pong=$hn_pid
   hn_in a env CYCLONEDDS_URI="file://$hn_out/a-mc.xml" ddsperf -i "$hn_domain" -D 2 -Qminmatch:1 -Qinitwait:3 ping \
     >"$hn_out/mc-ping-a.log" 2>&1 || hn_fail "ddsperf on a multicast configuration found no pong on its own host (the control)"
   wait "$pong" 2>/dev/null
-  hn_in b env CYCLONEDDS_URI="file://$hn_out/b-mc.xml" ddsperf -i "$hn_domain" -D 5 pong >"$hn_out/mc-pong.log" 2>&1 &
-  pong=$!
-  hn_launchers+=("$pong")
+  hn_bg b "$hn_out/mc-pong.log" env CYCLONEDDS_URI="file://$hn_out/b-mc.xml" ddsperf -i "$hn_domain" -D 5 pong
+  pong=$hn_pid
   if hn_in a env CYCLONEDDS_URI="file://$hn_out/a-mc.xml" ddsperf -i "$hn_domain" -D 3 -Qminmatch:1 -Qinitwait:3 ping \
       >"$hn_out/mc-ping.log" 2>&1; then
     hn_fail "ddsperf on multicast configurations matched across the router: multicast crosses it"
@@ -195,9 +192,8 @@ if [ "$case" = paper ]; then
   # The round trip between hosts a and b on their unicast configurations (the figure beside the tick).
   hn_config a "$hn_out/a-perf.xml" --peers "$peers" --processes 1
   hn_config b "$hn_out/b-perf.xml" --peers "$peers" --processes 1
-  hn_in b env CYCLONEDDS_URI="file://$hn_out/b-perf.xml" ddsperf -i "$hn_domain" -D 8 pong waitset >"$hn_out/pong.log" 2>&1 &
-  pong=$!
-  hn_launchers+=("$pong")
+  hn_bg b "$hn_out/pong.log" env CYCLONEDDS_URI="file://$hn_out/b-perf.xml" ddsperf -i "$hn_domain" -D 8 pong waitset
+  pong=$hn_pid
   hn_in a env CYCLONEDDS_URI="file://$hn_out/a-perf.xml" ddsperf -i "$hn_domain" -D 5 -Qminmatch:1 -Qinitwait:5 ping waitset \
     >"$hn_out/ping.log" 2>&1 || hn_fail "ddsperf ping from host a found no pong on host b ($(tail -n 1 "$hn_out/ping.log"))"
   wait "$pong" 2>/dev/null
