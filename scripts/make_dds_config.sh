@@ -9,7 +9,8 @@
 #
 # The interface must exist here and have an IPv4 address; each peer (an address or a name) must
 # resolve, and is written as its address. --no-check writes a config for another machine or a
-# container: the interface is written as given, peers must then be IPv4 addresses.
+# container: the interface and the peers are written as given (a name is resolved by Cyclone when
+# each process starts: a Docker service's name, say).
 # Exit 0 with the config on stdout (or in FILE, and the ports to open on stderr), 2 on bad input.
 set -euo pipefail
 
@@ -78,10 +79,12 @@ if [ -n "$peers" ]; then
     [[ "$p" != *:* ]] || die "--peers: '$p': give hosts without a port (Cyclone tries the ports of every participant index)"
     if is_ipv4 "$p"; then
       a=$p
-    elif [ "$check" -eq 0 ]; then
-      die "--peers: '$p' is not an IPv4 address (with --no-check a name is not resolved here)"
     else
-      [[ "$p" =~ ^[A-Za-z0-9]([A-Za-z0-9.-]*[A-Za-z0-9])?$ ]] || die "--peers: '$p' is neither an IPv4 address nor a host name"
+      [[ "$p" =~ ^[A-Za-z0-9]([A-Za-z0-9._-]*[A-Za-z0-9])?$ ]] || die "--peers: '$p' is neither an IPv4 address nor a host name"
+    fi
+    if [ "$check" -eq 0 ]; then
+      a=$p  # written as given: Cyclone resolves a name when each process starts
+    elif ! is_ipv4 "$p"; then
       a=$(getent ahostsv4 "$p" 2>/dev/null | awk '{ print $1; exit }') || true
       [ -n "$a" ] || die "--peers: cannot resolve '$p' to an IPv4 address (getent ahostsv4 $p found nothing)"
     fi
