@@ -11,11 +11,10 @@
 dk_here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 dk_root=$(cd "$dk_here/../.." && pwd)
 
-dk_log() { echo "[$(date +%H:%M:%S)] $dk_name: $*"; }
-dk_fail() {
-  echo "[$(date +%H:%M:%S)] $dk_name: FAIL: $*" >&2
-  exit 1
-}
+# shellcheck source=../support/shell.sh
+source "$dk_root/tests/support/shell.sh"
+dk_log() { test_log "$dk_name" "$@"; }
+dk_fail() { test_fail "$dk_name" "$@"; }
 
 # dk_compose ARGS...: compose on the test's project (docker compose, or docker-compose); with
 # dk_compose_files (more -f FILE) set before dk_init. dk_timeout S ARGS...: the same, killed after S s.
@@ -110,13 +109,7 @@ dk_cleanup() {
       [ "$rc" -eq 0 ] && rc=1
     fi
   fi
-  if [ "$rc" -eq 0 ]; then
-    dk_log "PASS (logs in $dk_out/logs)"
-  elif [ "$rc" -ne 77 ]; then
-    echo "$dk_name: failed (rc $rc); container logs in $dk_out/logs:" >&2
-    tail -n 15 "$dk_out"/logs/*world*.log >&2 2>/dev/null || true
-  fi
-  exit "$rc"
+  test_end "$dk_name" "$rc" "container logs in $dk_out/logs" 15 "$dk_out"/logs/*world*.log
 }
 
 # dk_container SERVICE INDEX: the id of the INDEX-th container of SERVICE (1-based).
@@ -191,9 +184,7 @@ dk_agent_uav() {
   docker logs "$1" 2>&1 | sed -n 's/.*: UAV \([0-9]*\) of [0-9]*.*/\1/p' | tail -n 1
 }
 
-# shellcheck source=../support/report.sh
-source "$dk_root/tests/support/report.sh"
-# report_top KEY, report_uav ID KEY: of the test's report.json (tests/support/report.sh).
+# report_top KEY, report_uav ID KEY: of the test's report.json (tests/support/shell.sh).
 report_top() { report_json_top "$dk_out/out/report.json" "$1"; }
 report_uav() { report_json_uav "$dk_out/out/report.json" "$1" "$2"; }
 
@@ -220,4 +211,25 @@ dk_fly() {
   world=$(dk_container world 1)
   [ -n "$world" ] || dk_fail "no world container"
   world_rc=$(docker inspect -f '{{.State.ExitCode}}' "$world")
+}
+
+# dk_expect_paper_flown: the world's exit code 0, and a report of the paper's ten UAVs all arrived,
+# no threat entry, no collision, success.
+dk_expect_paper_flown() {
+  dk_log "world exit code $world_rc; UAVs: $(report_statuses)"
+  dk_expect "world exit code" "$world_rc" 0
+  dk_expect arrived_count "$(report_top arrived_count)" 10
+  dk_expect threat_entries_total "$(report_top threat_entries_total)" 0
+  dk_expect collisions "$(report_top collisions)" 0
+  dk_expect success "$(report_top success)" true
+}
+
+# dk_expect_all_ended: no container of the project still runs (each ended by itself with the run).
+dk_expect_all_ended() {
+  local c
+  for c in $(dk_containers); do
+    [ "$(docker inspect -f '{{.State.Running}}' "$c")" = false ] ||
+      dk_fail "container $(docker inspect -f '{{.Name}}' "$c") still runs after the world ended"
+  done
+  dk_log "every container ended by itself"
 }

@@ -11,18 +11,9 @@ dk_fly lock-step
 [ -f "$dk_out/out/report.json" ] || dk_fail "no report.json in the mounted output folder (world exit code $world_rc)"
 [ -r "$dk_out/out/report.json" ] && [ -O "$dk_out/out/report.json" ] ||
   dk_fail "report.json is not owned by the user who ran the test"
-dk_log "world exit code $world_rc; UAVs: $(report_statuses)"
-dk_expect "world exit code" "$world_rc" 0
-dk_expect arrived_count "$(report_top arrived_count)" 10
-dk_expect threat_entries_total "$(report_top threat_entries_total)" 0
-dk_expect collisions "$(report_top collisions)" 0
-dk_expect success "$(report_top success)" true
+dk_expect_paper_flown
 for f in trajectories.csv trajectories.svg snapshots.svg; do
   [ -s "$dk_out/out/$f" ] || dk_fail "$f missing from the output folder"
 done
 # Every agent and the planner ended by itself when the run finished.
-for c in $(dk_containers); do
-  [ "$(docker inspect -f '{{.State.Running}}' "$c")" = false ] ||
-    dk_fail "container $(docker inspect -f '{{.Name}}' "$c") still runs after the world ended"
-done
-dk_log "every container ended by itself"
+dk_expect_all_ended

@@ -21,14 +21,5 @@ dk_log "network $subnet (internal; world $SWARM_NET.2, planner $SWARM_NET.3), co
 dk_fly "lock-step, unicast discovery"
 [ -f "$dk_out/out/report.json" ] || { tail -n 20 "$dk_out/compose-up.log" >&2; dk_fail "no report.json (world exit code $world_rc)"; }
 dk_expect "network internal" "$(docker network inspect -f '{{.Internal}}' "${dk_project}_swarm")" true
-dk_log "world exit code $world_rc; UAVs: $(report_statuses)"
-dk_expect "world exit code" "$world_rc" 0
-dk_expect arrived_count "$(report_top arrived_count)" 10
-dk_expect threat_entries_total "$(report_top threat_entries_total)" 0
-dk_expect collisions "$(report_top collisions)" 0
-dk_expect success "$(report_top success)" true
-for c in $(dk_containers); do
-  [ "$(docker inspect -f '{{.State.Running}}' "$c")" = false ] ||
-    dk_fail "container $(docker inspect -f '{{.Name}}' "$c") still runs after the world ended"
-done
-dk_log "every container ended by itself"
+dk_expect_paper_flown
+dk_expect_all_ended

@@ -21,11 +21,10 @@
 hn_here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 hn_root=$(cd "$hn_here/../.." && pwd)
 
-hn_log() { echo "[$(date +%H:%M:%S)] hosts-$hn_case: $*"; }
-hn_fail() {
-  echo "[$(date +%H:%M:%S)] hosts-$hn_case: FAIL: $*" >&2
-  exit 1
-}
+# shellcheck source=../support/shell.sh
+source "$hn_root/tests/support/shell.sh"
+hn_log() { test_log "hosts-$hn_case" "$@"; }
+hn_fail() { test_fail "hosts-$hn_case" "$@"; }
 
 # hn_ns HOST: the namespace of HOST (a, b, c, or r for the router).
 hn_ns() { echo "swarmnet-hosts-$hn_case-$1"; }
@@ -188,17 +187,8 @@ hn_cleanup() {
     echo "hosts-$hn_case: a namespace could not be deleted" >&2
     [ "$rc" -eq 0 ] && rc=1
   fi
-  if [ "$rc" -eq 0 ]; then
-    hn_log "PASS (output in $hn_out)"
-  elif [ "$rc" -ne 77 ]; then
-    echo "hosts-$hn_case: failed (rc $rc); output in $hn_out:" >&2
-    tail -n 8 "$hn_out"/*.out >&2 2>/dev/null || true
-  fi
-  exit "$rc"
+  test_end "hosts-$hn_case" "$rc" "output in $hn_out" 8 "$hn_out"/*.out
 }
-
-# shellcheck source=../support/report.sh
-source "$hn_root/tests/support/report.sh"
 
 hn_expect() {
   [ "$2" = "$3" ] || hn_fail "$1 is '$2', expected '$3'"
