@@ -15,7 +15,8 @@
 #   direct  --comms direct: the agents read each other's states across the hosts, byte for byte
 #           the one-host direct run
 #   realtime  --mode realtime: the mission flies in real time across the hosts (no one-host run:
-#           a realtime flight is not reproducible)
+#           a realtime flight is not reproducible); hosts b and c give run_swarm.sh --interface and
+#           --peers, and it makes their configuration with make_dds_config.sh
 #   tests/hosts/test_hosts.sh BUILD_DIR CASE
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -93,9 +94,15 @@ fi
 
 hn_launch a world "$scenario" --part world --dds-config "$hn_out/a.xml" --out "$hn_out/world" "${world_opts[@]}" "${sec_a[@]}"
 world=$hn_pid
-hn_launch b agents-b "$scenario" --part agents --ids 1-5 --dds-config "$hn_out/b.xml" --out "$hn_out/agents-b" "${sec_b[@]}"
+# The agents' hosts take their configuration file, or (realtime) have run_swarm.sh make it there
+# with make_dds_config.sh from --interface and --peers.
+dds_b=(--dds-config "$hn_out/b.xml") dds_c=(--dds-config "$hn_out/c.xml")
+if [ "$case" = realtime ]; then
+  dds_b=(--interface eth0 --peers "$peers" --domain "$hn_domain") dds_c=("${dds_b[@]}")
+fi
+hn_launch b agents-b "$scenario" --part agents --ids 1-5 "${dds_b[@]}" --out "$hn_out/agents-b" "${sec_b[@]}"
 agents_b=$hn_pid
-hn_launch c agents-c "$scenario" --part agents --ids 6-10 --dds-config "$hn_out/c.xml" --out "$hn_out/agents-c" "${sec_c[@]}"
+hn_launch c agents-c "$scenario" --part agents --ids 6-10 "${dds_c[@]}" --out "$hn_out/agents-c" "${sec_c[@]}"
 agents_c=$hn_pid
 
 if [ "$case" = cut ]; then
@@ -156,6 +163,8 @@ done
 mission_ok "$flown"
 if [ "$case" = realtime ]; then
   hn_expect "mode" "$(report_json_top "$flown/report.json" mode)" realtime
+  grep -q "<Peer Address=\"$(hn_addr a)\"/>" "$hn_out/agents-b/cyclonedds.xml" ||
+    hn_fail "host b's launcher made no configuration with the peers (agents-b/cyclonedds.xml)"
   exit 0
 fi
 same_flight "three hosts${world_opts[*]:+ ${world_opts[*]}}${sec_a[*]:+ --secure}" "$hn_out/one-host" "$flown"
