@@ -14,7 +14,9 @@
 # Exit 0 with the config on stdout (or in FILE, and the ports to open on stderr), 2 on bad input.
 set -euo pipefail
 
-usage() { sed -n '8,9p' "$0" | sed 's/^# *//; s/^scripts/usage: scripts/'; }
+# usage: the synopsis of the header above; --help: the whole header.
+usage() { awk '/^#   scripts\/make_dds_config.sh/ { n = 2 } n > 0 { sub(/^# +/, ""); print (n == 2 ? "usage: " : "       ") $0; n-- }' "$0"; }
+header() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 die() { echo "make_dds_config.sh: error: $*" >&2; exit 2; }
 iface="" peers="" multicast=0 processes="" peer_processes="" domain="" out="" check=1
 need() { [ "$2" -ge 2 ] && [[ "$3" != --* ]] || die "$1 needs a value"; }
@@ -28,7 +30,7 @@ while [ $# -gt 0 ]; do
     --domain) need "$1" $# "${2-}"; domain=$2; shift 2 ;;
     --out) need "$1" $# "${2-}"; out=$2; shift 2 ;;
     --no-check) check=0; shift ;;
-    -h|--help) usage; sed -n '2,6p;11,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) header; exit 0 ;;
     *) echo "make_dds_config.sh: error: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
