@@ -238,6 +238,11 @@ TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options wit
       {"--seed 1 --uavs 3 --threats 2 --popups 11", "option '--popups' must be a whole number 0..10, got '11'"},
       {"--seed 1 --uavs 3 --threats 2 --popups x", "option '--popups'"},
       {"--seed 1 --uavs 3 --threats 2 --base /nonexistent.yaml", "option '--base'"},
+      {"--seed 1 --uavs 3", "one of the options '--threats' and '--density' is required"},
+      {"--seed 1 --uavs 3 --threats 2 --density 1", "the options '--threats' and '--density' exclude each other"},
+      {"--seed 1 --uavs 3 --density -1", "option '--density' must be a number of threats per hectare >= 0, got '-1'"},
+      {"--seed 1 --uavs 3 --density x", "option '--density'"},
+      {"--seed 1 --uavs 3 --density 50", "option '--density': 50 threats per hectare is denser than any field"},
       {"--seed 1 --uavs 3 --threats 2 extra", "too many positional options"},
       {"--seed 1 --uavs 3 --threats 2 --colour red", "unrecognised option '--colour'"},
   };

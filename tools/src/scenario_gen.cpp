@@ -4,6 +4,7 @@
 #include "swarmnet/planner/route_planner.hpp"
 #include "swarmnet/tools/offline.hpp"
 
+#include "gen_field.hpp"
 #include "gen_text.hpp"
 
 #include <algorithm>
@@ -11,7 +12,6 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -24,39 +24,17 @@ extern const char* const kPaper2012Yaml;
 
 namespace {
 
+using detail::distanceToBox;
 using detail::fixed;
+using detail::kPi;
+using detail::Layout;
 using detail::num;
+using detail::Random;
+using detail::round1;
+using detail::round2;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kFill = 0.45;          ///< [-] share of the threat box given to the threats' exclusion discs
 constexpr int kAttemptsPerThreat = 5000; ///< centre draws per threat before the field is redrawn
-
-/// Uniform doubles from a 64-bit Mersenne Twister, the same on every standard library.
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  /// [0, 1): the top 53 bits.
-  double unit() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double a, double b) { return a + (b - a) * unit(); }
-
- private:
-  std::mt19937_64 engine_;
-};
-
-/// The double nearest k / scale for k = round(v * scale): prints as a short decimal. No -0.
-double roundToScale(double v, double scale) {
-  const double q = std::round(v * scale) / scale;
-  return q == 0.0 ? 0.0 : q;
-}
-double round2(double v) { return roundToScale(v, 100.0); } // 0.01 m
-double round1(double v) { return roundToScale(v, 10.0); }  // 0.1 m
-
-/// Distance from p to the axis-aligned rectangle [lo, hi] (0 inside).
-double distanceToBox(const Vec2& p, const Vec2& lo, const Vec2& hi) {
-  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
-  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
-  return std::hypot(dx, dy);
-}
 
 double effectiveSpacing(const GeneratorOptions& o, const Scenario& base) {
   return o.spacing > 0.0 ? o.spacing : base.behavior.desired_distance;
@@ -283,61 +261,60 @@ void validate(const GeneratorOptions& o, const Scenario& base) {
       !(o.field_margin >= 0.0 && std::isfinite(o.field_margin)) || o.max_fields < 1) {
     throw std::invalid_argument("base_distance > 0, field_margin >= 0 and max_fields >= 1 are needed");
   }
+  if (!std::isfinite(o.density)) {
+    throw std::invalid_argument("option '--density' must be a finite number of threats per hectare >= 0");
+  }
+  fieldThreats(o, base); // the density's: invalid_argument naming --density when none
 }
 
-Scenario generateScenario(const GeneratorOptions& o, const Scenario& base, GeneratorInfo* info_out) {
-  validate(o, base);
+namespace {
+
+/// The threat box for m threats and the target on its north-east corner's side.
+struct Box {
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero(), target = Vec2::Zero();
+  double distance = 0.0; ///< [m] block centroid to target
+};
+
+Layout layoutOf(const GeneratorOptions& o, const Scenario& base) {
+  Layout a;
   const int n = o.uavs;
-  const int m = o.threats;
-  const double d = effectiveSpacing(o, base);
-  const double l = base.behavior.safety_margin;
-  const double required = effectiveClearance(o, base);
-
-  Scenario s;
-  s.name = generatedName(o);
-  s.source = s.name + ".yaml";
-  s.clock = base.clock;
-  s.world = base.world;
-  s.planner = base.planner;
-  s.behavior = base.behavior;
-  s.radio = base.radio;
-
+  a.d = effectiveSpacing(o, base);
+  a.l = base.behavior.safety_margin;
+  const double d = a.d;
   // Start block: cols = ceil(sqrt(N)), rows = ceil(N / cols), ids along the rows.
-  GeneratorInfo info;
-  info.cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)) - 1e-12));
-  info.rows = (n + info.cols - 1) / info.cols;
-  info.spacing = d;
-  info.required_clearance = required;
+  a.cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)) - 1e-12));
+  a.rows = (n + a.cols - 1) / a.cols;
   for (int i = 0; i < n; ++i) {
-    const int row = i / info.cols;
-    const int col = i % info.cols;
-    const int in_row = std::min(info.cols, n - row * info.cols);
-    const double shift = 0.5 * static_cast<double>(info.cols - in_row) * d; // centre a partial row
-    s.uavs.emplace_back(col * d + shift, row * d);
+    const int row = i / a.cols;
+    const int col = i % a.cols;
+    const int in_row = std::min(a.cols, n - row * a.cols);
+    const double shift = 0.5 * static_cast<double>(a.cols - in_row) * d; // centre a partial row
+    a.uavs.emplace_back(col * d + shift, row * d);
   }
-  const Vec2 block_lo(0.0, 0.0);
-  const Vec2 block_hi((info.cols - 1) * d, (info.rows - 1) * d);
-  const Vec2 centroid = swarmStart(s);
-  const double block_diag = (block_hi - block_lo).norm();
-
+  a.block_hi = Vec2((a.cols - 1) * d, (a.rows - 1) * d);
+  Scenario block;
+  block.uavs = a.uavs;
+  a.centroid = swarmStart(block);
   // Keep-outs: every threat at least these distances (beyond its radius) from the block and the target.
-  const double block_keepout = l + d;
-  const double target_keepout = l + base.world.target_radius;
-  const double gap = 2.0 * l + base.behavior.desired_distance; // = 2 (l + d/2) edge to edge
-  info.min_gap = gap;
+  a.block_keepout = a.l + d;
+  a.target_keepout = a.l + base.world.target_radius;
+  a.gap = 2.0 * a.l + base.behavior.desired_distance; // = 2 (l + d/2) edge to edge
+  return a;
+}
 
+Box boxFor(const GeneratorOptions& o, const Layout& a, int m) {
   // Distance to the target: D + sqrt(N) d, and at least what gives the M threats room.
   const Vec2 dir = Vec2(1.0, 1.0).normalized();
   const double r_mean = 0.5 * (o.radius_min + o.radius_max);
-  const double per_threat = kPi * std::pow(r_mean + 0.5 * gap, 2) / kFill;
-  const double block_area = (block_hi.x() - block_lo.x() + 2.0 * (o.radius_max + block_keepout)) *
-                            (block_hi.y() - block_lo.y() + 2.0 * (o.radius_max + block_keepout));
-  const double target_area = kPi * std::pow(o.radius_max + target_keepout, 2);
+  const double per_threat = kPi * std::pow(r_mean + 0.5 * a.gap, 2) / kFill;
+  const double block_area = (a.block_hi.x() - a.block_lo.x() + 2.0 * (o.radius_max + a.block_keepout)) *
+                            (a.block_hi.y() - a.block_lo.y() + 2.0 * (o.radius_max + a.block_keepout));
+  const double target_area = kPi * std::pow(o.radius_max + a.target_keepout, 2);
   const double needed_area = m * per_threat + (m > 0 ? block_area + target_area : 0.0);
   auto boxOf = [&](double dist, Vec2& lo, Vec2& hi, Vec2& target) {
-    target = Vec2(round2(centroid.x() + dist * dir.x()), round2(centroid.y() + dist * dir.y()));
-    lo = (block_lo.cwiseMin(target).array() - o.field_margin).matrix();
-    hi = (block_hi.cwiseMax(target).array() + o.field_margin).matrix();
+    target = Vec2(round2(a.centroid.x() + dist * dir.x()), round2(a.centroid.y() + dist * dir.y()));
+    lo = (a.block_lo.cwiseMin(target).array() - o.field_margin).matrix();
+    hi = (a.block_hi.cwiseMax(target).array() + o.field_margin).matrix();
   };
   double base_dist = o.base_distance;
   for (int i = 0; i < 10000; ++i) { // grows by 1 % a step: at most a few hundred steps
@@ -348,10 +325,78 @@ Scenario generateScenario(const GeneratorOptions& o, const Scenario& base, Gener
     }
     base_dist *= 1.01;
   }
-  info.distance = base_dist + std::sqrt(static_cast<double>(n)) * d;
-  Vec2 box_lo, box_hi;
-  boxOf(info.distance, box_lo, box_hi, s.target);
-  info.distance = (s.target - centroid).norm();
+  Box b;
+  boxOf(base_dist + std::sqrt(static_cast<double>(a.uavs.size())) * a.d, b.lo, b.hi, b.target);
+  b.distance = (b.target - a.centroid).norm();
+  return b;
+}
+
+/// M for a density: the smallest m with m >= round(rho A(m) / 10^4), or -1 when none <= kMaxThreats.
+int densityThreats(const GeneratorOptions& o, const Layout& a) {
+  for (int m = 0; m <= kMaxThreats; ++m) {
+    const Box b = boxFor(o, a, m);
+    if (m >= std::round(o.density * (b.hi - b.lo).prod() / 1e4)) {
+      return m;
+    }
+  }
+  return -1;
+}
+
+} // namespace
+
+double threatBoxArea(const GeneratorOptions& o, const Scenario& base, int threats) {
+  const Box b = boxFor(o, layoutOf(o, base), threats);
+  return (b.hi - b.lo).prod();
+}
+
+int fieldThreats(const GeneratorOptions& o, const Scenario& base) {
+  if (!(o.density >= 0.0)) {
+    return o.threats;
+  }
+  const int m = densityThreats(o, layoutOf(o, base));
+  if (m < 0) {
+    throw std::invalid_argument("option '--density': " + num(o.density) +
+                                " threats per hectare is denser than any field of up to " + std::to_string(kMaxThreats) +
+                                " threats can be (the threat box grows to give them room)");
+  }
+  return m;
+}
+
+Scenario generateScenario(const GeneratorOptions& o, const Scenario& base, GeneratorInfo* info_out) {
+  validate(o, base);
+  const int m = fieldThreats(o, base);
+  const double required = effectiveClearance(o, base);
+  const Layout a = layoutOf(o, base);
+
+  Scenario s;
+  s.name = generatedName(o, base);
+  s.source = s.name + ".yaml";
+  s.clock = base.clock;
+  s.world = base.world;
+  s.planner = base.planner;
+  s.behavior = base.behavior;
+  s.radio = base.radio;
+  s.uavs = a.uavs;
+
+  GeneratorInfo info;
+  info.cols = a.cols;
+  info.rows = a.rows;
+  info.spacing = a.d;
+  info.required_clearance = required;
+  const Vec2 block_lo = a.block_lo;
+  const Vec2 block_hi = a.block_hi;
+  const Vec2 centroid = a.centroid;
+  const double block_diag = (block_hi - block_lo).norm();
+  const double block_keepout = a.block_keepout;
+  const double target_keepout = a.target_keepout;
+  const double gap = a.gap;
+  info.min_gap = gap;
+
+  const Box box = boxFor(o, a, m);
+  const Vec2 box_lo = box.lo, box_hi = box.hi;
+  s.target = box.target;
+  info.distance = box.distance;
+  info.box_area = (box_hi - box_lo).prod();
 
   planner::PlannerConfig config = planner::PlannerConfig::from(s.planner);
   config.mode = CostMode::Safe;
@@ -418,9 +463,11 @@ Scenario generateScenario(const GeneratorOptions& o, const Scenario& base, Gener
 
 Scenario defaultBase() { return parseScenario(kPaper2012Yaml, "scenarios/paper2012.yaml"); }
 
-std::string generatedName(const GeneratorOptions& o) {
-  return "gen-s" + std::to_string(o.seed) + "-n" + std::to_string(o.uavs) + "-m" + std::to_string(o.threats) +
+std::string generatedName(const GeneratorOptions& o, const Scenario& base) {
+  return "gen-s" + std::to_string(o.seed) + "-n" + std::to_string(o.uavs) + "-m" + std::to_string(fieldThreats(o, base)) +
          (o.popups > 0 ? "-p" + std::to_string(o.popups) : std::string());
 }
+
+std::string generatedName(const GeneratorOptions& o) { return generatedName(o, defaultBase()); }
 
 } // namespace swarmnet::tools

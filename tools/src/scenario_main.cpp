@@ -1,6 +1,6 @@
 // swarm-scenario: writes a seeded, valid scenario YAML (tools/include/swarmnet/tools/scenario_gen.hpp
-// says how the field and the pop-ups are laid out). Exit 0: written; 1: no acceptable field (or no
-// place for the pop-ups) found; 2: bad options.
+// says how the field, its density and the pop-ups are laid out). Exit 0: written; 1: no
+// acceptable field (or no place for the pop-ups) found; 2: bad options.
 #include "swarmnet/cli.hpp"
 #include "swarmnet/params.hpp"
 #include "swarmnet/tools/scenario_gen.hpp"
@@ -18,7 +18,8 @@ namespace {
 
 const char* const kProgram = "swarm-scenario";
 const char* const kSynopsis =
-    "--seed S --uavs N --threats M [--popups P] [--out FILE] [--base FILE] [--spacing D] [--clearance C]";
+    "--seed S --uavs N (--threats M | --density RHO) [--popups P] [--out FILE] [--base FILE] [--spacing D] "
+    "[--clearance C]";
 
 /// Whole decimal number without sign, spaces or overflow; false otherwise.
 bool parseUnsigned(const std::string& text, std::uint64_t& out) {
@@ -61,7 +62,8 @@ int main(int argc, char** argv) {
   return swarmnet::cli::guarded(kProgram, [&] {
     namespace po = boost::program_options;
     namespace tools = swarmnet::tools;
-    std::string seed_text, uavs_text, threats_text, popups_text, spacing_text, clearance_text, out_path, base_path;
+    std::string seed_text, uavs_text, threats_text, density_text, popups_text, spacing_text, clearance_text, out_path,
+        base_path;
     po::options_description desc("swarm-scenario options");
     desc.add_options()
         ("help,h", "print this help and exit")
@@ -69,7 +71,11 @@ int main(int argc, char** argv) {
                    "default, meaning: the parameter tables, as docs/running.md shows them) and exit")
         ("seed", po::value<std::string>(&seed_text)->required(), "random seed, 0..2^64-1 (same seed, same file)")
         ("uavs", po::value<std::string>(&uavs_text)->required(), "number of UAVs N, 1..10000")
-        ("threats", po::value<std::string>(&threats_text)->required(), "number of threats M, 0..1000")
+        ("threats", po::value<std::string>(&threats_text), "number of threats M, 0..1000 (this or --density)")
+        ("density", po::value<std::string>(&density_text),
+         "[threats per hectare] instead of --threats: M = round(RHO x A) with A the area of the threat box (the "
+         "bounding box of the start block and the target grown by 30 m) laid out for M threats, the smallest M "
+         "that meets it (the box grows with M); same seed and RHO, same file")
         ("popups", po::value<std::string>(&popups_text)->default_value("0"),
          "number of pop-up threats P, 0..10 (0: none, the file as without the option): P add_threat events "
          "whose threats appear on the route ahead of the swarm, so that a swarm that does not replan flies into "
@@ -110,11 +116,21 @@ int main(int argc, char** argv) {
                  uavs_text + "'");
     }
     opt.uavs = static_cast<int>(v);
-    if (!parseUnsigned(threats_text, v) || v > static_cast<std::uint64_t>(tools::kMaxThreats)) {
-      return bad("option '--threats' must be a whole number 0.." + std::to_string(tools::kMaxThreats) + ", got '" +
-                 threats_text + "'");
+    if (threats_text.empty() == density_text.empty()) {
+      return bad(threats_text.empty() ? "one of the options '--threats' and '--density' is required"
+                                      : "the options '--threats' and '--density' exclude each other");
     }
-    opt.threats = static_cast<int>(v);
+    if (!threats_text.empty()) {
+      if (!parseUnsigned(threats_text, v) || v > static_cast<std::uint64_t>(tools::kMaxThreats)) {
+        return bad("option '--threats' must be a whole number 0.." + std::to_string(tools::kMaxThreats) + ", got '" +
+                   threats_text + "'");
+      }
+      opt.threats = static_cast<int>(v);
+    } else if (!parseNumber(density_text, opt.density) || !(opt.density >= 0.0)) {
+      return bad("option '--density' must be a number of threats per hectare >= 0, got '" + density_text + "'");
+    } else {
+      opt.density += 0.0; // -0 -> 0
+    }
     if (!parseUnsigned(popups_text, v) || v > static_cast<std::uint64_t>(tools::kMaxPopups)) {
       return bad("option '--popups' must be a whole number 0.." + std::to_string(tools::kMaxPopups) + ", got '" +
                  popups_text + "'");

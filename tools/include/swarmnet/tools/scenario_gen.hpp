@@ -11,6 +11,15 @@
 //    L = max(D, L_M) + sqrt(N) * d, rounded to 0.01. L_M: the distance at which the threat box
 //    (below) has room for the M threats: area >= M * pi (r_mean + gap / 2)^2 / 0.45 plus the
 //    keep-outs of the block and the target (grown in 1 % steps from D).
+//  - Density (--density RHO [threats per hectare], instead of --threats: exactly one of the two):
+//    M is derived. The threat box (below) depends on M (L_M makes room for the threats), so
+//    M = the smallest m in 0..kMaxThreats with m >= round(RHO x A(m) / 10^4), A(m) [m^2] the area
+//    of the threat box laid out for m threats (same N, spacing and base; threatBoxArea). A(m) does
+//    not decrease with m, so this m is a fixed point, m = round(RHO x A(m) / 10^4) (std::round):
+//    on the generated file |M - RHO x A / 10^4| <= 0.5, A = the area of the bounding box of its
+//    UAVs and its target grown by field_margin (that is the threat box). No such m (the box grows
+//    with the threats: at most about 10^4 kFill / (pi (r_mean + gap / 2)^2), 1.9 a hectare with the
+//    defaults): std::invalid_argument naming --density. The field is then drawn as for --threats M.
 //  - Threats: M discs, radius uniform in [radius_min, radius_max] = [8, 15] (0.1 m steps), centres
 //    uniform (0.01 m steps) in the bounding box of the block and the target grown by field_margin
 //    (30 m), placed one after the other by rejection (5000 draws each), each
@@ -76,6 +85,7 @@ struct GeneratorOptions {
   int uavs = 10;             ///< N, 1..kMaxUavs
   int threats = 10;          ///< M, 0..kMaxThreats
   int popups = 0;            ///< P, 0..kMaxPopups: add_threat events on the route ahead of the swarm
+  double density = -1.0;     ///< [threats per hectare of the threat box] >= 0: M derived from it (threats ignored)
   double spacing = 0.0;      ///< [m] start grid spacing; <= 0: the base's behavior.d
   double clearance = -1.0;   ///< [m] route.min_clearance required; < 0: the base's planner.clearance
   double radius_min = 8.0;   ///< [m] threat radii
@@ -128,6 +138,7 @@ struct GeneratorInfo {
   double popup_window_end = 0.0; ///< [s] t_hi: the pop-ups appear in [0.2 T, t_hi]
   double popup_separation = 0.0; ///< [s] the least spacing of their times
   std::vector<PopupInfo> popups; ///< in time order (as the events)
+  double box_area = 0.0;         ///< [m^2] the threat box's area
 };
 
 /// Thrown when no acceptable field was found within max_fields draws.
@@ -139,6 +150,15 @@ class GeneratorError : public std::runtime_error {
 /// Throws std::invalid_argument naming the option ("--uavs ...") when a value is unusable
 /// (with the base: spacing must exceed the base's collision radius).
 void validate(const GeneratorOptions& options, const Scenario& base);
+
+/// [m^2] The area of the threat box laid out for `threats` threats (options.threats and
+/// options.density are not read): the bounding box of the start block and the target, grown by
+/// field_margin. Needs valid options (validate).
+double threatBoxArea(const GeneratorOptions& options, const Scenario& base, int threats);
+
+/// M: options.threats, or for options.density >= 0 the count the density gives (the rule above;
+/// std::invalid_argument naming --density when none does).
+int fieldThreats(const GeneratorOptions& options, const Scenario& base);
 
 /// The scenario for `options`, settings taken from `base` (its threats, target and UAVs are
 /// ignored). Deterministic: same options and base -> same scenario. Throws std::invalid_argument
@@ -159,7 +179,9 @@ Scenario defaultBase();
 std::string generatorHeader(const GeneratorOptions& options, const std::string& base_path,
                             const GeneratorInfo& info, const Scenario& scenario);
 
-/// gen-s<S>-n<N>-m<M>, with -p<P> appended when there are pop-ups
+/// gen-s<S>-n<N>-m<M>, with -p<P> appended when there are pop-ups; M is fieldThreats (from the density when there is one)
+std::string generatedName(const GeneratorOptions& options, const Scenario& base);
+/// The same with the built-in base
 std::string generatedName(const GeneratorOptions& options);
 
 } // namespace swarmnet::tools
