@@ -19,7 +19,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/paper2012_yaml.cpp.tmp
   "const char* const kPaper2012Yaml = R\"swarmnet_yaml(${SWARMNET_PAPER_YAML_TEXT})swarmnet_yaml\";\n}\n")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/paper2012_yaml.cpp.tmp ${CMAKE_CURRENT_BINARY_DIR}/paper2012_yaml.cpp COPYONLY)
 
-add_library(swarmnet_scenario_gen STATIC src/scenario_gen.cpp src/scenario_writer.cpp ${CMAKE_CURRENT_BINARY_DIR}/paper2012_yaml.cpp)
+add_library(swarmnet_scenario_gen STATIC src/scenario_gen.cpp src/scenario_moving.cpp src/scenario_writer.cpp ${CMAKE_CURRENT_BINARY_DIR}/paper2012_yaml.cpp)
 target_include_directories(swarmnet_scenario_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmnet_scenario_gen PUBLIC swarmnet_core swarmnet_planner_core PRIVATE swarmnet_offline yaml-cpp) # offline: --popups flies the field
 

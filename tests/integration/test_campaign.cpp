@@ -243,6 +243,8 @@ TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options wit
       {"--seed 1 --uavs 3 --density -1", "option '--density' must be a number of threats per hectare >= 0, got '-1'"},
       {"--seed 1 --uavs 3 --density x", "option '--density'"},
       {"--seed 1 --uavs 3 --density 50", "option '--density': 50 threats per hectare is denser than any field"},
+      {"--seed 1 --uavs 3 --threats 2 --moving 3", "option '--moving' must be 0..2 (the field's threats), got 3"},
+      {"--seed 1 --uavs 3 --threats 2 --moving -1", "option '--moving' must be a whole number"},
       {"--seed 1 --uavs 3 --threats 2 extra", "too many positional options"},
       {"--seed 1 --uavs 3 --threats 2 --colour red", "unrecognised option '--colour'"},
   };

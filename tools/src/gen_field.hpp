@@ -1,6 +1,7 @@
 #pragma once
-// The generator's shared pieces: its random numbers, the rounding of the values it writes and
-// the start block's layout. Internal to swarmnet_scenario_gen; the rules are scenario_gen.hpp's.
+// The generator's shared pieces: its random numbers, the rounding of the values it writes, the
+// start block's layout and the moving threats' placement (scenario_moving.cpp), used by the field
+// layout (scenario_gen.cpp). Internal to swarmnet_scenario_gen; the rules are scenario_gen.hpp's.
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/tools/scenario_gen.hpp"
 
@@ -49,5 +50,10 @@ struct Layout {
   Vec2 block_lo = Vec2::Zero(), block_hi = Vec2::Zero(), centroid = Vec2::Zero();
   double block_keepout = 0.0, target_keepout = 0.0, gap = 0.0;
 };
+
+/// Gives o.moving of the field's threats a move_threat event at t = 0 (s has no events yet),
+/// drawing from `rng` after the field's draws. The rule: scenario_gen.hpp's top comment.
+/// Throws GeneratorError when no threat is left to move.
+void placeMovers(const GeneratorOptions& o, Scenario& s, Random& rng, const Layout& a, GeneratorInfo& info);
 
 } // namespace swarmnet::tools::detail

@@ -61,6 +61,17 @@ std::pair<double, double> centroidAndFront(const Polyline& route, const std::vec
   return {s_c, front};
 }
 
+/// The route the swarm flies at time t in `flight`: the newest version it had by then.
+const std::vector<Vec2>& routeAt(const OfflineRun& flight, double t) {
+  const std::vector<Vec2>* w = &flight.report.routes.front().waypoints;
+  for (const auto& version : flight.report.routes) {
+    if (version.t <= t + 1e-9) {
+      w = &version.waypoints;
+    }
+  }
+  return *w;
+}
+
 /// Adds o.popups add_threat events to `s` (its field drawn and accepted, no events yet), drawing
 /// from `rng` after the field's draws. The rule: scenario_gen.hpp's top comment.
 void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap, GeneratorInfo& info) {
@@ -79,26 +90,31 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
   info.popup_free_time = total;
   info.popup_free_end = run.report.end_reason;
   info.popup_free_mission_time = run.report.mission_time_s;
-  info.popup_route = run.scene.route;
-  const Polyline route(run.scene.route);
+  info.popup_route = run.report.routes.front().waypoints;
   const double l = s.behavior.safety_margin;
   const double v = s.behavior.migration_speed;
   const double rt = s.world.target_radius;
 
   // The window ends at the last tick in [0.2 T, 0.6 T] of that flight that leaves room on the route
-  // for the smallest pop-up ahead of the swarm's front (s_c + f, from the UAVs' positions then) and
-  // clear of the target region, measured along the route. (The samples of one tick are
-  // consecutive: SimWorld::record.)
+  // it flies then (it is replanned when threats move) for the smallest pop-up ahead of the swarm's
+  // front (s_c + f, from the UAVs' positions then) and clear of the target region, measured along
+  // that route. (The samples of one tick are consecutive: SimWorld::record.)
   const auto& samples = run.samples;
   const double t_lo = 0.2 * total;
   double t_hi = 0.6 * total;
   double last_room = -1.0; // [s] < 0: no tick has room
+  const std::vector<Vec2>* version = nullptr;
+  Polyline route;
   for (std::size_t i = 0; i < samples.size();) {
     std::size_t j = i;
     while (j < samples.size() && samples[j].t == samples[i].t) {
       ++j;
     }
     if (samples[i].t >= t_lo - 1e-9 && samples[i].t <= t_hi + 1e-9) {
+      if (const auto* now = &routeAt(run, samples[i].t); now != version) {
+        version = now;
+        route = Polyline(*now);
+      }
       const auto [s_c, front] = centroidAndFront(route, samples, i, j);
       if (s_c + o.radius_min + l + kPopupLead * v + front <= route.length() - (o.radius_min + rt)) {
         last_room = samples[i].t;
@@ -122,6 +138,12 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
   // against the flight with the earlier ones (which replans around them): its UAVs at the tick and
   // the route the swarm flies then. The first is placed against the flight without pop-ups.
   auto id = static_cast<std::uint32_t>(s.threats.size());
+  std::vector<Vec2> velocities(s.threats.size(), Vec2::Zero()); // from the move_threat events at t = 0
+  for (const ThreatEvent& q : s.events) {
+    if (q.kind == ThreatEvent::Kind::Move) {
+      velocities[q.id - 1] = q.velocity;
+    }
+  }
   const double slot = (t_hi - t_lo) / static_cast<double>(p);
   OfflineRun flight = run;
   for (int n = 0; n < p; ++n) {
@@ -140,16 +162,6 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
       }
       return begin < fs.size();
     };
-    // The route the swarm flies at time t: the newest version the flight had by then.
-    auto routeAt = [&](double t) -> const std::vector<Vec2>& {
-      const std::vector<Vec2>* w = &flight.report.routes.front().waypoints;
-      for (const auto& v : flight.report.routes) {
-        if (v.t <= t + 1e-9) {
-          w = &v.waypoints;
-        }
-      }
-      return *w;
-    };
     const double a = t_lo + slot * n;
     const double b = n + 1 == p ? t_hi : t_lo + slot * (n + 1);
     const double earliest = info.popups.empty() ? a : std::max(a, info.popups.back().t + separation);
@@ -162,7 +174,7 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
         if (t < earliest - 1e-9 || !tickAt(t, begin, end)) {
           continue;
         }
-        const Polyline here(routeAt(fs[begin].t));
+        const Polyline here(routeAt(flight, fs[begin].t));
         const auto [s_c, front] = centroidAndFront(here, fs, begin, end);
         const double ahead = r + l + kPopupLead * v + front;
         if (s_c + ahead > here.length()) {
@@ -185,11 +197,14 @@ void placePopups(const GeneratorOptions& o, Scenario& s, Random& rng, double gap
         // Edge to edge to the other threats: gap (pass 0), no overlap (pass 1), anything (pass 2).
         const double keep = pass == 0 ? gap : 0.0;
         bool apart = true;
-        for (const Threat& other : s.threats) {
-          apart = apart && (th.center - other.center).norm() - r - other.radius >= keep;
+        for (std::size_t i = 0; i < s.threats.size(); ++i) {
+          const Threat& other = s.threats[i];
+          const Vec2 there = other.center + velocities[i] * t; // a mover where it is at t
+          apart = apart && (th.center - there).norm() - r - other.radius >= keep;
         }
         for (const ThreatEvent& q : s.events) {
-          apart = apart && (th.center - q.threat.center).norm() - r - q.threat.radius >= keep;
+          apart = apart && (q.kind != ThreatEvent::Kind::Add ||
+                            (th.center - q.threat.center).norm() - r - q.threat.radius >= keep);
         }
         if (!apart && pass < 2) {
           continue;
@@ -264,7 +279,14 @@ void validate(const GeneratorOptions& o, const Scenario& base) {
   if (!std::isfinite(o.density)) {
     throw std::invalid_argument("option '--density' must be a finite number of threats per hectare >= 0");
   }
-  fieldThreats(o, base); // the density's: invalid_argument naming --density when none
+  if (o.moving < 0) {
+    throw std::invalid_argument("option '--moving' must be 0..M (the field's threats), got " + std::to_string(o.moving));
+  }
+  const int m = fieldThreats(o, base); // the density's: invalid_argument naming --density when none
+  if (o.moving > m) {
+    throw std::invalid_argument("option '--moving' must be 0.." + std::to_string(m) + " (the field's threats), got " +
+                                std::to_string(o.moving));
+  }
 }
 
 namespace {
@@ -447,6 +469,11 @@ Scenario generateScenario(const GeneratorOptions& o, const Scenario& base, Gener
     const double duration = 3.0 * (kMaxDetour * info.distance + block_diag) / s.behavior.migration_speed + 30.0;
     s.world.duration = std::ceil(duration);
     validateScenario(s);
+    if (o.moving > 0) {
+      detail::placeMovers(o, s, rng, a, info);
+      s.warnings.clear();
+      validateScenario(s);
+    }
     if (o.popups > 0) {
       placePopups(o, s, rng, gap, info);
       s.warnings.clear(); // the final scenario's warnings: validated again, with the events
@@ -465,7 +492,8 @@ Scenario defaultBase() { return parseScenario(kPaper2012Yaml, "scenarios/paper20
 
 std::string generatedName(const GeneratorOptions& o, const Scenario& base) {
   return "gen-s" + std::to_string(o.seed) + "-n" + std::to_string(o.uavs) + "-m" + std::to_string(fieldThreats(o, base)) +
-         (o.popups > 0 ? "-p" + std::to_string(o.popups) : std::string());
+         (o.popups > 0 ? "-p" + std::to_string(o.popups) : std::string()) +
+         (o.moving > 0 ? "-k" + std::to_string(o.moving) : std::string());
 }
 
 std::string generatedName(const GeneratorOptions& o) { return generatedName(o, defaultBase()); }

@@ -1,6 +1,7 @@
 // swarm-scenario: writes a seeded, valid scenario YAML (tools/include/swarmnet/tools/scenario_gen.hpp
-// says how the field, its density and the pop-ups are laid out). Exit 0: written; 1: no
-// acceptable field (or no place for the pop-ups) found; 2: bad options.
+// says how the field, its density, the moving threats and the pop-ups are laid out). Exit 0:
+// written; 1: no acceptable field (or no place for the pop-ups or velocity for the movers) found;
+// 2: bad options.
 #include "swarmnet/cli.hpp"
 #include "swarmnet/params.hpp"
 #include "swarmnet/tools/scenario_gen.hpp"
@@ -18,7 +19,7 @@ namespace {
 
 const char* const kProgram = "swarm-scenario";
 const char* const kSynopsis =
-    "--seed S --uavs N (--threats M | --density RHO) [--popups P] [--out FILE] [--base FILE] [--spacing D] "
+    "--seed S --uavs N (--threats M | --density RHO) [--popups P] [--moving K] [--out FILE] [--base FILE] [--spacing D] "
     "[--clearance C]";
 
 /// Whole decimal number without sign, spaces or overflow; false otherwise.
@@ -62,8 +63,8 @@ int main(int argc, char** argv) {
   return swarmnet::cli::guarded(kProgram, [&] {
     namespace po = boost::program_options;
     namespace tools = swarmnet::tools;
-    std::string seed_text, uavs_text, threats_text, density_text, popups_text, spacing_text, clearance_text, out_path,
-        base_path;
+    std::string seed_text, uavs_text, threats_text, density_text, popups_text, moving_text, spacing_text, clearance_text,
+        out_path, base_path;
     po::options_description desc("swarm-scenario options");
     desc.add_options()
         ("help,h", "print this help and exit")
@@ -86,6 +87,12 @@ int main(int argc, char** argv) {
          ">= r + l + target_radius from the target and 2 (l + d/2) edge to edge from every other threat (then "
          "no overlap; then, if need be, only >= r + target_radius from the target). Exact rule: "
          "tools/include/swarmnet/tools/scenario_gen.hpp")
+        ("moving", po::value<std::string>(&moving_text)->default_value("0"),
+         "number of moving threats K, 0..M (0: none, the file as without the option): K of the field's threats, "
+         "drawn from the seed, get a move_threat event at t = 0, speed drawn in [s_hi / 4, s_hi], s_hi = min(4 m/s, "
+         "0.3 v) (1..4 m/s with the built-in base), heading in [0, 360) degrees, redrawn while the disc would come within r + l + d "
+         "of the start block in its first 10 s + block diagonal / v, or within r + l + target_radius of the target "
+         "during the mission. Exact rule: tools/include/swarmnet/tools/scenario_gen.hpp")
         ("out", po::value<std::string>(&out_path), "write the scenario to FILE (default: standard output)")
         ("base", po::value<std::string>(&base_path),
          "take clock, world dt/collision_radius/target_radius, planner and behavior from this scenario "
@@ -136,6 +143,10 @@ int main(int argc, char** argv) {
                  popups_text + "'");
     }
     opt.popups = static_cast<int>(v);
+    if (!parseUnsigned(moving_text, v) || v > static_cast<std::uint64_t>(tools::kMaxThreats)) {
+      return bad("option '--moving' must be a whole number 0..M (the field's threats), got '" + moving_text + "'");
+    }
+    opt.moving = static_cast<int>(v);
     if (!spacing_text.empty() && (!parseNumber(spacing_text, opt.spacing) || !(opt.spacing > 0.0))) {
       return bad("option '--spacing' must be a number of metres > 0, got '" + spacing_text + "'");
     }

@@ -110,7 +110,10 @@ std::string toYaml(const Scenario& s, const std::string& header) {
     }
   }
   if (!s.events.empty()) {
-    os << commented("events:", "t [s]; add_threat [x, y, radius] in m");
+    const bool moves = std::any_of(s.events.begin(), s.events.end(),
+                                   [](const ThreatEvent& e) { return e.kind == ThreatEvent::Kind::Move; });
+    os << commented("events:", std::string("t [s]; add_threat [x, y, radius] in m") +
+                                   (moves ? "; move_threat velocity in m/s" : ""));
     for (std::size_t i = 0; i < s.events.size(); ++i) {
       const ThreatEvent& e = s.events[i];
       std::string item = "  - {t: " + num(e.t) + ", " + toString(e.kind) + ": ";
@@ -167,6 +170,9 @@ std::string generatorHeader(const GeneratorOptions& o, const std::string& base_p
   if (o.popups > 0) {
     h << " --popups " << o.popups;
   }
+  if (o.moving > 0) {
+    h << " --moving " << o.moving;
+  }
   if (!base_path.empty()) {
     h << " --base " << base_path;
   }
@@ -198,6 +204,15 @@ std::string generatorHeader(const GeneratorOptions& o, const std::string& base_p
     h << "Density " << num(o.density) << " threats per hectare of the threat box (" << fixed(info.box_area / 1e4, 4)
       << " ha: block and target grown by " << num(o.field_margin) << " m): " << s.threats.size()
       << " = round(density x box).\n";
+  }
+  if (!info.movers.empty()) {
+    h << info.movers.size() << " moving (move_threat at t = 0):";
+    for (std::size_t i = 0; i < info.movers.size(); ++i) {
+      h << (i == 0 ? " T" : ", T") << info.movers[i].id << " " << fixed(info.movers[i].velocity.norm(), 2) << " m/s";
+    }
+    h << "; speeds " << fixed(info.speed_min, 2) << ".." << fixed(info.speed_max, 2) << " m/s, off the block by r + l + d for "
+      << fixed(info.block_time, 1) << " s\nand off the target by r + l + target_radius for the whole duration ("
+      << info.set_aside << " set aside).\n";
   }
   if (!info.popups.empty()) {
     int kept_gap = 0, no_overlap = 0, relaxed = 0;

@@ -39,8 +39,9 @@
 //    flight, no draws, the file byte for byte as without the option): P `add_threat` events
 //    (`events:`, threat ids M+1..M+P in time order) whose threats appear on the route ahead of the
 //    swarm, so that a swarm that does not replan flies into them. The scenario above is flown once
-//    without them by flyOffline() (tools/offline.hpp: lock-step; R = the route it flies, the one
-//    swarm-planner plans for the scenario, as a polyline); T = the earliest arrival_time_s of
+//    without them by flyOffline() (tools/offline.hpp: lock-step; R = R(t) the route it flies at t,
+//    as a polyline: the one swarm-planner plans for the scenario, or with moving threats its
+//    newest replanned version by t); T = the earliest arrival_time_s of
 //    that flight (the swarm's front at the target; its mission_time_s when no UAV arrives). For
 //    each of its ticks in [0.2 T, 0.6 T]: c = the centroid of the UAVs flying then, s_c = the arc
 //    length along R of the point of R nearest c, and the swarm's front f = max over those UAVs of
@@ -70,6 +71,27 @@
 //    r + target_radius (the disc stays off the arrival region); PopupInfo::pass says which
 //    (0, 1, 2). None accepted: GeneratorError. So each pop-up is in the way of the swarm as it
 //    flies then (with the earlier pop-ups, replanned around); world.duration is not changed.
+//  - Moving threats (--moving K, 0..M; default 0, and then nothing below happens: no draws, the
+//    file byte for byte as without the option): K of the field's threats get a `move_threat`
+//    event at t = 0 (before any pop-up, in increasing id), drawn from the same random stream right
+//    after the field's draws (before the pop-ups'). Speeds in [s_lo, s_hi], s_hi = min(kMoveSpeedMax
+//    = 4 m/s, kMoveSpeedFraction = 0.3 x v), s_lo = s_hi / 4 (1..4 m/s with the paper's v = 15 m/s).
+//    Mover by mover: a threat index uniform among the threats not yet chosen nor set aside, then up
+//    to kMoveDraws draws of speed s uniform in [s_lo, s_hi] and heading uniform in [0, 2 pi), the
+//    velocity (s cos, s sin) rounded to 0.01 m/s a component; a draw is refused when
+//      * the rounded velocity's norm is outside [s_lo, s_hi] (so the file's speeds are within it),
+//      * in t in [0, tau_b] the disc's centre comes closer than r + l + d to the start block's
+//        rectangle (the field's block keep-out, kept while the swarm leaves the block):
+//        tau_b = kMoveBlockTime (10 s, the start) + block diagonal / v (the rear's flight across it),
+//      * in t in [0, world.duration] its centre comes closer than r + l + target_radius to the
+//        target (the field's target keep-out: the arrival region stays free the whole mission).
+//    None of kMoveDraws accepted: that threat is set aside and another drawn; none left:
+//    GeneratorError. A mover keeps its velocity for the whole flight (it leaves the box in the
+//    end); it may cross the route and other threats: the world's threat picture and the
+//    planner's replanning on motion (planner.replan_motion) are what the swarm has. The field is
+//    not flown to accept the movers (a campaign of them judges the swarm, not the generator's
+//    choice). With --popups the reference flights include the movers, and a pop-up's gap to a
+//    moving threat is measured to where that threat is at the pop-up's t.
 // Random numbers: std::mt19937_64(seed), u = (x >> 11) * 2^-53 (the same on every platform).
 #include "swarmnet/scenario.hpp"
 
@@ -86,6 +108,7 @@ struct GeneratorOptions {
   int threats = 10;          ///< M, 0..kMaxThreats
   int popups = 0;            ///< P, 0..kMaxPopups: add_threat events on the route ahead of the swarm
   double density = -1.0;     ///< [threats per hectare of the threat box] >= 0: M derived from it (threats ignored)
+  int moving = 0;            ///< K, 0..M: threats given a move_threat event at t = 0
   double spacing = 0.0;      ///< [m] start grid spacing; <= 0: the base's behavior.d
   double clearance = -1.0;   ///< [m] route.min_clearance required; < 0: the base's planner.clearance
   double radius_min = 8.0;   ///< [m] threat radii
@@ -108,6 +131,21 @@ inline constexpr double kPopupClear = 1.0;
 inline constexpr double kPopupSeparation = 3.0;
 /// Draws per pop-up and pass (gap, no overlap, relaxed) before the next pass or giving up.
 inline constexpr int kPopupDraws = 2000;
+
+/// [m/s] the movers' top speed (--moving), and as a fraction of the migration speed v (the lower wins).
+inline constexpr double kMoveSpeedMax = 4.0;
+inline constexpr double kMoveSpeedFraction = 0.3;
+/// [s] a mover keeps off the start block for this long plus the block diagonal / v.
+inline constexpr double kMoveBlockTime = 10.0;
+/// Velocity draws per moving threat before it is set aside.
+inline constexpr int kMoveDraws = 1000;
+
+/// One moving threat as drawn (for the header and the tests).
+struct MoverInfo {
+  std::uint32_t id = 0;        ///< the threat's id (1..M)
+  Vec2 velocity = Vec2::Zero(); ///< [m/s] as written
+  int draws = 0;               ///< velocity draws it took (1: the first)
+};
 
 /// One pop-up as placed (for the header and the tests).
 struct PopupInfo {
@@ -134,11 +172,15 @@ struct GeneratorInfo {
   double popup_free_time = 0.0;  ///< [s] T: the first arrival in the flight without pop-ups (0: not flown)
   double popup_free_mission_time = 0.0; ///< [s] that flight's mission_time_s
   std::string popup_free_end;    ///< its end_reason ("all arrived", ...)
-  std::vector<Vec2> popup_route; ///< [m] R: the route that flight flew
+  std::vector<Vec2> popup_route; ///< [m] R(0): the route that flight planned first
   double popup_window_end = 0.0; ///< [s] t_hi: the pop-ups appear in [0.2 T, t_hi]
   double popup_separation = 0.0; ///< [s] the least spacing of their times
   std::vector<PopupInfo> popups; ///< in time order (as the events)
   double box_area = 0.0;         ///< [m^2] the threat box's area
+  double speed_min = 0.0, speed_max = 0.0; ///< [m/s] s_lo, s_hi of the movers (0: none)
+  double block_time = 0.0;       ///< [s] tau_b: the movers keep off the block this long
+  int set_aside = 0;             ///< threats set aside: no velocity of kMoveDraws kept them clear
+  std::vector<MoverInfo> movers; ///< in increasing id (as the events)
 };
 
 /// Thrown when no acceptable field was found within max_fields draws.
@@ -179,7 +221,8 @@ Scenario defaultBase();
 std::string generatorHeader(const GeneratorOptions& options, const std::string& base_path,
                             const GeneratorInfo& info, const Scenario& scenario);
 
-/// gen-s<S>-n<N>-m<M>, with -p<P> appended when there are pop-ups; M is fieldThreats (from the density when there is one)
+/// gen-s<S>-n<N>-m<M>, with -p<P> appended when there are pop-ups and -k<K> when threats move;
+/// M is fieldThreats (from the density when there is one)
 std::string generatedName(const GeneratorOptions& options, const Scenario& base);
 /// The same with the built-in base
 std::string generatedName(const GeneratorOptions& options);
