@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -200,6 +201,63 @@ TEST_CASE("campaign.sh --safety off: the same generated fields, the filter off i
   CHECK_THAT(bad.output, Contains("--safety must be on or off"));
 }
 
+TEST_CASE("campaign.sh --jobs 2: the folders and campaign.json of --jobs 1, with --density and --moving", "[campaign]") {
+  // Generated with a density and two moving threats, flown one at a time and two at a time.
+  const std::string one = freshDir("campaign-jobs1");
+  const std::string two = freshDir("campaign-jobs2");
+  const std::string args = " --seeds 1..3 --uavs 5,10 --density 1 --moving 2 --engine sim --no-build --build-dir '" SWARMNET_BUILD_DIR "'";
+  const auto r1 = run("timeout -k 10 600 scripts/campaign.sh" + args + " --out '" + one + "'");
+  const auto r2 = run("timeout -k 10 600 scripts/campaign.sh" + args + " --jobs 2 --out '" + two + "'");
+  INFO(r1.output << "\n" << r2.output);
+  CHECK(r1.exit_code == r2.exit_code);
+  CHECK_THAT(r2.output, Contains("density 1 threats/ha, 2 moving"));
+  CHECK_THAT(r2.output, Contains("2 at once"));
+  const json c1 = readJson(one + "/campaign.json");
+  const json c2 = readJson(two + "/campaign.json");
+  REQUIRE(c1["runs"].size() == 6);
+  REQUIRE(c2["runs"].size() == 6);
+  CHECK(c1["totals"] == c2["totals"]);
+  const std::vector<std::pair<int, int>> order = {{5, 1}, {5, 2}, {5, 3}, {10, 1}, {10, 2}, {10, 3}};
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const auto [n, seed] = order[i];
+    json a = c1["runs"][i], b = c2["runs"][i];
+    INFO("entry " << i << ": " << a.dump() << "\n" << b.dump());
+    const std::string folder = "/n" + std::to_string(n) + "-s" + std::to_string(seed);
+    CHECK(a["run"] == one + folder);
+    CHECK(b["run"] == two + folder);
+    CHECK(a["uavs"] == n);
+    CHECK(a["seed"] == seed);
+    // The generated field's M, and two move_threat events in each scenario.
+    const auto s = swarmnet::loadScenarioFile(two + folder + "/scenario.yaml");
+    CHECK(b["threats"] == static_cast<int>(s.threats.size()));
+    CHECK(std::count_if(s.events.begin(), s.events.end(), [](const swarmnet::ThreatEvent& e) {
+            return e.kind == swarmnet::ThreatEvent::Kind::Move;
+          }) == 2);
+    const json meta = readJson(two + folder + "/campaign-run.json");
+    CHECK(meta["density"] == 1);
+    CHECK(meta["moving"] == 2);
+    // The same flight: the same scenario bytes and trajectories; the entries equal but for the
+    // folder and the wall-clock time.
+    CHECK(readFile(one + folder + "/scenario.yaml") == readFile(two + folder + "/scenario.yaml"));
+    CHECK(readFile(one + folder + "/trajectories.csv") == readFile(two + folder + "/trajectories.csv"));
+    for (json* e : {&a, &b}) {
+      e->erase("run");
+      e->erase("wall_time_s");
+    }
+    CHECK(a == b);
+  }
+  // The same files in every folder.
+  const auto listing = [](const std::string& dir) {
+    std::vector<std::string> names;
+    for (const auto& f : std::filesystem::recursive_directory_iterator(dir)) {
+      names.push_back(std::filesystem::relative(f.path(), dir).string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  CHECK(listing(one) == listing(two));
+}
+
 TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options with exit 2", "[campaign]") {
   const std::string script = "scripts/campaign.sh ";
   const std::vector<std::pair<std::string, std::string>> bad_script = {
@@ -217,6 +275,14 @@ TEST_CASE("campaign.sh, swarm-scenario and swarm-campaign reject bad options wit
       {"--seeds 1 --uavs 3 --bogus", "unknown option '--bogus'"},
       {"--seeds 1 --uavs 3 stray", "unexpected argument 'stray'"},
       {"--seeds", "--seeds needs"},
+      {"--seeds 1 --uavs 3 --threats 5 --density 1", "--threats and --density exclude each other"},
+      {"--seeds 1 --uavs 3 --density 1..2", "--density must be a number of threats per hectare"},
+      {"--seeds 1 --uavs 3 --density 01", "--density must be a number of threats per hectare"},
+      {"--seeds 1 --uavs 3 --moving x", "--moving must be a whole number"},
+      {"--seeds 1 --uavs 3 --threats 4 --moving 5", "--moving 5: more moving threats than --threats 4"},
+      {"--seeds 1 --uavs 3 --engine sim --jobs 0", "--jobs must be a whole number 1..64, got '0'"},
+      {"--seeds 1 --uavs 3 --engine sim --jobs 65", "--jobs must be a whole number 1..64"},
+      {"--seeds 1 --uavs 3 --jobs 2", "--jobs 2 needs --engine sim"},
   };
   for (const auto& [args, message] : bad_script) {
     const auto r = run(script + args + " --no-build --build-dir '" SWARMNET_BUILD_DIR "'");
