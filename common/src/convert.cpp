@@ -355,13 +355,17 @@ bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count
     *why = "acceleration demand of UAV " + std::to_string(c.id) + " far beyond the limit";
     return false;
   }
+  return checkSafetyNote(c.id, c.safety_change, c.safety_relaxed, max_accel, why);
+}
+
+bool checkSafetyNote(std::uint32_t id, double change, std::uint8_t relaxed, double max_accel, std::string* why) {
   // The filter's change: |filtered - desired| <= |filtered| + |desired|, each within max_accel.
-  if (!std::isfinite(c.safety_change) || c.safety_change < 0.0 || c.safety_change > 2.0 * max_accel * (1.0 + 1e-9)) {
-    *why = "safety change of UAV " + std::to_string(c.id) + " not in [0, 2 max_accel]";
+  if (!std::isfinite(change) || change < 0.0 || change > 2.0 * max_accel * (1.0 + 1e-9)) {
+    *why = "safety change of UAV " + std::to_string(id) + " not in [0, 2 max_accel]";
     return false;
   }
-  if (c.safety_relaxed > SafetyNote::kThreats) {
-    *why = "safety relaxation code " + std::to_string(static_cast<int>(c.safety_relaxed)) + " of UAV " + std::to_string(c.id) +
+  if (relaxed > SafetyNote::kThreats) {
+    *why = "safety relaxation code " + std::to_string(static_cast<int>(relaxed)) + " of UAV " + std::to_string(id) +
            " unknown (0, 1 or 2)";
     return false;
   }

@@ -56,6 +56,7 @@ SimWorld::SimWorld(const Scenario& scenario)
       bodies_(scenario.uavs.size()),
       commands_(scenario.uavs.size(), Vec2::Zero()),
       safety_tally_(scenario.uavs.size()),
+      applied_safety_(scenario.uavs.size()),
       status_(scenario.uavs.size(), UavStatus::Waiting),
       arrival_time_(scenario.uavs.size(), -1.0),
       lost_time_(scenario.uavs.size(), -1.0),
@@ -236,7 +237,7 @@ void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpa
       continue;
     }
     const auto& b = bodies_[id - 1];
-    samples_.push_back(TrajectorySample{time(), id, b.position, b.velocity});
+    samples_.push_back(TrajectorySample{time(), id, b.position, b.velocity, applied_safety_[id - 1]});
     pos.push_back(b.position);
     vel.push_back(b.velocity);
   }
@@ -316,6 +317,7 @@ std::vector<Hazard> SimWorld::step() {
   }
   const std::vector<ThreatSpan> threats = threatSpans(dt); // the threats over this step
   intervening_ = 0;
+  applied_safety_.assign(applied_safety_.size(), SafetyNote{});
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     auto& b = bodies_[id - 1];
     Vec2 demand = commands_[id - 1];
@@ -325,6 +327,7 @@ std::vector<Hazard> SimWorld::step() {
       continue;
     } else if (safety_tally_.count(id)) {
       ++intervening_;
+      applied_safety_[id - 1] = safety_tally_.held(id);
     }
     const Body next = world::step(b, demand, dt, limits_);
     path_length_[id - 1] += (next.position - b.position).norm();

@@ -152,6 +152,9 @@ void WorldOut::status(const SimWorld& sim, swarmnet_msg_RunPhase phase, bool suc
 void WorldOut::state(const SimWorld& sim, std::uint32_t id, Versions v, const std::vector<std::uint32_t>* reach) {
   swarmnet_msg_WorldUavState s{};
   fillFix(s, sim, id, run_id_, v);
+  const SafetyNote& note = sim.appliedSafety(id);
+  s.safety_change = note.change;
+  s.safety_relaxed = note.relaxed;
   if (reach != nullptr) {
     s.reach_ids = {static_cast<uint32_t>(reach->size()), static_cast<uint32_t>(reach->size()),
                    const_cast<std::uint32_t*>(reach->data()), false};

@@ -42,7 +42,8 @@ class WorldOut {
   void status(const SimWorld& sim, swarmnet_msg_RunPhase phase, bool success);
   /// The world's state of UAV id (also of a lost one: its status then says so, and the
   /// transient-local history an agent that joins later receives is not mistaken for a live tick);
-  /// `reach`: its reach list (comms direct), or nullptr.
+  /// `reach`: its reach list (comms direct), or nullptr. With it, what the safety filter did to the
+  /// command applied to reach it (SimWorld::appliedSafety), for monitors.
   void state(const SimWorld& sim, std::uint32_t id, Versions v, const std::vector<std::uint32_t>* reach);
   /// Comms radio: UAV id's frame of this tick (its fix and what it heard) into the writer of
   /// agent process `process` (sent at its flushFrames()).

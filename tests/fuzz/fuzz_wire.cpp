@@ -146,10 +146,16 @@ void fuzzCommand(FuzzedDataProvider& in, std::uint32_t n, double max_accel) {
   c.tick = in.ConsumeIntegral<std::uint64_t>();
   c.ax = anyDouble(in);
   c.ay = anyDouble(in);
+  c.safety_change = anyDouble(in);
+  c.safety_relaxed = in.ConsumeIntegral<std::uint8_t>();
   std::string why;
   if (swarmnet::checkCommand(c, n, max_accel, &why)) {
     expect(c.id >= 1 && c.id <= n && finite(c.ax) && finite(c.ay), "command accepted with a bad id or a non-finite demand");
     expect(std::hypot(c.ax, c.ay) <= 2.0 * max_accel, "command accepted beyond twice the acceleration limit");
+    // The safety note, as the world hands it on to the view (checkSafetyNote).
+    expect(finite(c.safety_change) && c.safety_change >= 0.0 && c.safety_change <= 2.0 * max_accel * (1.0 + 1e-9),
+           "command accepted with a safety change outside [0, 2 max_accel]");
+    expect(c.safety_relaxed <= 2, "command accepted with an unknown safety relaxation code");
   } else {
     expect(!why.empty(), "command refused without a reason");
   }

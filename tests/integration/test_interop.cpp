@@ -50,22 +50,23 @@ std::map<std::string, std::vector<Json>> readLines(const std::string& path) {
 }
 
 struct Row {
-  double x, y, vx, vy;
+  double x, y, vx, vy, safety_change;
+  int safety_relaxed;
 };
-/// trajectories.csv (t,id,x,y,vx,vy) by (id, tick), tick = t / dt rounded.
+/// trajectories.csv (t,id,x,y,vx,vy,safety_change,safety_relaxed) by (id, tick), tick = t / dt rounded.
 std::map<std::pair<unsigned, long long>, Row> readTrajectories(const std::string& path, double dt) {
   std::map<std::pair<unsigned, long long>, Row> rows;
   std::istringstream in(readFile(path));
   std::string line;
   std::getline(in, line);
-  REQUIRE(line == "t,id,x,y,vx,vy");
+  REQUIRE(line == "t,id,x,y,vx,vy,safety_change,safety_relaxed");
   while (std::getline(in, line)) {
     double t = 0;
     unsigned id = 0;
     Row r{};
     char c = 0;
     std::istringstream ls(line);
-    ls >> t >> c >> id >> c >> r.x >> c >> r.y >> c >> r.vx >> c >> r.vy;
+    ls >> t >> c >> id >> c >> r.x >> c >> r.y >> c >> r.vx >> c >> r.vy >> c >> r.safety_change >> c >> r.safety_relaxed;
     REQUIRE(ls);
     rows[{id, std::llround(t / dt)}] = r;
   }
@@ -97,6 +98,10 @@ std::map<unsigned, std::size_t> checkStates(const std::vector<Json>& states,
     CHECK(std::abs(s.at("y").get<double>() - it->second.y) <= kTol);
     CHECK(std::abs(s.at("vx").get<double>() - it->second.vx) <= kTol);
     CHECK(std::abs(s.at("vy").get<double>() - it->second.vy) <= kTol);
+    if (s.contains("safety_change")) { // the world's state: the filter's note of the command applied, as recorded
+      CHECK(s.at("safety_change").get<double>() == it->second.safety_change);
+      CHECK(s.at("safety_relaxed").get<int>() == it->second.safety_relaxed);
+    }
     ++checked[id];
   }
   return checked;
@@ -240,6 +245,9 @@ TEST_CASE("a Fast DDS reader decodes the mission, the route, every UAV's state a
   // (reliable, partition swarmnet.world), each at the position trajectories.csv has for its tick.
   const std::size_t ticks = static_cast<std::size_t>(std::llround(report.at("mission_time_s").get<double>() / dt));
   REQUIRE(ticks > 100);
+  // The world's states carry the safety filter's note of the command applied (the paper's: none).
+  CHECK(got.at("world_state").front().contains("safety_change"));
+  CHECK(got.at("world_state").front().contains("safety_relaxed"));
   for (const char* topic : {"uav_state", "world_state"}) {
     INFO(topic);
     const auto checked = checkStates(got.at(topic), traj, run_id, dt, std::string(topic) == "uav_state");

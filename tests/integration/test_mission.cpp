@@ -91,7 +91,7 @@ TEST_CASE("paper scenario in lock-step: all arrive, no threat entry, no collisio
   CHECK(report["mission_time_s"].get<double>() <= 18.0);
   // Every UAV's trajectory is in the CSV, one row per UAV per tick.
   const auto csv = readFile(out + "/trajectories.csv");
-  CHECK(csv.rfind("t,id,x,y,vx,vy\n", 0) == 0);
+  CHECK(csv.rfind("t,id,x,y,vx,vy,safety_change,safety_relaxed\n", 0) == 0);
   const double dt = 0.05;
   const auto ticks = static_cast<std::size_t>(std::lround(report["mission_time_s"].get<double>() / dt)) + 1;
   CHECK(csvRows(csv) == 10 * ticks);
@@ -223,20 +223,30 @@ TEST_CASE("the in-process flight (swarm-sim) is the processes' lock-step flight,
   const auto gen = run(SWARMNET_BUILD_DIR "/bin/swarm-scenario --seed 7 --uavs 30 --threats 10 --out " + generated);
   INFO(gen.output);
   REQUIRE(gen.exit_code == 0);
-  for (const std::string& scenario : {std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper, generated}) {
+  // tests/unit/test_safe_flight.cpp's head-on pair: the safety filter changes both commands on most
+  // ticks (neither arrives: exit 1), so its note crosses the wire (command, world state) on each.
+  const auto head_on = dir + "/head-on.yaml";
+  std::ofstream(head_on) << "world: {dt: 0.05, duration: 12, collision_radius: 1, target_radius: 0.5}\n"
+                            "threats: []\ntarget: [50, 0.5]\nuavs:\n  - [0, 0]\n  - [100, 0]\n"
+                            "behavior: {avoid_horizon: 0, weights: {neighbour: 0, separation: 0}}\n";
+  for (const auto& [scenario, exit_code] : std::vector<std::pair<std::string, int>>{
+           {std::string(SWARMNET_SOURCE_DIR) + "/" + kPaper, 0}, {generated, 0}, {head_on, 1}}) {
     INFO(scenario);
     const auto dds = dir + "/dds";
     const auto sim = dir + "/sim";
     const auto rd = runSwarm(scenario, dds, domain.id());
     INFO(rd.output);
-    REQUIRE(rd.exit_code == 0);
+    REQUIRE(rd.exit_code == exit_code);
     const auto rs = run(SWARMNET_BUILD_DIR "/bin/swarm-sim --scenario " + scenario + " --out " + sim);
     INFO(rs.output);
-    REQUIRE(rs.exit_code == 0);
+    REQUIRE(rs.exit_code == exit_code);
     const auto a = readFile(dds + "/trajectories.csv");
     const auto b = readFile(sim + "/trajectories.csv");
     CHECK(csvRows(a) > 100);
     CHECK(a == b);
+    if (scenario == head_on) {
+      CHECK(readJson(dds + "/report.json")["safety_filter"]["ticks_changed"].get<int>() > 100);
+    }
     const auto ja = readJson(dds + "/report.json");
     const auto jb = readJson(sim + "/report.json");
     for (const char* key : {"arrived_count", "mission_time_s", "threat_entries_total", "collisions", "min_separation",

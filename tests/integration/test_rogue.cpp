@@ -441,7 +441,7 @@ TEST_CASE("rogue samples on the wire are dropped, counted and warned about at a 
     std::ifstream csv(out + "/trajectories.csv");
     std::string line;
     REQUIRE(std::getline(csv, line));
-    CHECK(line == "t,id,x,y,vx,vy");
+    CHECK(line == "t,id,x,y,vx,vy,safety_change,safety_relaxed");
     std::map<int, std::pair<double, double>> last;
     std::size_t rows = 0, bad = 0, jumps = 0;
     double max_abs = 0.0, max_speed = 0.0;
@@ -452,7 +452,7 @@ TEST_CASE("rogue samples on the wire are dropped, counted and warned about at a 
       for (std::string cell; std::getline(in, cell, ',');) {
         v.push_back(std::strtod(cell.c_str(), nullptr));
       }
-      if (v.size() != 6 || !std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); })) {
+      if (v.size() != 8 || !std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); })) {
         ++bad;
         continue;
       }

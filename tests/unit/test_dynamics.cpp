@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -517,6 +518,60 @@ TEST_CASE("SimWorld: arrival latches, lost UAVs stop, the run finishes", "[dynam
   }
   CHECK(r.uavs[0].arrival_time_s == Approx(t).margin(1e-9));
   CHECK(r.uavs[0].path_length == Approx(w.body(1).position.x()));
+}
+
+TEST_CASE("SimWorld: per UAV and tick, what the safety filter did to the command applied to reach it", "[dynamics][safety]") {
+  Scenario s;
+  s.world.dt = 0.1;
+  s.world.duration = 10.0;
+  s.target = Vec2(100, 0);
+  s.uavs = {Vec2(0, 0), Vec2(0, 5), Vec2(0, -5)};
+  SimWorld w(s);
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    w.activate(id);
+  }
+  const auto notesAt = [&](double t) { // id -> note of the samples at time t
+    std::map<std::uint32_t, SafetyNote> out;
+    for (const TrajectorySample& smp : w.samples()) {
+      if (smp.t == t) {
+        out[smp.id] = smp.safety;
+      }
+    }
+    return out;
+  };
+  // Tick 0 is the start: no command applied yet, whatever is held.
+  w.setCommand(1, Vec2(1, 0), SafetyNote{0.75, SafetyNote::kNone});
+  w.setCommand(2, Vec2(1, 0));
+  w.setCommand(3, Vec2(1, 0), SafetyNote{0.0, SafetyNote::kThreats});
+  CHECK_FALSE(w.appliedSafety(1).changed());
+  w.step();
+  REQUIRE(notesAt(0.0).size() == 3);
+  for (const auto& [id, n] : notesAt(0.0)) {
+    CHECK_FALSE(n.changed());
+  }
+  // The step to tick 1 applied UAV 1's changed command, UAV 2's own, UAV 3's relaxed one.
+  CHECK(w.appliedSafety(1).change == 0.75);
+  CHECK(w.appliedSafety(1).relaxed == SafetyNote::kNone);
+  CHECK_FALSE(w.appliedSafety(2).changed());
+  CHECK(w.appliedSafety(3).relaxed == SafetyNote::kThreats);
+  auto at1 = notesAt(w.time());
+  CHECK(at1[1].change == 0.75);
+  CHECK_FALSE(at1[2].changed());
+  CHECK(at1[3].relaxed == SafetyNote::kThreats);
+  CHECK(w.latestSample()->intervening == 2);
+  // A command held (no new one: realtime) is applied, and marked, again; a new plain one clears it.
+  w.setCommand(3, Vec2(0, 1));
+  w.step();
+  CHECK(w.appliedSafety(1).change == 0.75);
+  CHECK_FALSE(w.appliedSafety(3).changed());
+  CHECK(w.latestSample()->intervening == 1);
+  // A lost UAV flies no command of its agent (it brakes to a hover): no mark, and no sample.
+  w.markLost(1);
+  w.step();
+  CHECK_FALSE(w.appliedSafety(1).changed());
+  CHECK(notesAt(w.time()).count(1) == 0);
+  CHECK(w.latestSample()->intervening == 0);
+  CHECK(w.report().safety_filter.ticks_changed == 3); // as the marks: U1 twice, U3 once
 }
 
 TEST_CASE("SimWorld: the timeline has one sample per recorded tick, as computeMetrics of that tick", "[dynamics][timeline]") {

@@ -19,6 +19,7 @@
 
 using swarmnet::Threat;
 using swarmnet::Vec2;
+using swarmnet::SafetyNote;
 using namespace swarmnet::world;
 using nlohmann::json;
 
@@ -100,7 +101,7 @@ std::vector<TrajectorySample> syntheticRun(const SceneGeometry& scene, std::size
       const Vec2 blend = scene.starts[i] * std::max(0.0, 1.0 - t / 3.0) +
                          (route.pointAt(s) + offset) * std::min(1.0, t / 3.0);
       const Vec2 next = route.pointAt(s + 15.0 * dt) + offset;
-      out.push_back({t, static_cast<std::uint32_t>(i + 1), blend, (next - blend) / dt});
+      out.push_back({t, static_cast<std::uint32_t>(i + 1), blend, (next - blend) / dt, {}});
     }
   }
   return out;
@@ -559,10 +560,10 @@ TEST_CASE("reportJson writes the route versions and the replans", "[report]") {
 
 TEST_CASE("trajectory CSV round trip is exact and byte-identical", "[report]") {
   const std::vector<TrajectorySample> samples = {
-      {0.0, 1, Vec2(0.1, -0.2), Vec2(1.0 / 3.0, 2.0 / 3.0)},
-      {0.05, 2, Vec2(-93.0, -80.0), Vec2(1e-300, -1e300)},
-      {0.1 + 0.2, 10, Vec2(123456.789012345678, -5e-324), Vec2(-0.0, 15.000000000000002)},
-      {14.6, 4294967295u, Vec2(3.14159265358979311600, 2.71828182845904509080), Vec2(0, 0)}};
+      {0.0, 1, Vec2(0.1, -0.2), Vec2(1.0 / 3.0, 2.0 / 3.0), {}},
+      {0.05, 2, Vec2(-93.0, -80.0), Vec2(1e-300, -1e300), {0.1 + 0.2, SafetyNote::kNone}},
+      {0.1 + 0.2, 10, Vec2(123456.789012345678, -5e-324), Vec2(-0.0, 15.000000000000002), {1.0 / 3.0, SafetyNote::kNeighbours}},
+      {14.6, 4294967295u, Vec2(3.14159265358979311600, 2.71828182845904509080), Vec2(0, 0), {16.0, SafetyNote::kThreats}}};
   std::ostringstream a, b;
   writeTrajectoriesCsv(a, samples);
   writeTrajectoriesCsv(b, samples);
@@ -571,7 +572,7 @@ TEST_CASE("trajectory CSV round trip is exact and byte-identical", "[report]") {
   std::istringstream in(a.str());
   std::string line;
   REQUIRE(std::getline(in, line));
-  CHECK(line == "t,id,x,y,vx,vy");
+  CHECK(line == "t,id,x,y,vx,vy,safety_change,safety_relaxed");
   std::size_t row = 0;
   while (std::getline(in, line)) {
     REQUIRE(row < samples.size());
@@ -580,7 +581,7 @@ TEST_CASE("trajectory CSV round trip is exact and byte-identical", "[report]") {
     for (std::string cell; std::getline(ls, cell, ',');) {
       f.push_back(cell);
     }
-    REQUIRE(f.size() == 6);
+    REQUIRE(f.size() == 8);
     const TrajectorySample& s = samples[row];
     CHECK(std::strtod(f[0].c_str(), nullptr) == s.t);
     CHECK(std::strtoul(f[1].c_str(), nullptr, 10) == s.id);
@@ -588,6 +589,8 @@ TEST_CASE("trajectory CSV round trip is exact and byte-identical", "[report]") {
     CHECK(std::strtod(f[3].c_str(), nullptr) == s.position.y());
     CHECK(std::strtod(f[4].c_str(), nullptr) == s.velocity.x());
     CHECK(std::strtod(f[5].c_str(), nullptr) == s.velocity.y());
+    CHECK(std::strtod(f[6].c_str(), nullptr) == s.safety.change);
+    CHECK(f[7] == std::to_string(static_cast<int>(s.safety.relaxed)));
     ++row;
   }
   CHECK(row == samples.size());
@@ -597,20 +600,22 @@ TEST_CASE("trajectory CSV round trip is exact and byte-identical", "[report]") {
     std::snprintf(buf, sizeof buf, "%.17g", v);
     return std::string(buf);
   };
-  std::string expected = "t,id,x,y,vx,vy\n";
+  std::string expected = "t,id,x,y,vx,vy,safety_change,safety_relaxed\n";
   for (const auto& s : samples) {
-    expected += g(s.t) + "," + std::to_string(s.id) + "," + g(s.position.x()) + "," +
-                g(s.position.y()) + "," + g(s.velocity.x()) + "," + g(s.velocity.y()) + "\n";
+    expected += g(s.t) + "," + std::to_string(s.id) + "," + g(s.position.x()) + "," + g(s.position.y()) + "," +
+                g(s.velocity.x()) + "," + g(s.velocity.y()) + "," + g(s.safety.change) + "," +
+                std::to_string(static_cast<int>(s.safety.relaxed)) + "\n";
   }
   CHECK(a.str() == expected);
   CHECK(a.str().find("\n0,1,0.10000000000000001,-0.20000000000000001,") != std::string::npos);
+  CHECK(a.str().find(",0.66666666666666663,0,0\n") != std::string::npos); // an unchanged command: 0,0
 }
 
 TEST_CASE("trajectory CSV leaves non-finite numbers empty", "[report]") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::ostringstream out;
-  writeTrajectoriesCsv(out, {{1.0, 3, Vec2(nan, 2.0), Vec2(std::numeric_limits<double>::infinity(), 0.0)}});
-  CHECK(out.str() == "t,id,x,y,vx,vy\n1,3,,2,,0\n");
+  writeTrajectoriesCsv(out, {{1.0, 3, Vec2(nan, 2.0), Vec2(std::numeric_limits<double>::infinity(), 0.0), {}}});
+  CHECK(out.str() == "t,id,x,y,vx,vy,safety_change,safety_relaxed\n1,3,,2,,0,0,0\n");
 }
 
 TEST_CASE("trajectory SVG is well formed and draws every threat and UAV", "[report]") {
@@ -1070,9 +1075,9 @@ TEST_CASE("report.json's reader: a missing key is its default, a key of the wron
 
 TEST_CASE("trajectory CSV read back: the samples written, empty fields NaN, bad rows named", "[report]") {
   const std::vector<TrajectorySample> samples = {
-      {0.0, 1, Vec2(0.1, -0.2), Vec2(1.0 / 3.0, 2.0 / 3.0)},
-      {0.1 + 0.2, 10, Vec2(123456.789012345678, -5e-324), Vec2(-0.0, 15.000000000000002)},
-      {14.6, 4294967295u, Vec2(1e-300, -1e300), Vec2(0, 0)}};
+      {0.0, 1, Vec2(0.1, -0.2), Vec2(1.0 / 3.0, 2.0 / 3.0), {}},
+      {0.1 + 0.2, 10, Vec2(123456.789012345678, -5e-324), Vec2(-0.0, 15.000000000000002), {2.0 / 3.0, SafetyNote::kNeighbours}},
+      {14.6, 4294967295u, Vec2(1e-300, -1e300), Vec2(0, 0), {0.0, SafetyNote::kThreats}}};
   std::stringstream csv;
   writeTrajectoriesCsv(csv, samples);
   const auto back = readTrajectoriesCsv(csv, "t.csv");
@@ -1082,17 +1087,40 @@ TEST_CASE("trajectory CSV read back: the samples written, empty fields NaN, bad 
     CHECK(back[i].id == samples[i].id);
     CHECK(back[i].position == samples[i].position);
     CHECK(back[i].velocity == samples[i].velocity);
+    CHECK(back[i].safety.change == samples[i].safety.change);
+    CHECK(back[i].safety.relaxed == samples[i].safety.relaxed);
   }
-  std::istringstream empty("t,id,x,y,vx,vy\n1,3,,2,,0\n\n");
+  std::istringstream empty("t,id,x,y,vx,vy,safety_change,safety_relaxed\n1,3,,2,,0,0.5,1\n\n");
   const auto e = readTrajectoriesCsv(empty, "e.csv");
   REQUIRE(e.size() == 1);
   CHECK(std::isnan(e[0].position.x()));
   CHECK(e[0].position.y() == 2.0);
   CHECK(std::isnan(e[0].velocity.x()));
+  CHECK(e[0].safety.change == 0.5);
+  CHECK(e[0].safety.relaxed == SafetyNote::kNeighbours);
+  // A file written before the safety filter's columns: read, with no note.
+  std::istringstream old("t,id,x,y,vx,vy\n1,3,,2,,0\n0.5,1,1,2,3,4\n");
+  const auto o = readTrajectoriesCsv(old, "o.csv");
+  REQUIRE(o.size() == 2);
+  CHECK(o[1].velocity == Vec2(3.0, 4.0));
+  CHECK_FALSE(o[0].safety.changed());
+  CHECK_FALSE(o[1].safety.changed());
+  std::istringstream old_long("t,id,x,y,vx,vy\n0,1,0,0,1,0,0,0\n");
+  CHECK_THROWS_WITH(readTrajectoriesCsv(old_long, "l.csv"), "l.csv: line 2: expected 6 numbers t,id,x,y,vx,vy");
   std::istringstream header("t,x\n");
-  CHECK_THROWS_WITH(readTrajectoriesCsv(header, "h.csv"), "h.csv: line 1: expected the header 't,id,x,y,vx,vy'");
-  std::istringstream short_row("t,id,x,y,vx,vy\n0,1,0,0,1,0\n0.1,1,2,3\n");
-  CHECK_THROWS_WITH(readTrajectoriesCsv(short_row, "s.csv"), "s.csv: line 3: expected 6 numbers t,id,x,y,vx,vy");
-  std::istringstream no_id("t,id,x,y,vx,vy\n0,0,0,0,1,0\n");
+  CHECK_THROWS_WITH(readTrajectoriesCsv(header, "h.csv"),
+                    "h.csv: line 1: expected the header 't,id,x,y,vx,vy,safety_change,safety_relaxed' (or 't,id,x,y,vx,vy')");
+  std::istringstream short_row("t,id,x,y,vx,vy,safety_change,safety_relaxed\n0,1,0,0,1,0,0,0\n0.1,1,2,3,4,5\n");
+  CHECK_THROWS_WITH(readTrajectoriesCsv(short_row, "s.csv"),
+                    "s.csv: line 3: expected 8 numbers t,id,x,y,vx,vy,safety_change,safety_relaxed");
+  std::istringstream no_id("t,id,x,y,vx,vy,safety_change,safety_relaxed\n0,0,0,0,1,0,0,0\n");
   CHECK_THROWS_WITH(readTrajectoriesCsv(no_id, "i.csv"), "i.csv: line 2: bad time or id");
+  // A note the filter cannot have made: a change not finite or negative, an unknown relaxation.
+  for (const char* bad : {"0,1,0,0,1,0,,0", "0,1,0,0,1,0,-0.5,0", "0,1,0,0,1,0,inf,0", "0,1,0,0,1,0,0,3",
+                          "0,1,0,0,1,0,0,1.5", "0,1,0,0,1,0,0,"}) {
+    INFO(bad);
+    std::istringstream in(std::string("t,id,x,y,vx,vy,safety_change,safety_relaxed\n") + bad + "\n");
+    CHECK_THROWS_WITH(readTrajectoriesCsv(in, "n.csv"),
+                      "n.csv: line 2: bad safety note (safety_change finite and >= 0, safety_relaxed 0, 1 or 2)");
+  }
 }

@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -49,12 +50,9 @@ std::string grid(int n, int cols, double x0, double y0) {
   return os.str();
 }
 
-} // namespace
-
-TEST_CASE("safe flight: a head-on pair whose behaviours do not separate never collides", "[safety][mission]") {
-  // Two UAVs fly at each other to a target between them, the neighbour and separation behaviours
-  // off; arrival needs them within 0.5 m of one point, i.e. a collision.
-  const std::string yaml = R"(
+/// Two UAVs fly at each other to a target between them, the neighbour and separation behaviours
+/// off; arrival needs them within 0.5 m of one point, i.e. a collision.
+const char* const kHeadOn = R"(
 world: {dt: 0.05, duration: 12, collision_radius: 1, target_radius: 0.5}
 threats: []
 target: [50, 0.5]
@@ -63,6 +61,11 @@ uavs:
   - [100, 0]
 behavior: {avoid_horizon: 0, weights: {neighbour: 0, separation: 0}}
 )";
+
+} // namespace
+
+TEST_CASE("safe flight: a head-on pair whose behaviours do not separate never collides", "[safety][mission]") {
+  const std::string yaml = kHeadOn;
   const Outcome off = fly(yaml, false);
   CHECK(off.collisions >= 1); // the behaviours alone meet
   CHECK(off.min_separation < 0.1);
@@ -74,6 +77,42 @@ behavior: {avoid_horizon: 0, weights: {neighbour: 0, separation: 0}}
   CHECK(on.arrived == 0); // neither can reach the target without the collision
   CHECK(on.ticks_changed > 0);
   CHECK(on.intervening_max == 2); // both filters act on the same ticks
+}
+
+TEST_CASE("safe flight: each trajectory sample says whether the filter changed the command applied to reach it",
+          "[safety][mission]") {
+  // What the view marks (trajectories.csv's safety columns, the world states' fields): per UAV and
+  // tick, the note of the command applied on the step there; the timeline's count and the report's
+  // totals are the same interventions counted.
+  const auto run = tools::flyOffline(swarmnet::parseScenario(kHeadOn, "head-on.yaml"));
+  std::map<double, std::uint32_t> marked; // t -> UAVs marked
+  std::map<std::uint32_t, std::uint64_t> per_uav;
+  std::uint64_t rows = 0;
+  double change_sum = 0.0;
+  for (const auto& smp : run.samples) {
+    marked[smp.t] += smp.safety.changed() ? 1 : 0;
+    per_uav[smp.id] += smp.safety.changed() ? 1 : 0;
+    rows += smp.safety.changed() ? 1 : 0;
+    change_sum += smp.safety.change;
+    CHECK(smp.safety.change >= 0.0);
+  }
+  CHECK(marked.at(0.0) == 0); // the start: no command applied
+  REQUIRE(marked.size() == run.report.timeline.size());
+  std::size_t k = 0;
+  for (const auto& [t, n] : marked) {
+    INFO("t = " << t);
+    CHECK(run.report.timeline[k].t == t);
+    CHECK(run.report.timeline[k].intervening == n);
+    ++k;
+  }
+  CHECK(rows == run.report.safety_filter.ticks_changed);
+  CHECK(rows > 0);
+  CHECK(change_sum == Approx(run.report.safety_filter.change_sum));
+  REQUIRE(run.report.uavs.size() == 2);
+  CHECK(per_uav[1] == run.report.uavs[0].safety_filter.ticks_changed);
+  CHECK(per_uav[2] == run.report.uavs[1].safety_filter.ticks_changed);
+  // Pressed against each other at the end: both marked on the last tick.
+  CHECK(marked.rbegin()->second == 2);
 }
 
 TEST_CASE("safe flight: a settling crowd pressing on a threat beside the target stays out of it", "[safety][mission]") {

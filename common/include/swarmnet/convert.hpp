@@ -83,7 +83,12 @@ bool checkWorldState(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_coun
 /// A radio frame: its own fix as a world state, and every heard state sound (ids ascending in 1..N
 /// without its own, no tick after the frame's, finite and within the speed bound).
 bool checkRadioFrame(const swarmnet_msg_RadioFrame& f, std::uint32_t uav_count, double max_speed, std::string* why);
+/// A command: a known id, a finite demand within twice the limit, and a sound safety note.
 bool checkCommand(const swarmnet_msg_SteeringCommand& c, std::uint32_t uav_count, double max_accel, std::string* why);
+/// What the safety filter did to UAV id's command, as a command or a world state carries it
+/// (safety_change, safety_relaxed): a change in [0, 2 max_accel], a relaxation code 0, 1 or 2.
+/// checkWorldState leaves it out (an agent does not read it); a monitor that draws it checks it too.
+bool checkSafetyNote(std::uint32_t id, double change, std::uint8_t relaxed, double max_accel, std::string* why);
 /// A slot request (the world's check): a nonzero agent nonce (0 is no agent: it marks a free slot).
 /// Any requested id passes: one outside the mission gets a refusal that says so.
 bool checkSlotRequest(const swarmnet_msg_SlotRequest& r, std::string* why);

@@ -11,7 +11,9 @@
 namespace swarmnet::world {
 namespace {
 
-constexpr const char* kHeader = "t,id,x,y,vx,vy";
+constexpr const char* kHeader = "t,id,x,y,vx,vy,safety_change,safety_relaxed";
+/// The header of a file written before the safety filter's columns (issue 24): read with no note.
+constexpr const char* kHeaderV1 = "t,id,x,y,vx,vy";
 
 } // namespace
 
@@ -30,6 +32,10 @@ void writeTrajectoriesCsv(std::ostream& out, const std::vector<TrajectorySample>
     buf += field(s.velocity.x());
     buf += ',';
     buf += field(s.velocity.y());
+    buf += ',';
+    buf += field(s.safety.change);
+    buf += ',';
+    buf += std::to_string(static_cast<int>(s.safety.relaxed));
     buf += '\n';
     if (buf.size() > (1u << 16)) {
       out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
@@ -41,9 +47,16 @@ void writeTrajectoriesCsv(std::ostream& out, const std::vector<TrajectorySample>
 
 std::vector<TrajectorySample> readTrajectoriesCsv(std::istream& in, const std::string& name) {
   std::string line;
-  if (!std::getline(in, line) || line.rfind(kHeader, 0) != 0) {
-    throw std::runtime_error(name + ": line 1: expected the header '" + kHeader + "'");
+  if (!std::getline(in, line)) {
+    line.clear();
   }
+  // The newer header first: the old one is a prefix of it.
+  const std::string header = line.rfind(kHeader, 0) == 0 ? kHeader : line.rfind(kHeaderV1, 0) == 0 ? kHeaderV1 : "";
+  if (header.empty()) {
+    throw std::runtime_error(name + ": line 1: expected the header '" + kHeader + "' (or '" + kHeaderV1 + "')");
+  }
+  const int fields = header == kHeader ? 8 : 6;
+  const std::string expected = "expected " + std::to_string(fields) + " numbers " + header;
   std::vector<TrajectorySample> samples;
   for (std::size_t n = 2; std::getline(in, line); ++n) {
     if (line.empty()) {
@@ -52,28 +65,37 @@ std::vector<TrajectorySample> readTrajectoriesCsv(std::istream& in, const std::s
     const auto fail = [&](const std::string& what) {
       throw std::runtime_error(name + ": line " + std::to_string(n) + ": " + what);
     };
-    // Six fields; an empty one is a number that was not finite (NaN). from_chars: no locale.
-    double v[6];
+    // Six (or eight) fields; an empty one is a number that was not finite (NaN). from_chars: no locale.
+    double v[8];
     const char* p = line.data();
     const char* const end = line.data() + line.size();
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < fields; ++k) {
       const char* stop = p;
       while (stop != end && *stop != ',') {
         ++stop;
       }
       v[k] = std::nan("");
       if (stop != p && (std::from_chars(p, stop, v[k]).ptr != stop)) {
-        fail("expected 6 numbers t,id,x,y,vx,vy");
+        fail(expected);
       }
-      if ((k < 5 && stop == end) || (k == 5 && stop != end)) {
-        fail("expected 6 numbers t,id,x,y,vx,vy");
+      if ((k < fields - 1 && stop == end) || (k == fields - 1 && stop != end)) {
+        fail(expected);
       }
-      p = stop + (k < 5 ? 1 : 0);
+      p = stop + (k < fields - 1 ? 1 : 0);
     }
     if (!(v[1] >= 1.0 && v[1] <= 4294967295.0) || !std::isfinite(v[0])) {
       fail("bad time or id");
     }
-    samples.push_back(TrajectorySample{v[0], static_cast<std::uint32_t>(v[1]), Vec2(v[2], v[3]), Vec2(v[4], v[5])});
+    TrajectorySample s{v[0], static_cast<std::uint32_t>(v[1]), Vec2(v[2], v[3]), Vec2(v[4], v[5]), {}};
+    if (fields == 8) {
+      // The safety filter's note: a change >= 0 [m/s^2] and a relaxation code SafetyNote::Relaxed.
+      if (!(std::isfinite(v[6]) && v[6] >= 0.0) ||
+          !(v[7] == SafetyNote::kNone || v[7] == SafetyNote::kNeighbours || v[7] == SafetyNote::kThreats)) {
+        fail("bad safety note (safety_change finite and >= 0, safety_relaxed 0, 1 or 2)");
+      }
+      s.safety = SafetyNote{v[6], static_cast<std::uint8_t>(v[7])};
+    }
+    samples.push_back(s);
   }
   return samples;
 }

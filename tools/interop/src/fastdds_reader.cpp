@@ -84,7 +84,8 @@ Json toJson(const swarmnet::msg::UavState& s) {
 Json toJson(const swarmnet::msg::WorldUavState& s) {
   return {{"topic", "world_state"}, {"id", s.id()}, {"run_id", s.run_id()}, {"tick", s.tick()}, {"t", s.t()},
           {"x", s.x()}, {"y", s.y()}, {"vx", s.vx()}, {"vy", s.vy()}, {"status", static_cast<int>(s.status())},
-          {"reach_ids", s.reach_ids()}, {"route_version", s.route_version()}};
+          {"reach_ids", s.reach_ids()}, {"route_version", s.route_version()}, {"safety_change", s.safety_change()},
+          {"safety_relaxed", static_cast<int>(s.safety_relaxed())}};
 }
 
 const char* phaseName(swarmnet::msg::RunPhase p) {

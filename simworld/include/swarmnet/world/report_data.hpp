@@ -4,6 +4,7 @@
 // report.hpp). Plain structs, no DDS.
 #include "swarmnet/event_kinds.hpp"
 #include "swarmnet/geometry.hpp"
+#include "swarmnet/safety_note.hpp"
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/world/metrics.hpp"
 
@@ -21,6 +22,9 @@ struct TrajectorySample {
   std::uint32_t id = 0;          ///< UAV id (1-based, U1 = 1)
   Vec2 position = Vec2::Zero();  ///< [m]
   Vec2 velocity = Vec2::Zero();  ///< [m/s]
+  /// What the safety filter did to the command applied on the step to this state
+  /// (SimWorld::appliedSafety; none at tick 0).
+  SafetyNote safety;
 };
 
 /// A hazard event.

@@ -77,13 +77,16 @@ void to_json(ReportJson& j, const SceneGeometry& g);
 void from_json(const ReportJson& j, RunReport& r);
 void from_json(const ReportJson& j, SceneGeometry& g);
 
-/// CSV with header `t,id,x,y,vx,vy`, one row per sample in the given order, numbers as %.17g
-/// (locale independent, exact round trip), "\n" line ends: identical runs give identical bytes.
+/// CSV with header `t,id,x,y,vx,vy,safety_change,safety_relaxed`, one row per sample in the given
+/// order, numbers as %.17g (locale independent, exact round trip), safety_relaxed 0, 1 or 2
+/// (SafetyNote::Relaxed), "\n" line ends: identical runs give identical bytes.
 void writeTrajectoriesCsv(std::ostream& out, const std::vector<TrajectorySample>& samples);
 
 /// The samples of a trajectories.csv in file order (blank lines skipped); an empty field reads as
-/// NaN. Throws std::runtime_error "NAME: line N: ..." for a wrong header, a row that is not 6
-/// numbers, a time that is not finite or an id that is not a UAV id (1..2^32 - 1).
+/// NaN. A file with the header `t,id,x,y,vx,vy` (written before the safety filter's columns) reads
+/// with no safety note. Throws std::runtime_error "NAME: line N: ..." for a wrong header, a row
+/// that is not 8 (6) numbers, a time that is not finite, an id that is not a UAV id (1..2^32 - 1),
+/// or a safety note out of range (a change not finite or < 0, a code other than 0, 1, 2).
 std::vector<TrajectorySample> readTrajectoriesCsv(std::istream& in, const std::string& name);
 
 } // namespace swarmnet::world

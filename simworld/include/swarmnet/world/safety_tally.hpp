@@ -19,6 +19,8 @@ class SafetyTally {
 
   /// The note of UAV id's new command (held with it until the next).
   void hold(std::uint32_t id, const SafetyNote& note) { held_.at(id - 1) = note; }
+  /// The note of UAV id's command now.
+  const SafetyNote& held(std::uint32_t id) const { return held_.at(id - 1); }
   /// UAV id's command is applied on a step: counted; true when the filter had changed it.
   bool count(std::uint32_t id);
 

@@ -54,6 +54,10 @@ class SimWorld {
   /// The acceleration demand for the next step (held until replaced), with what the UAV's safety
   /// filter did to it (counted on every step it is applied: SafetyTally).
   void setCommand(std::uint32_t id, const Vec2& accel, const SafetyNote& safety = {});
+  /// What the safety filter did to the command applied on the step that reached UAV id's state now
+  /// (its note as setCommand had it; none at tick 0, for a UAV not flying, or one braking to a hover
+  /// as lost). The world states carry it, and trajectories.csv (TrajectorySample::safety).
+  const SafetyNote& appliedSafety(std::uint32_t id) const { return applied_safety_.at(id - 1); }
 
   /// Advances one tick: integrates every flying UAV, detects arrivals and hazards, records samples.
   /// Hazards, the minimum separation and the threat clearance are checked continuously over the
@@ -108,6 +112,7 @@ class SimWorld {
   std::vector<Vec2> commands_;
   SafetyTally safety_tally_;
   std::uint32_t intervening_ = 0; ///< UAVs whose applied command of the last step the filter changed
+  std::vector<SafetyNote> applied_safety_; ///< per UAV: appliedSafety()
   std::vector<UavStatus> status_;
   std::vector<double> arrival_time_;
   std::vector<double> lost_time_;
