@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -24,6 +25,15 @@ using namespace swarmnet::test;
 namespace {
 
 const std::string kBin = SWARMNET_BUILD_DIR "/bin/";
+
+/// Chromium's path; the test is reported skipped where there is none.
+std::string chromiumOrSkip() {
+  const std::string chromium = Browser::find();
+  if (chromium.empty()) {
+    skipTest("no Chromium (scripts/setup.sh --tests installs the chromium package; or set SWARMNET_CHROMIUM)");
+  }
+  return chromium;
+}
 
 /// Positions of the UAVs drawn on the page: id -> (x, y) from their data-x / data-y marks.
 std::map<int, std::pair<double, double>> drawnUavs(Browser& b) {
@@ -50,6 +60,51 @@ std::map<long, std::map<int, std::pair<double, double>>> trajectories(const std:
     }
   }
   return out;
+}
+
+/// trajectories.csv's safety filter columns: time (rounded to 1 ms) -> the ids whose command the
+/// filter changed on the step to that time (safety_change > 0 or safety_relaxed != 0).
+std::map<long, std::set<int>> filtered(const std::string& path) {
+  std::map<long, std::set<int>> out;
+  std::istringstream in(readFile(path));
+  std::string line;
+  std::getline(in, line);
+  REQUIRE(line == "t,id,x,y,vx,vy,safety_change,safety_relaxed");
+  while (std::getline(in, line)) {
+    double t, id, x, y, vx, vy, change;
+    int relaxed;
+    REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d", &t, &id, &x, &y, &vx, &vy, &change, &relaxed) == 8);
+    auto& ids = out[std::lround(t * 1000.0)];
+    if (change > 0.0 || relaxed != 0) {
+      ids.insert(static_cast<int>(id));
+    }
+  }
+  return out;
+}
+
+/// What the page shows of the safety filter, in one evaluation (one frame): its clock, the ids of
+/// the UAVs it marks, the header's count, and whether each UAV's ring is drawn (CSS display) exactly
+/// when it is marked.
+struct SafetyShown {
+  double t = 0.0;
+  std::set<int> marked;
+  std::string count;
+  bool rings_match = false;
+};
+SafetyShown safetyShown(Browser& b) {
+  const auto r = b.eval(
+      "(() => { const us = [...document.querySelectorAll('#uavs [data-uav]')].filter(e => e.getAttribute('display') !== 'none');"
+      " const ring = (e) => getComputedStyle(e.querySelector('.safety-ring')).display !== 'none';"
+      " return [+document.getElementById('clock').textContent, us.filter(e => e.dataset.safety).map(e => +e.dataset.uav),"
+      " document.getElementById('filtered').textContent, us.every(e => ring(e) === !!e.dataset.safety)]; })()");
+  SafetyShown s;
+  s.t = r[0].get<double>();
+  for (const auto& id : r[1]) {
+    s.marked.insert(id.get<int>());
+  }
+  s.count = r[2].get<std::string>();
+  s.rings_match = r[3].get<bool>();
+  return s;
 }
 
 /// The page's positions at its clock equal the run's trajectories at that time (the page writes
@@ -92,10 +147,7 @@ std::string statusLine(int port, const std::string& request) {
 } // namespace
 
 TEST_CASE("the live view draws the realtime paper run as it flies, and bad clients do not harm it", "[view]") {
-  const std::string chromium = Browser::find();
-  if (chromium.empty()) {
-    skipTest("no Chromium (scripts/setup.sh --tests installs the chromium package; or set SWARMNET_CHROMIUM)");
-  }
+  const std::string chromium = chromiumOrSkip();
   DomainLease domain;
   const std::string out = freshDir("view_live");
   const std::string log = out + "/run_swarm.log";
@@ -154,6 +206,7 @@ TEST_CASE("the live view draws the realtime paper run as it flies, and bad clien
       "(() => { const c = +document.getElementById('clock').textContent;"
       " const u = [...document.querySelectorAll('#uavs [data-uav]')].map(e => [+e.dataset.uav, +e.dataset.x, +e.dataset.y]);"
       " return [c, u]; })()");
+  const SafetyShown shown = safetyShown(browser);
 
   // The run finishes as it would without the view and its bad clients.
   REQUIRE(run.wait(120.0) == 0);
@@ -165,17 +218,77 @@ TEST_CASE("the live view draws the realtime paper run as it flies, and bad clien
     frozen[u[0].get<int>()] = {u[1].get<double>(), u[2].get<double>()};
   }
   checkAgainstTrajectories(frozen, snap[0].get<double>(), trajectories(out + "/trajectories.csv"));
+  // The paper's field never needs the safety filter: no UAV marked, as the record says.
+  CHECK(shown.marked.empty());
+  CHECK(shown.count == "0");
+  CHECK(shown.rings_match);
+  CHECK(report["safety_filter"]["ticks_changed"] == 0);
   // The page saw the run's end, and the whole arrivals curve.
   REQUIRE(browser.waitFor("document.getElementById('phase').textContent.startsWith('finished')", 30.0));
   CHECK(browser.eval("document.getElementById('arrived').textContent").get<std::string>() == "10 / 10");
   CHECK(processesOnDomain(domain.id()).empty());
 }
 
+TEST_CASE("the view marks the UAVs whose command the safety filter changed, live and in the replay", "[view][safety]") {
+  const std::string chromium = chromiumOrSkip();
+  // tests/unit/test_safe_flight.cpp's head-on pair: two UAVs fly at each other to a target between
+  // them, the neighbour and separation behaviours off; only the filter keeps them apart, and from
+  // about 3 s to the end (12 s) it changes both commands on every tick.
+  DomainLease domain;
+  const std::string out = freshDir("view_safety");
+  const std::string dir = out + "/run";
+  const std::string log = out + "/run_swarm.log";
+  std::ofstream(out + "/head-on.yaml") << "world: {dt: 0.05, duration: 12, collision_radius: 1, target_radius: 0.5}\n"
+                                          "threats: []\ntarget: [50, 0.5]\nuavs:\n  - [0, 0]\n  - [100, 0]\n"
+                                          "behavior: {avoid_horizon: 0, weights: {neighbour: 0, separation: 0}}\n";
+  Process run({SWARMNET_SOURCE_DIR "/scripts/run_swarm.sh", out + "/head-on.yaml", "--mode", "realtime", "--view", "0", "--out", dir,
+               "--build-dir", SWARMNET_BUILD_DIR, "--no-build", "--domain", std::to_string(domain.id())},
+              log);
+  REQUIRE(waitForText(log, "swarm: live view at http://", 60.0));
+  Browser browser(chromium, out + "/chromium-profile");
+  browser.open(urlIn(log));
+  REQUIRE(browser.waitFor("document.querySelectorAll('#uavs [data-uav]').length === 2 && document.body.dataset.mode === 'live'", 60.0));
+  REQUIRE(browser.waitFor("document.querySelectorAll('#uavs [data-safety]').length === 2", 30.0));
+  const SafetyShown live = safetyShown(browser);
+  browser.screenshot(out + "/live.png");
+  run.wait(60.0);
+  const auto report = readJson(dir + "/report.json");
+  CHECK(report["collisions"] == 0);
+  CHECK(report["safety_filter"]["uavs_changed"] == 2);
+  // The marks of the frame the page showed are the record's for that tick.
+  const auto record = filtered(dir + "/trajectories.csv");
+  const auto at = record.find(std::lround(live.t * 1000.0));
+  REQUIRE(at != record.end());
+  CHECK(live.marked == at->second);
+  CHECK(live.marked == std::set<int>{1, 2});
+  CHECK(live.count == "2");
+  CHECK(live.rings_match);
+  CHECK(browser.eval("document.querySelectorAll('#legend .safety-ring').length").get<int>() == 2);
+
+  // The replay of the same folder: the end (both pressed against each other), then the start (none).
+  Process view({kBin + "swarm-view", "--replay", dir, "--port", "0"}, out + "/view.log");
+  REQUIRE(waitForText(out + "/view.log", "swarm-view: serving http://", 30.0));
+  browser.open(urlIn(out + "/view.log"));
+  REQUIRE(browser.waitFor("document.body.dataset.mode === 'replay' && document.querySelectorAll('#uavs [data-uav]').length === 2", 60.0));
+  const SafetyShown end = safetyShown(browser);
+  REQUIRE(record.count(std::lround(end.t * 1000.0)) == 1);
+  CHECK(end.marked == record.at(std::lround(end.t * 1000.0)));
+  CHECK(end.marked == std::set<int>{1, 2});
+  CHECK(end.rings_match);
+  browser.screenshot(out + "/replay-end.png");
+  browser.eval("(() => { const s = document.getElementById('slider'); s.value = 0; s.dispatchEvent(new Event('input')); return 0; })()");
+  REQUIRE(browser.waitFor("document.getElementById('clock').textContent === '0.00'", 10.0));
+  const SafetyShown start = safetyShown(browser);
+  CHECK(start.marked.empty());
+  CHECK(start.count == "0");
+  CHECK(start.rings_match);
+  view.signal(SIGTERM);
+  CHECK(view.wait(10.0) == 0);
+  CHECK(processesOnDomain(domain.id()).empty());
+}
+
 TEST_CASE("the live view marks a UAV whose agent was killed as lost, where it was last", "[view][fault]") {
-  const std::string chromium = Browser::find();
-  if (chromium.empty()) {
-    skipTest("no Chromium (scripts/setup.sh --tests installs the chromium package; or set SWARMNET_CHROMIUM)");
-  }
+  const std::string chromium = chromiumOrSkip();
   DomainLease domain;
   const std::string out = freshDir("view_lost");
   const std::string log = out + "/run_swarm.log";
@@ -245,10 +358,7 @@ TEST_CASE("under DDS Security the view reads the run with the monitor's identity
 }
 
 TEST_CASE("the replay serves a finished run with a time slider, pop-up threat included", "[view]") {
-  const std::string chromium = Browser::find();
-  if (chromium.empty()) {
-    skipTest("no Chromium (scripts/setup.sh --tests installs the chromium package; or set SWARMNET_CHROMIUM)");
-  }
+  const std::string chromium = chromiumOrSkip();
   DomainLease domain;
   const std::string out = freshDir("view_replay");
   const std::string dir = out + "/run";

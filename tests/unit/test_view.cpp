@@ -3,6 +3,7 @@
 #include "swarmnet/view/http_server.hpp"
 #include "swarmnet/view/replay.hpp"
 #include "swarmnet/view/run_view.hpp"
+#include "swarmnet/view/view_app.hpp"
 #include "loopback_client.hpp"
 
 #include <catch2/catch.hpp>
@@ -37,7 +38,9 @@ Scenario twoUavs() {
   return s;
 }
 
-UavFix fix(std::uint32_t id, double x, double y) { return UavFix{id, x, y, 1.0, 0.0, UavMark::Active}; }
+UavFix fix(std::uint32_t id, double x, double y, SafetyNote safety = {}) {
+  return UavFix{id, x, y, 1.0, 0.0, UavMark::Active, safety};
+}
 
 } // namespace
 
@@ -73,7 +76,7 @@ TEST_CASE("frames: a tick's fixes become one frame when the next tick starts or 
   CHECK(v.newestFrame()->uavs[1].x == 0.1);
   // Its fix of that tick comes after all (the frame was forced early): the frame shows it as it is.
   const auto seq = v.frameSeq();
-  v.addFix(2, 0.2, UavFix{2, 0.2, 10.0, 1.0, 0.0, UavMark::Arrived});
+  v.addFix(2, 0.2, UavFix{2, 0.2, 10.0, 1.0, 0.0, UavMark::Arrived, {}});
   CHECK(v.frameSeq() == seq + 1);
   REQUIRE(v.newestFrame()->tick == 2);
   REQUIRE(v.newestFrame()->uavs.size() == 2);
@@ -81,6 +84,87 @@ TEST_CASE("frames: a tick's fixes become one frame when the next tick starts or 
   CHECK(v.newestFrame()->uavs[1].status == UavMark::Arrived);
   CHECK(v.newestFrame()->uavs[1].x == 0.2);
   CHECK(v.newestFrame()->uavs[0].x == 0.2); // UAV 1 as it was
+}
+
+TEST_CASE("frames: a UAV whose command the safety filter changed carries the mark, the others do not", "[view][safety]") {
+  RunView v;
+  v.setMission(twoUavs(), 7);
+  v.addFix(0, 0.0, fix(1, 0.0, 0.0));
+  v.addFix(0, 0.0, fix(2, 0.0, 10.0));
+  v.addFix(1, 0.1, fix(1, 0.1, 0.0, SafetyNote{1.23456, SafetyNote::kNone}));
+  v.addFix(1, 0.1, fix(2, 0.1, 10.0));
+  REQUIRE(v.flushFrame(false));
+  Json d = v.document();
+  const Json& uavs = d["frame"]["uavs"];
+  REQUIRE(uavs.size() == 2);
+  REQUIRE(uavs[0].size() == 8);
+  CHECK(uavs[0][0] == 1);
+  CHECK(uavs[0][6].get<double>() == 1.23); // [m/s^2], 3 significant digits
+  CHECK(uavs[0][7] == 0);
+  CHECK(uavs[1][0] == 2);
+  CHECK(uavs[1][6] == 0); // the behaviours' own command
+  CHECK(uavs[1][7] == 0);
+  CHECK(uavs[1].dump() == "[2,0.1,10.0,1.0,0.0,0,0,0]"); // an unchanged command costs ",0,0"
+  // Boxed in: the relaxation travels with the change; the stream's delta carries the same frame.
+  Cursor c;
+  (void)v.delta(c);
+  v.addFix(2, 0.2, fix(1, 0.2, 0.0, SafetyNote{0.5, SafetyNote::kThreats}));
+  v.addFix(2, 0.2, fix(2, 0.2, 10.0, SafetyNote{0.0, SafetyNote::kNeighbours}));
+  REQUIRE(v.flushFrame(false));
+  const Json m = v.delta(c);
+  CHECK(m["frame"]["uavs"][0][6].get<double>() == 0.5);
+  CHECK(m["frame"]["uavs"][0][7] == 2);
+  CHECK(m["frame"]["uavs"][1][6] == 0);
+  CHECK(m["frame"]["uavs"][1][7] == 1);
+  // A UAV that stops coming is drawn lost, and flies no command any more: no mark.
+  v.addFix(3, 0.3, fix(2, 0.3, 10.0));
+  REQUIRE(v.flushFrame(true));
+  d = v.document();
+  CHECK(d["frame"]["uavs"][0][5] == static_cast<int>(UavMark::Lost));
+  CHECK(d["frame"]["uavs"][0][6] == 0);
+  CHECK(d["frame"]["uavs"][0][7] == 0);
+}
+
+TEST_CASE("live: a world state's safety note becomes the fix's mark, a bad one drops the sample", "[view][safety]") {
+  swarmnet_msg_WorldUavState s{};
+  s.id = 2;
+  s.tick = 4;
+  s.t = 0.2;
+  s.x = 1.0;
+  s.y = 2.0;
+  s.vx = 3.0;
+  s.status = swarmnet_msg_UAV_ARRIVED;
+  s.safety_change = 2.5;
+  s.safety_relaxed = SafetyNote::kNeighbours;
+  std::string why;
+  const auto f = fixFromMsg(s, 3, 20.0, 5.0, &why);
+  REQUIRE(f);
+  CHECK(f->id == 2);
+  CHECK(f->x == 1.0);
+  CHECK(f->status == UavMark::Arrived);
+  CHECK(f->safety.change == 2.5);
+  CHECK(f->safety.relaxed == SafetyNote::kNeighbours);
+  s.safety_change = 0.0;
+  s.safety_relaxed = SafetyNote::kNone;
+  REQUIRE(fixFromMsg(s, 3, 20.0, 5.0, &why));
+  CHECK_FALSE(fixFromMsg(s, 3, 20.0, 5.0, &why)->safety.changed());
+  auto bad = [&](double change, std::uint8_t relaxed) {
+    s.safety_change = change;
+    s.safety_relaxed = relaxed;
+    why.clear();
+    return fixFromMsg(s, 3, 20.0, 5.0, &why) ? std::string("kept") : why;
+  };
+  CHECK(bad(std::nan(""), 0) == "safety change of UAV 2 not in [0, 2 max_accel]");
+  CHECK(bad(-0.1, 0) == "safety change of UAV 2 not in [0, 2 max_accel]");
+  CHECK(bad(INFINITY, 0) == "safety change of UAV 2 not in [0, 2 max_accel]");
+  CHECK(bad(10.1, 0) == "safety change of UAV 2 not in [0, 2 max_accel]"); // beyond 2 max_accel
+  CHECK(bad(10.0, 2) == "kept");
+  CHECK(bad(1.0, 3) == "safety relaxation code 3 of UAV 2 unknown (0, 1 or 2)");
+  // The fix's own checks still come first.
+  s.safety_change = 0.0;
+  s.safety_relaxed = 0;
+  s.x = std::nan("");
+  CHECK_FALSE(fixFromMsg(s, 3, 20.0, 5.0, &why));
 }
 
 TEST_CASE("threats over time: the page's corners give the picture's centres at every time", "[view]") {
@@ -218,8 +302,16 @@ TEST_CASE("no NaN on the page: a number that is not finite is null", "[view]") {
 
 namespace {
 
+/// trajectories.csv of writeRun as swarm-world writes it now: UAV 1's command changed by the safety
+/// filter on the step to t = 0.1 (2.5 m/s^2) and, boxed in, to t = 0.2; UAV 2's never.
+constexpr const char* kSafetyCsv = "t,id,x,y,vx,vy,safety_change,safety_relaxed\n"
+                                   "0,1,0,0,1,0,0,0\n0,2,0,2,1,0,0,0\n"
+                                   "0.1,1,0.1,0,1,0,2.5,0\n0.1,2,0.1,2,1,0,0,0\n"
+                                   "0.2,1,0.2,0,1,0,0.25,1\n";
+
 /// A run folder written by hand: 2 UAVs, 3 ticks; UAV 2 lost after t = 0.1, UAV 1 arrived at 0.2.
-std::string writeRun(const std::string& name) {
+/// trajectories.csv as a run before the safety filter's columns wrote it, or `csv`.
+std::string writeRun(const std::string& name, const char* csv = nullptr) {
   const auto dir = std::filesystem::temp_directory_path() / ("swarmnet-view-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -234,7 +326,8 @@ std::string writeRun(const std::string& name) {
     "hits": [{"kind": "collision", "uav_id": 1, "other_id": 2, "t": 0.1, "position": [1, 1], "depth": 0.2}],
     "faults": [{"kind": "kill", "uav_id": 2, "t_injected": 0.12}],
     "timeline": {"t": [0, 0.1, 0.2], "order": [1, 0.9, null], "arrived": [0, 0, 1], "active": [2, 2, 1]}})";
-  std::ofstream(dir / "trajectories.csv") << "t,id,x,y,vx,vy\n0,1,0,0,1,0\n0,2,0,2,1,0\n0.1,1,0.1,0,1,0\n0.1,2,0.1,2,1,0\n0.2,1,0.2,0,1,0\n";
+  std::ofstream(dir / "trajectories.csv")
+      << (csv != nullptr ? csv : "t,id,x,y,vx,vy\n0,1,0,0,1,0\n0,2,0,2,1,0\n0.1,1,0.1,0,1,0\n0.1,2,0.1,2,1,0\n0.2,1,0.2,0,1,0\n");
   return dir.string();
 }
 
@@ -273,6 +366,37 @@ TEST_CASE("replay: a run folder read back into frames, threats, routes and the t
   REQUIRE(thin["frames"].size() == 2);
   CHECK(thin["frames"][1]["t"].get<double>() == Approx(0.2));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("replay: the safety filter's mark on the UAV whose command it changed, kept across thinned ticks", "[view][safety]") {
+  const std::string dir = writeRun("safety", kSafetyCsv);
+  const Json d = loadRun(dir).document();
+  REQUIRE(d["frames"].size() == 3);
+  auto mark = [&](const Json& frame, std::size_t i) { return std::make_pair(frame["uavs"][i][6].get<double>(), frame["uavs"][i][7].get<int>()); };
+  CHECK(mark(d["frames"][0], 0) == std::make_pair(0.0, 0)); // tick 0: no command applied yet
+  CHECK(mark(d["frames"][0], 1) == std::make_pair(0.0, 0));
+  CHECK(mark(d["frames"][1], 0) == std::make_pair(2.5, 0));
+  CHECK(mark(d["frames"][1], 1) == std::make_pair(0.0, 0)); // UAV 2: never changed
+  CHECK(mark(d["frames"][2], 0) == std::make_pair(0.25, 1));
+  CHECK(d["frames"][2]["uavs"][1][5] == static_cast<int>(UavMark::Lost));
+  CHECK(mark(d["frames"][2], 1) == std::make_pair(0.0, 0));
+  // Two frames of three: t = 0 and t = 0.2, which carries UAV 1's largest note since t = 0
+  // (the change of the step to 0.1, the relaxation of the step to 0.2).
+  const Json thin = loadRun(dir, 2).document();
+  REQUIRE(thin["frames"].size() == 2);
+  CHECK(mark(thin["frames"][0], 0) == std::make_pair(0.0, 0));
+  CHECK(mark(thin["frames"][1], 0) == std::make_pair(2.5, 1));
+  CHECK(mark(thin["frames"][1], 1) == std::make_pair(0.0, 0));
+  // A run written before the columns: no UAV marked.
+  const std::string old = writeRun("safety-old");
+  for (const Json& f : loadRun(old).document()["frames"]) {
+    for (const Json& u : f["uavs"]) {
+      CHECK(u[6] == 0);
+      CHECK(u[7] == 0);
+    }
+  }
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(old);
 }
 
 TEST_CASE("replay: a bad run folder is named with what is wrong", "[view]") {
@@ -393,8 +517,8 @@ TEST_CASE("the stream: deltas as events, a client that does not read is closed, 
       for (std::uint32_t k = 0; k < 2000; ++k) {
         rv.addHit(HitMark{HitKind::Collision, 1, 2, 0.1 * static_cast<double>(tick), 0, 0, 0}); // ~90 B each
       }
-      rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{1, 0.1 * static_cast<double>(tick), 0, 1, 0, UavMark::Active});
-      rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{2, 0, 0, 1, 0, UavMark::Active});
+      rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{1, 0.1 * static_cast<double>(tick), 0, 1, 0, UavMark::Active, {}});
+      rv.addFix(tick, 0.1 * static_cast<double>(tick), UavFix{2, 0, 0, 1, 0, UavMark::Active, {}});
       return rv.flushFrame(true);
     });
     s.server.notify();
@@ -408,8 +532,8 @@ TEST_CASE("the stream: deltas as events, a client that does not read is closed, 
   CHECK(stalled.closed());
   // The good one still gets the newest frame.
   s.state.update([&](RunView& rv) {
-    rv.addFix(100000, 1e4, UavFix{1, 42.5, 0, 1, 0, UavMark::Active});
-    rv.addFix(100000, 1e4, UavFix{2, 0, 0, 1, 0, UavMark::Active});
+    rv.addFix(100000, 1e4, UavFix{1, 42.5, 0, 1, 0, UavMark::Active, {}});
+    rv.addFix(100000, 1e4, UavFix{2, 0, 0, 1, 0, UavMark::Active, {}});
     return rv.flushFrame(true);
   });
   s.server.notify();

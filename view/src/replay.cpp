@@ -2,6 +2,7 @@
 
 #include "swarmnet/world/report_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -38,7 +39,7 @@ std::vector<Row> readRows(const std::string& path) {
     }
     const double vx = std::isfinite(s.velocity.x()) ? s.velocity.x() : 0.0;
     const double vy = std::isfinite(s.velocity.y()) ? s.velocity.y() : 0.0;
-    rows.push_back(Row{s.t, UavFix{s.id, s.position.x(), s.position.y(), vx, vy, UavMark::Active}});
+    rows.push_back(Row{s.t, UavFix{s.id, s.position.x(), s.position.y(), vx, vy, UavMark::Active, s.safety}});
   }
   return rows;
 }
@@ -157,9 +158,12 @@ RunView loadRun(const std::string& dir, std::size_t max_frames) {
   }
   v.setPhase("finished", r.success);
 
-  // Frames: the rows of one time together; a UAV lost before keeps its last fix, marked lost.
+  // Frames: the rows of one time together; a UAV lost before keeps its last fix, marked lost. A frame
+  // kept after ticks left out carries each UAV's largest safety note since the frame before, so that
+  // the filter's interventions on the ticks between are not lost from view.
   std::vector<Frame> frames;
   std::map<std::uint32_t, UavFix> last;
+  std::map<std::uint32_t, SafetyNote> since; // id -> the largest change and relaxation since the last frame kept
   std::size_t distinct = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     distinct += (i == 0 || rows[i].t != rows[i - 1].t) ? 1 : 0;
@@ -175,6 +179,9 @@ RunView loadRun(const std::string& dir, std::size_t max_frames) {
       if (it != fate.end() && it->second.first >= 0.0 && t >= it->second.first - 1e-9) {
         f.status = UavMark::Arrived;
       }
+      SafetyNote& n = since[f.id];
+      n.change = std::max(n.change, f.safety.change);
+      n.relaxed = std::max(n.relaxed, f.safety.relaxed);
       now[f.id] = f;
       last[f.id] = f;
     }
@@ -189,13 +196,16 @@ RunView loadRun(const std::string& dir, std::size_t max_frames) {
     for (const auto& [id, f] : last) {
       if (now.count(id) != 0) {
         fr.uavs.push_back(now[id]);
+        fr.uavs.back().safety = since[id];
       } else {
         UavFix gone = f;
         gone.status = UavMark::Lost;
         gone.vx = gone.vy = 0.0;
+        gone.safety = {};
         fr.uavs.push_back(gone);
       }
     }
+    since.clear();
     frames.push_back(std::move(fr));
   }
   v.setFrames(std::move(frames));

@@ -23,7 +23,10 @@ namespace {
 Json xy(const Vec2& p) { return Json::array({rounded(p.x()), rounded(p.y())}); }
 
 Json fixJson(const UavFix& f) {
-  return Json::array({f.id, rounded(f.x), rounded(f.y), rounded(f.vx, 4), rounded(f.vy, 4), static_cast<int>(f.status)});
+  // An unchanged command is the integer 0 (as short as the stream can carry it; 0.0 would dump as "0.0").
+  const Json safety = f.safety.change > 0.0 ? rounded(f.safety.change, 3) : Json(0);
+  return Json::array({f.id, rounded(f.x), rounded(f.y), rounded(f.vx, 4), rounded(f.vy, 4), static_cast<int>(f.status),
+                      safety, static_cast<int>(f.safety.relaxed)});
 }
 
 Json frameJson(const Frame& f) {
@@ -195,6 +198,7 @@ void RunView::commitAssembled() {
       UavFix gone = tf.second;
       gone.status = UavMark::Lost;
       gone.vx = gone.vy = 0.0;
+      gone.safety = {}; // no command applied any more
       f.uavs.push_back(gone);
     }
   }

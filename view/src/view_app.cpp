@@ -55,6 +55,15 @@ ServerOptions serverOptions(const ViewOptions& o) {
 
 } // namespace
 
+std::optional<UavFix> fixFromMsg(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_count, double max_speed,
+                                 double max_accel, std::string* why) {
+  if (!checkWorldState(s, uav_count, max_speed, why) ||
+      !checkSafetyNote(s.id, s.safety_change, s.safety_relaxed, max_accel, why)) {
+    return std::nullopt;
+  }
+  return UavFix{s.id, s.x, s.y, s.vx, s.vy, markOf(s.status), SafetyNote{s.safety_change, s.safety_relaxed}};
+}
+
 /// The readers of a monitor: every topic the page shows, each as its writer offers it.
 struct Bus {
   Bus(const dds::DomainOptions& o)
@@ -112,6 +121,7 @@ struct ViewApp::Impl {
   double now_t = 0.0; ///< [s] the newest simulation time seen
   std::uint32_t uav_count = 0;
   double max_speed = 0.0;
+  double max_accel = 0.0;
   bool finished = false;        ///< the newest status said the run ended
   /// What came for a run before its mission did (each of these is sent once, not every tick):
   /// applied when that mission comes. Bounded: a rogue stream of run ids cannot grow it.
@@ -147,6 +157,7 @@ struct ViewApp::Impl {
           }
           uav_count = static_cast<std::uint32_t>(s.uavs.size());
           max_speed = s.behavior.max_speed;
+          max_accel = s.behavior.max_accel;
           changed = true;
         } catch (const std::exception& e) {
           dropped.drop(std::string("mission: ") + e.what());
@@ -175,11 +186,12 @@ struct ViewApp::Impl {
           return;
         }
         std::string why;
-        if (!checkWorldState(s, uav_count, max_speed, &why)) {
+        const std::optional<UavFix> fix = fixFromMsg(s, uav_count, max_speed, max_accel, &why);
+        if (!fix) {
           dropped.drop("world state: " + why);
           return;
         }
-        v.addFix(s.tick, s.t, UavFix{s.id, s.x, s.y, s.vx, s.vy, markOf(s.status)});
+        v.addFix(s.tick, s.t, *fix);
         now_t = std::max(now_t, s.t);
       });
       b.r_route.take([&](const swarmnet_msg_Route& m, const dds_sample_info_t& info) {

@@ -5,6 +5,7 @@
 (function () {
   const NS = 'http://www.w3.org/2000/svg';
   const STATUS = ['active', 'arrived', 'lost', 'waiting'];
+  const RELAXED = ['', 'neighbours', 'threats']; // the safety filter relaxed (a fix's element 7)
   const TRAIL = 60; // fixes per trail
   const $ = (id) => document.getElementById(id);
   const map = $('map');
@@ -22,7 +23,7 @@
   let frames = 0;        // frames applied (tests read body[data-frames])
   let view = null;       // the map's viewBox {x, y, w, h}, y north up (drawn as -y)
   let unit = 1;          // [m] a glyph's size
-  const uavEls = new Map();   // id -> {g, body, label, lost, trail, points[]}
+  const uavEls = new Map();   // id -> {g, body, label, tip, trail, points[], heading}
 
   // ---- the scene: threats, Voronoi edges, routes, target, starts ----
   function sceneBounds() {
@@ -111,20 +112,41 @@
     if (u) return u;
     const trail = el('polyline', { class: 'trail', stroke: colour(id), 'data-trail': id }, $('trails'));
     const g = el('g', { class: 'uav', 'data-uav': id }, $('uavs'));
+    const tip = el('title', {}, g);
+    el('circle', { class: 'safety-ring', r: 2.4 * unit }, g); // shown when the safety filter changed the command
     const body = el('path', { d: 'M ' + 1.6 * unit + ' 0 L ' + -unit + ' ' + 0.9 * unit + ' L ' + -0.5 * unit + ' 0 L ' + -unit + ' ' + -0.9 * unit + ' Z', fill: colour(id) }, g);
     const label = el('text', { 'font-size': unit * 1.9, x: unit * 1.3, y: -unit * 1.2 }, g);
     label.textContent = id;
-    u = { g, body, label, trail, points: [], heading: 0 };
+    u = { g, body, label, tip, trail, points: [], heading: 0 };
     uavEls.set(id, u);
     return u;
+  }
+
+  // The safety filter's mark of one fix: '' (the behaviours' own command), 'changed', or what it
+  // relaxed when boxed in ('neighbours', 'threats'). A lost UAV flies no command.
+  function safetyMark(s, change, relaxed) {
+    if (s === 2) return '';
+    if (relaxed === 1 || relaxed === 2) return RELAXED[relaxed];
+    return change > 0 ? 'changed' : '';
+  }
+
+  // The mark on the UAV's group (data-safety, which view.css draws as a ring) and its tooltip.
+  function drawSafety(u, id, mark, change) {
+    let text = '';
+    if (mark) {
+      text = 'U' + id + ': the safety filter changed its command by ' + Number(change || 0).toPrecision(3) + ' m/s\u00b2';
+      if (mark !== 'changed') text += ' (boxed in: relaxed the ' + (mark === 'threats' ? 'threats and neighbours' : 'neighbours') + ')';
+    }
+    if (mark) u.g.dataset.safety = mark; else delete u.g.dataset.safety;
+    if (u.tip.textContent !== text) u.tip.textContent = text;
   }
 
   function drawFrame(f, jump) {
     frame = f;
     const seen = new Set();
-    let lost = 0;
+    let lost = 0, filtered = 0;
     for (const a of f.uavs) {
-      const [id, x, y, vx, vy, s] = a;
+      const [id, x, y, vx, vy, s, change, relaxed] = a;
       if (x === null || y === null) continue;
       seen.add(id);
       const u = uavEl(id);
@@ -136,6 +158,9 @@
       u.g.dataset.x = x.toFixed(2);
       u.g.dataset.y = y.toFixed(2);
       u.g.dataset.status = STATUS[s] || 'waiting';
+      const mark = safetyMark(s, change, relaxed);
+      drawSafety(u, id, mark, change);
+      if (mark) filtered++;
       u.g.removeAttribute('display');
       if (s === 2) lost++;
       if (s !== 2) {
@@ -150,6 +175,7 @@
     $('clock').textContent = fx(f.t, 2);
     $('tick').textContent = f.tick;
     $('lost-count').textContent = lost;
+    $('filtered').textContent = filtered;
     const arrived = f.uavs.filter((a) => a[5] === 1).length;
     $('arrived').textContent = arrived + ' / ' + (doc.uav_count || f.uavs.length);
     drawThreats(f.t);

@@ -12,11 +12,17 @@
 //    voronoi [[ax, ay, bx, by]...], hits [{kind, uav, other, t, x, y, depth}],
 //    faults [{kind, uav, t}], timeline {t, arrived, active, lost, entries, collisions, order, safety,
 //    union, connectivity, min_separation, min_clearance: [...]}, phase, success,
-//    frame {tick, t, uavs [[id, x, y, vx, vy, status]...]} | null,
+//    frame {tick, t, uavs [[id, x, y, vx, vy, status, safety, relaxed]...]} | null,
 //    frames [frame...] (replay only, in time order)}
-// status: 0 active, 1 arrived, 2 lost, 3 waiting or absent. A number that is not finite is null.
+// status: 0 active, 1 arrived, 2 lost, 3 waiting or absent. safety: how much the UAV's safety filter
+// changed the command applied to reach the fix [m/s^2] (3 significant digits; 0: the behaviours'
+// own command); relaxed: 0, or the filter relaxed (boxed in) 1 the neighbours' constraints, 2 the
+// threats' too (SafetyNote). The page marks a UAV whose safety or relaxed is not 0. A replay that
+// keeps every k-th tick gives each frame the largest change and relaxation since the frame before.
+// A number that is not finite is null.
 #include "swarmnet/event_kinds.hpp"
 #include "swarmnet/geometry.hpp"
+#include "swarmnet/safety_note.hpp"
 #include "swarmnet/scenario.hpp"
 #include "swarmnet/swarm_picture.hpp"
 
@@ -39,6 +45,7 @@ struct UavFix {
   double x = 0.0, y = 0.0;   ///< [m]
   double vx = 0.0, vy = 0.0; ///< [m/s]
   UavMark status = UavMark::Active;
+  SafetyNote safety; ///< what the safety filter did to the command applied to reach this fix
 };
 
 struct Frame {

@@ -4,11 +4,15 @@
 // with a replay folder, the server alone on the finished run.
 #include "swarmnet/dds.hpp"
 #include "swarmnet/shutdown.hpp"
+#include "swarmnet/topics.hpp"
 #include "swarmnet/view/http_server.hpp"
+#include "swarmnet/view/run_view.hpp"
 
 #include <spdlog/logger.h>
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -19,6 +23,12 @@ struct ViewOptions {
   ServerOptions server;
   std::string replay; ///< a run folder: serve it instead of the bus
 };
+
+/// The fix of a world state as the page draws it (its status; what the safety filter did to the
+/// command applied to reach it), or nullopt with `why` for a sample to drop: checkWorldState's
+/// checks against the mission (uav_count, max_speed), and checkSafetyNote's (max_accel).
+std::optional<UavFix> fixFromMsg(const swarmnet_msg_WorldUavState& s, std::uint32_t uav_count, double max_speed,
+                                 double max_accel, std::string* why);
 
 class ViewApp {
  public:
