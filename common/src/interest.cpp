@@ -21,19 +21,22 @@ double hearingRange(const BehaviorParams& b) { return b.sense_radius * (1.0 + 1e
 
 double filterRadius(const BehaviorParams& b, double dt) { return reach(b, dt) + 2.0 * b.max_speed * dt; }
 
-double safetyReach(const Scenario& s) {
+double safetyReach(const Scenario& s, double closing) {
   const BehaviorParams& b = s.behavior;
   if (b.safety == 0.0) {
     return 0.0;
   }
   const double dt = s.world.dt, v = b.max_speed, am = b.max_accel, g = b.safety_gain;
+  const double w = std::clamp(closing, 0.0, 2.0 * v); // no pair closes faster than 2 v_max
   const double a = am * std::cos(M_PI / 16.0);
-  const double lead = 2.0 * v + 2.0 * (am + a) * dt;
+  const double lead = w + 2.0 * (am + a) * dt;
   const double r0 = (lead * lead - 4.0 * a * a * dt * dt) / (4.0 * a);
-  const double slack = std::max(0.0, (r0 - (1.0 - g) * (4.0 * v * v) / (4.0 * a)) / g);
+  const double slack = std::max(0.0, (r0 - (1.0 - g) * (w * w) / (4.0 * a)) / g);
   const double stale = 2.0 * v * static_cast<double>(s.radio.latency_ticks + s.radio.hold_ticks) * dt;
   return s.world.collision_radius + b.safety_uav_margin + slack + stale;
 }
+
+double safetyReach(const Scenario& s) { return safetyReach(s, 2.0 * s.behavior.max_speed); }
 
 double neighbourRange(const Scenario& s) { return std::max(s.behavior.sense_radius, safetyReach(s)); }
 

@@ -74,12 +74,30 @@ Radio::Radio(const RadioParams& params, double reach) : params_(params), reach_(
   in_flight_tick_.assign(in_flight_.size(), kEmptySlot);
 }
 
-void Radio::setRelevance(double within, Relevance relevant) {
+void Radio::setRelevance(double within, Relevance relevant, RelevanceReach relevant_reach) {
   if (params_.model != RadioModel::Perfect) {
     throw std::invalid_argument("world::Radio::setRelevance: the perfect radio only");
   }
   within_ = within;
   relevant_ = std::move(relevant);
+  relevant_reach_ = std::move(relevant_reach);
+}
+
+double Radio::searchRange(const std::vector<Fix>& transmitters, bool any_obstacles) const {
+  double range = max_range_;
+  if (relevant_ && relevant_reach_ && !transmitters.empty()) {
+    Vec2 lo = transmitters.front().velocity, hi = lo;
+    for (const Fix& f : transmitters) {
+      lo = lo.cwiseMin(f.velocity);
+      hi = hi.cwiseMax(f.velocity);
+    }
+    const double spread = (hi - lo).norm();
+    const double bound = relevant_reach_(spread);
+    if (std::isfinite(spread) && std::isfinite(bound)) {
+      range = std::min(max_range_, std::max(within_, bound));
+    }
+  }
+  return any_obstacles ? std::max(range, reach_) : range;
 }
 
 void Radio::record(CommsRecord& c) const {
@@ -196,9 +214,8 @@ void Radio::update(std::uint64_t tick, const std::vector<Fix>& transmitters, con
 
   // 2. This tick's links and sightings. One grid search over transmitters and obstacles out to the
   // larger of the two distances (d <= r is d < nextafter(r, inf)); each pair is then sorted out.
-  const bool any_obstacles = !obstacles.empty();
-  const double within = std::nextafter(any_obstacles ? std::max(max_range_, reach_) : max_range_,
-                                       std::numeric_limits<double>::infinity());
+  const double within =
+      std::nextafter(searchRange(transmitters, !obstacles.empty()), std::numeric_limits<double>::infinity());
   positions_.assign(max_id, Vec2::Zero());
   present_.assign(max_id, false);
   for (std::uint32_t id = 1; id <= max_id; ++id) {

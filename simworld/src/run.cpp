@@ -23,6 +23,10 @@ Run::Run(const Scenario& scenario)
     agent::SafetyFilter filter;
     filter.configure(scenario.behavior, scenario.world);
     const double collision_radius = scenario.world.collision_radius;
+    Scenario limits; // what safetyReach reads
+    limits.behavior = scenario.behavior;
+    limits.world = scenario.world;
+    limits.radio = scenario.radio;
     radio_.setRelevance(interest::hearingRange(scenario.behavior), [filter, collision_radius](const Radio::Fix& rx,
                                                                                         const Radio::Fix& tx) {
       agent::SafetyFilter::Obstacle o;
@@ -31,7 +35,7 @@ Run::Run(const Scenario& scenario)
       o.radius = collision_radius;
       o.shared = true;
       return filter.binds(filter.constraint(rx.position, rx.velocity, o));
-    });
+    }, [limits](double spread) { return interest::safetyReach(limits, spread); });
   }
 }
 

@@ -556,3 +556,47 @@ TEST_CASE("radio: the perfect radio's relevance: within it all, beyond it only w
   Radio other(disc, kWithin);
   CHECK_THROWS_AS(other.setRelevance(kWithin, closing), std::invalid_argument);
 }
+
+TEST_CASE("radio: the relevance's reach bound searches less and hears the same, a bound too short hears less", "[radio]") {
+  constexpr double kWithin = 15.0, kReach = 45.0, kRate = 0.5; // [m] [m] [1/s]
+  // Needed beyond kWithin only when closing at w > kRate (d - kWithin): so never beyond
+  // kWithin + w / kRate, and w <= |v_rx - v_tx| <= the velocity box's diagonal.
+  const auto needs = [](const Radio::Fix& rx, const Radio::Fix& tx) {
+    const Vec2 dp = tx.position - rx.position;
+    const double d = dp.norm();
+    const double w = -dp.dot(tx.velocity - rx.velocity) / d;
+    return w > kRate * (d - kWithin);
+  };
+  const auto bound = [](double spread) { return kWithin + spread / kRate; };
+  const auto too_short = [](double spread) { return kWithin + 0.25 * spread / kRate; };
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  Radio all(RadioParams{}, kReach), bounded(RadioParams{}, kReach), short_sighted(RadioParams{}, kReach);
+  all.setRelevance(kWithin, needs);
+  bounded.setRelevance(kWithin, needs, bound);
+  short_sighted.setRelevance(kWithin, needs, too_short);
+  std::uint64_t far = 0, missed = 0;
+  for (std::uint64_t tick = 1; tick <= 40; ++tick) {
+    // A swarm flying together (spread about 2 m/s: searched to about 19 m), every fourth tick one
+    // that does not (random velocities: searched to the full 45 m).
+    Fixes fixes = randomFixes(rng, 300, 200.0);
+    if (tick % 4 != 0) {
+      for (auto& f : fixes) {
+        f.velocity = Vec2(12.0, -3.0) + Vec2(jitter(rng), jitter(rng)) * (tick % 2 == 0 ? 0.7 : 6.0);
+      }
+    }
+    all.update(tick, fixes);
+    bounded.update(tick, fixes);
+    short_sighted.update(tick, fixes);
+    for (const auto& r : fixes) {
+      REQUIRE(idsOf(bounded.heard(r.id)) == idsOf(all.heard(r.id)));
+      for (const auto& h : all.heard(r.id)) {
+        far += (h.position - r.position).norm() > kWithin ? 1 : 0;
+      }
+      missed += all.heard(r.id).size() - short_sighted.heard(r.id).size();
+    }
+  }
+  CHECK(far > 200);    // the far links are there to be kept
+  CHECK(missed > 10);  // and a bound that lies loses some: the bound is what limits the search
+  CHECK(bounded.stats().offered == all.stats().offered);
+}

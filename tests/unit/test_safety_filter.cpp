@@ -447,6 +447,48 @@ TEST_CASE("safety reach: beyond it no pair's half-plane binds, so hearing that f
   CHECK(near_binding > 0); // 10 % closer it can bind: the reach is not loose by that much
 }
 
+TEST_CASE("safety reach for a closing bound: beyond safetyReach(s, C) no pair with |v1 - v2| <= C binds", "[safety][property]") {
+  // The world's radio searches each tick only out to safetyReach(s, C), C the diagonal of the
+  // velocity box (world::Run): the law it stands on, for gamma 1 and 0.4.
+  for (const double gain : {1.0, 0.4}) {
+    Scenario s = steeringMission(true);
+    s.behavior.safety_gain = gain;
+    SafetyFilter f;
+    f.configure(s.behavior, s.world);
+    CHECK(interest::safetyReach(s, 2.0 * kVmax) == interest::safetyReach(s));
+    CHECK(interest::safetyReach(s, 1e9) == interest::safetyReach(s)); // clamped: nothing closes faster
+    std::mt19937_64 rng(2413);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
+    double last = 0.0;
+    for (double c = 0.0; c <= 2.0 * kVmax; c += 0.5) {
+      const double r = interest::safetyReach(s, c);
+      CHECK(r >= last); // grows with C
+      last = r;
+    }
+    int near_binding = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const double c = 2.0 * kVmax * unit(rng);
+      Vec2 v1, dv;
+      do {
+        v1 = Vec2(u(rng), u(rng)) * kVmax;
+        dv = Vec2(u(rng), u(rng)) * c;
+      } while (v1.norm() > kVmax || (v1 + dv).norm() > kVmax || dv.norm() > c);
+      const double reach = interest::safetyReach(s, c);
+      const double phi = M_PI * u(rng);
+      SafetyFilter::Obstacle o;
+      o.position = Vec2(std::cos(phi), std::sin(phi)) * (reach * (1.0 + 1e-9));
+      o.velocity = v1 + dv;
+      o.radius = s.world.collision_radius;
+      o.shared = true;
+      INFO("C " << c << " reach " << reach << " v1 " << v1.transpose() << " v2 " << o.velocity.transpose());
+      REQUIRE_FALSE(f.binds(f.constraint(Vec2(0, 0), v1, o)));
+      o.position *= 0.8;
+      near_binding += f.binds(f.constraint(Vec2(0, 0), v1, o)) ? 1 : 0;
+    }
+    CHECK(near_binding > 0); // 20 % closer some bind: the bound is not loose by that much
+  }
+}
+
 TEST_CASE("safety filter: leaving out the neighbours whose half-plane does not bind gives the same command, bit for bit",
           "[safety][property]") {
   // What the perfect radio does beyond the sense radius (world::Run, Radio::setRelevance): a

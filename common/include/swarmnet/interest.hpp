@@ -47,6 +47,11 @@ double filterRadius(const BehaviorParams& b, double dt);
 /// the filter's braking (its 16-gon's inradius). Plus D, and what a stale state can hide:
 /// 2 v_max (radio.latency_ticks + radio.hold_ticks) dt. docs/method.md, "The safety filter".
 double safetyReach(const Scenario& s);
+/// The same for pairs that close at most at `closing` [m/s] (|v_i - v_j| bounds it; clamped to
+/// [0, 2 v_max]): w = closing in R0 and in the gamma term, so safetyReach(s) = safetyReach(s, 2 v_max).
+/// The bound grows with `closing`: the world's radio searches a swarm that flies together only
+/// this far (world::Run, Radio::setRelevance).
+double safetyReach(const Scenario& s, double closing);
 
 /// [m] how far a UAV must hear its neighbours: the sense radius r, or the safety reach when larger.
 /// The behaviours use only those within r (so more neighbours change nothing there); the filter

@@ -72,10 +72,17 @@ class Radio {
   /// Whether `receiver` needs `sender`'s state of this tick (both flying, at distance d with
   /// within < d <= reach).
   using Relevance = std::function<bool(const Fix& receiver, const Fix& sender)>;
+  /// [m] how far `Relevance` can say yes when no two transmitters' velocities differ by more than
+  /// `spread` [m/s]: beyond it it says no (a bound, not an estimate).
+  using RelevanceReach = std::function<double(double spread)>;
   /// The perfect radio only: every transmitter within `within` [m] is heard, and one farther out
   /// (to `reach`) only when `relevant` says so. The safety filter's reach is about three times the
   /// sense radius, but a neighbour there matters only when its constraint binds (world::Run).
-  void setRelevance(double within, Relevance relevant);
+  /// `relevant_reach` (optional) bounds that per tick: each update searches for pairs only out to
+  /// max(within, relevant_reach(spread)) (and the obstacles' reach), spread the diagonal of the
+  /// transmitters' velocity box, which bounds every |v_i - v_j|. What is heard is the same; a swarm
+  /// that flies together is searched to the sense radius instead of three times it.
+  void setRelevance(double within, Relevance relevant, RelevanceReach relevant_reach = {});
 
   /// Tick `tick` (increasing from call to call): the fixes of the UAVs that transmit and receive
   /// (flying), and of the silent airframes, each in any order with unique ids (an id in both lists
@@ -106,6 +113,9 @@ class Radio {
 
   /// Whether the link sender -> receiver over `d` [m] (within maxRange()) of tick `tick` arrives.
   bool arrives(std::uint64_t tick, std::uint32_t sender, std::uint32_t receiver, double d) const;
+  /// [m] how far this update's pair search reaches: maxRange(), or less by setRelevance()'s bound
+  /// on this tick's velocities; at least the obstacles' reach when there are any.
+  double searchRange(const std::vector<Fix>& transmitters, bool any_obstacles) const;
   /// Empties in-flight slot `slot`: to the receivers that fly now when `due_now`, else late_dropped.
   void deliver(std::size_t slot, bool due_now);
   /// Sets role_ and fix_ of the ids in both lists back to kNone / nullptr.
@@ -115,6 +125,7 @@ class Radio {
   double reach_;
   double within_ = 0.0;  ///< setRelevance()'s: heard without asking `relevant_`
   Relevance relevant_;   ///< empty: every pair within max_range_ is tried
+  RelevanceReach relevant_reach_; ///< empty: relevant_ is asked out to max_range_
   double max_range_;
   Stats stats_;
   std::uint64_t tick_ = 0;
