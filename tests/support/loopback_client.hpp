@@ -56,6 +56,12 @@ class LoopbackClient {
   }
   /// The server closed (or reset) the connection, as a read found.
   bool closed() const { return closed_; }
+  /// The server reset or closed the connection, as poll() tells it now, without reading: a client
+  /// that never reads can still wait for the server to give it up.
+  bool peerGone() const {
+    pollfd p{fd_, POLLRDHUP, 0};
+    return ::poll(&p, 1, 0) > 0 && (p.revents & (POLLERR | POLLHUP | POLLRDHUP)) != 0;
+  }
 
  private:
   int fd_;

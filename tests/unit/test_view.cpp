@@ -510,9 +510,11 @@ TEST_CASE("the stream: deltas as events, a client that does not read is closed, 
   int rcv = 4096;
   ::setsockopt(stalled.fd(), SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
   stalled.send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  // Frames until the server gives it up (a reset, seen without reading: reading would unblock
+  // it); the deadline only bounds a server that never does (then the CHECK below fails).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   std::uint64_t tick = 0;
-  while (std::chrono::steady_clock::now() < until && !stalled.closed()) {
+  while (std::chrono::steady_clock::now() < until && !stalled.peerGone()) {
     s.state.update([&](RunView& rv) {
       for (std::uint32_t k = 0; k < 2000; ++k) {
         rv.addHit(HitMark{HitKind::Collision, 1, 2, 0.1 * static_cast<double>(tick), 0, 0, 0}); // ~90 B each
