@@ -139,14 +139,42 @@ std::vector<PairApproach> gridPairs(const std::vector<Vec2>& prev, const std::ve
     return sweptPairsWithinBruteForce(prev, next, present, within);
   }
   std::vector<CellEntry> cell_of(n);
-  std::vector<CellEntry> grid;
-  grid.reserve(ids.size());
+  std::int64_t ncx = 0, ncy = 0; // cells along each axis (every index is >= 0: lo is the corner)
   for (std::size_t i : ids) {
     const Vec2 rel = (prev[i] - lo) / h;
     cell_of[i] = CellEntry{static_cast<std::int64_t>(std::floor(rel.x())), static_cast<std::int64_t>(std::floor(rel.y())), i};
-    grid.push_back(cell_of[i]);
+    ncx = std::max(ncx, cell_of[i].cx + 1);
+    ncy = std::max(ncy, cell_of[i].cy + 1);
   }
-  std::sort(grid.begin(), grid.end());
+  // A swarm that fills its box (the usual case) gets a dense table of cells: each cell's entries
+  // found by index, in ascending idx (a counting sort over ascending i). A sparse one (few UAVs in
+  // a wide box) keeps the sorted list and a binary search per cell. Both give the same candidates
+  // in the same order.
+  const bool dense = ncx <= static_cast<std::int64_t>(4 * ids.size() + 1024) &&
+                     ncy <= static_cast<std::int64_t>(4 * ids.size() + 1024) &&
+                     ncx * ncy <= static_cast<std::int64_t>(4 * ids.size() + 1024);
+  std::vector<CellEntry> grid;
+  std::vector<std::size_t> start, members; // dense: cell c = cx * ncy + cy holds members[start[c] .. start[c + 1])
+  if (dense) {
+    start.assign(static_cast<std::size_t>(ncx * ncy) + 1, 0);
+    for (std::size_t i : ids) {
+      ++start[static_cast<std::size_t>(cell_of[i].cx * ncy + cell_of[i].cy) + 1];
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) {
+      start[c] += start[c - 1];
+    }
+    members.resize(ids.size());
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i : ids) {
+      members[fill[static_cast<std::size_t>(cell_of[i].cx * ncy + cell_of[i].cy)]++] = i;
+    }
+  } else {
+    grid.reserve(ids.size());
+    for (std::size_t i : ids) {
+      grid.push_back(cell_of[i]);
+    }
+    std::sort(grid.begin(), grid.end());
+  }
 
   std::vector<PairApproach> out;
   std::vector<std::size_t> candidates;
@@ -156,6 +184,17 @@ std::vector<PairApproach> gridPairs(const std::vector<Vec2>& prev, const std::ve
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
         const std::int64_t cx = cell_of[i].cx + dx;
         const std::int64_t cy = cell_of[i].cy + dy;
+        if (dense) {
+          if (cx < 0 || cy < 0 || cx >= ncx || cy >= ncy) {
+            continue;
+          }
+          const auto c = static_cast<std::size_t>(cx * ncy + cy);
+          // Entries of a cell are in ascending index: start at the first one after i.
+          auto it = std::upper_bound(members.begin() + static_cast<std::ptrdiff_t>(start[c]),
+                                     members.begin() + static_cast<std::ptrdiff_t>(start[c + 1]), i);
+          candidates.insert(candidates.end(), it, members.begin() + static_cast<std::ptrdiff_t>(start[c + 1]));
+          continue;
+        }
         // Entries of a cell are sorted by index: start at the first one after i.
         auto it = std::lower_bound(grid.begin(), grid.end(), CellEntry{cx, cy, i + 1});
         for (; it != grid.end() && it->cx == cx && it->cy == cy; ++it) {

@@ -298,13 +298,14 @@ TEST_CASE("swept pairs: the grid finds exactly what all pairs find", "[dynamics]
   std::mt19937_64 rng(20240607);
   std::size_t found_close = 0;
   std::size_t found_within = 0;
-  // Dense and sparse swarms, near the origin and far from it (rounding in the cell indices),
+  // Dense and sparse swarms (the grid's dense table of cells and its sorted list: 200 UAVs over 10 km),
+  // near the origin and far from it (rounding in the cell indices),
   // with small and large steps.
   const struct {
     Vec2 origin;
     double side, max_step;
   } setups[] = {{Vec2(0, 0), 60.0, 1.0}, {Vec2(-30, -30), 200.0, 2.0}, {Vec2(1e5, -2e5), 80.0, 1.5},
-                {Vec2(0, 0), 20.0, 0.05}, {Vec2(5, 5), 500.0, 30.0}};
+                {Vec2(0, 0), 20.0, 0.05}, {Vec2(5, 5), 500.0, 30.0}, {Vec2(0, 0), 1e4, 0.5}};
   for (const auto& su : setups) {
     for (int step = 0; step < 6; ++step) {
       const RandomStep s = randomStep(rng, 200, su.origin, su.side, su.max_step);
