@@ -155,10 +155,11 @@ std::vector<PairApproach> gridPairs(const std::vector<Vec2>& prev, const std::ve
                      ncx * ncy <= static_cast<std::int64_t>(4 * ids.size() + 1024);
   std::vector<CellEntry> grid;
   std::vector<std::size_t> start, members; // dense: cell c = cx * ncy + cy holds members[start[c] .. start[c + 1])
+  const auto cellIndex = [ncy](std::int64_t cx, std::int64_t cy) { return static_cast<std::size_t>(cx * ncy + cy); };
   if (dense) {
     start.assign(static_cast<std::size_t>(ncx * ncy) + 1, 0);
     for (std::size_t i : ids) {
-      ++start[static_cast<std::size_t>(cell_of[i].cx * ncy + cell_of[i].cy) + 1];
+      ++start[cellIndex(cell_of[i].cx, cell_of[i].cy) + 1];
     }
     for (std::size_t c = 1; c < start.size(); ++c) {
       start[c] += start[c - 1];
@@ -166,7 +167,7 @@ std::vector<PairApproach> gridPairs(const std::vector<Vec2>& prev, const std::ve
     members.resize(ids.size());
     std::vector<std::size_t> fill(start.begin(), start.end() - 1);
     for (std::size_t i : ids) {
-      members[fill[static_cast<std::size_t>(cell_of[i].cx * ncy + cell_of[i].cy)]++] = i;
+      members[fill[cellIndex(cell_of[i].cx, cell_of[i].cy)]++] = i;
     }
   } else {
     grid.reserve(ids.size());
@@ -188,7 +189,7 @@ std::vector<PairApproach> gridPairs(const std::vector<Vec2>& prev, const std::ve
           if (cx < 0 || cy < 0 || cx >= ncx || cy >= ncy) {
             continue;
           }
-          const auto c = static_cast<std::size_t>(cx * ncy + cy);
+          const std::size_t c = cellIndex(cx, cy);
           // Entries of a cell are in ascending index: start at the first one after i.
           auto it = std::upper_bound(members.begin() + static_cast<std::ptrdiff_t>(start[c]),
                                      members.begin() + static_cast<std::ptrdiff_t>(start[c + 1]), i);
