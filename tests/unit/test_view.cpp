@@ -389,7 +389,8 @@ TEST_CASE("replay: the safety filter's mark on the UAV whose command it changed,
   CHECK(mark(thin["frames"][1], 1) == std::make_pair(0.0, 0));
   // A run written before the columns: no UAV marked.
   const std::string old = writeRun("safety-old");
-  for (const Json& f : loadRun(old).document()["frames"]) {
+  const Json before = loadRun(old).document(); // a copy: the run loaded is a temporary
+  for (const Json& f : before["frames"]) {
     for (const Json& u : f["uavs"]) {
       CHECK(u[6] == 0);
       CHECK(u[7] == 0);
