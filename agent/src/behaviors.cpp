@@ -75,6 +75,13 @@ Vec2 pointAtSafe(const Polyline& route, double s) {
   return route.pointAt(std::clamp(s, 0.0, route.length()));
 }
 
+/// unitOr(diff, onTopDirection(self_id, other_id)), the fallback (a sincos) computed only for a
+/// coincident pair: unitOr gives a unit vector, never zero, unless it gives its fallback.
+Vec2 unitOrOnTop(const Vec2& diff, std::uint32_t self_id, std::uint32_t other_id) {
+  const Vec2 u = unitOr(diff, Vec2::Zero());
+  return u.x() == 0.0 && u.y() == 0.0 ? onTopDirection(self_id, other_id) : u;
+}
+
 bool neighbourLess(const Neighbour& a, const Neighbour& b) {
   if (a.id != b.id) {
     return a.id < b.id;
@@ -136,7 +143,7 @@ Vec2 neighbourTerm(std::uint32_t self_id, const Vec2& self, const std::vector<Ne
   for (const Neighbour* o : nb) {
     const Vec2 diff = o->position - self;
     const double dist = safeNorm(diff);
-    const Vec2 dir = unitOr(diff, onTopDirection(self_id, o->id));
+    const Vec2 dir = unitOrOnTop(diff, self_id, o->id);
     sum += dir * (dist - d); // [m/s]: farther than d -> toward, nearer -> away
   }
   return finiteOr0(sum / static_cast<double>(nb.size()));
@@ -163,7 +170,7 @@ Vec2 separationTerm(std::uint32_t self_id, const Kinematics& self, const std::ve
     const Vec2 vj = isFinite(o->velocity) ? o->velocity : Vec2(Vec2::Zero());
     const Vec2 diff = o->position - self.position;
     const double dist = safeNorm(diff);
-    const Vec2 toward = unitOr(diff, onTopDirection(self_id, o->id)); // unit(qj - qi)
+    const Vec2 toward = unitOrOnTop(diff, self_id, o->id); // unit(qj - qi)
     if (dist < rs) {
       sum -= toward * (gain * (rs - dist)); // repulsion, in full for each neighbour
     }

@@ -40,29 +40,57 @@ std::size_t findRoot(std::vector<std::size_t>& parent, std::size_t i) {
 }
 
 /// For each UAV, the UAVs closer than `within` [m], ascending: the candidates of the exact tests
-/// below, from the uniform grid of sweptPairsWithin (O(N) for a spread swarm instead of O(N^2)).
-/// The grid is asked for a slightly larger distance, so rounding can never drop a candidate; a
-/// UAV with a non-finite position has none. The exact tests then run in the same order (ascending
-/// j for each i) as a loop over all j, so every sum is bit for bit what that loop gives.
-std::vector<std::vector<std::size_t>> candidates(const std::vector<Vec2>& pos, double within) {
+/// below, from the uniform grid of sweptPairsWithin (O(N) for a spread swarm instead of O(N^2)),
+/// in one flat table (row i is neighbours[first[i] .. first[i + 1])). The grid is asked for a
+/// slightly larger distance, so rounding can never drop a candidate; a UAV with a non-finite
+/// position has none. The exact tests then run in the same order (ascending j for each i) as a loop
+/// over all j, so every sum is bit for bit what that loop gives.
+struct Near {
+  std::vector<std::size_t> first;      // n + 1 offsets
+  std::vector<std::size_t> neighbours; // both directions of every pair
+  /// [m] the smallest distance of a pair in the table; +infinity when it has none.
+  double closest = std::numeric_limits<double>::infinity();
+
+  struct Row {
+    const std::size_t* b;
+    const std::size_t* e;
+    const std::size_t* begin() const { return b; }
+    const std::size_t* end() const { return e; }
+  };
+  Row operator[](std::size_t i) const { return Row{neighbours.data() + first[i], neighbours.data() + first[i + 1]}; }
+};
+
+Near candidates(const std::vector<Vec2>& pos, double within) {
   const std::size_t n = pos.size();
   std::vector<bool> present(n);
   for (std::size_t i = 0; i < n; ++i) {
     present[i] = std::isfinite(pos[i].x()) && std::isfinite(pos[i].y());
   }
-  std::vector<std::vector<std::size_t>> out(n);
   const double wide = std::isfinite(within) ? within * (1.0 + 1e-9) + 1e-9 : within;
-  for (const auto& pr : sweptPairsWithin(pos, pos, present, wide)) {
-    out[pr.i].push_back(pr.j);
-    out[pr.j].push_back(pr.i);
+  const std::vector<PairApproach> pairs = sweptPairsWithin(pos, pos, present, wide);
+  Near out;
+  out.first.assign(n + 1, 0);
+  for (const auto& pr : pairs) {
+    ++out.first[pr.i + 1];
+    ++out.first[pr.j + 1];
   }
-  for (auto& c : out) {
-    std::sort(c.begin(), c.end());
+  for (std::size_t i = 1; i <= n; ++i) {
+    out.first[i] += out.first[i - 1];
+  }
+  out.neighbours.resize(out.first[n]);
+  std::vector<std::size_t> fill(out.first.begin(), out.first.end() - 1);
+  // The pairs come in ascending (i, j). Row r thus gets its i < r while the pairs (i, r) go by,
+  // ascending, and then its j > r from the pairs (r, j), ascending: every row ends up ascending
+  // without a sort.
+  for (const auto& pr : pairs) {
+    out.neighbours[fill[pr.i]++] = pr.j;
+    out.neighbours[fill[pr.j]++] = pr.i;
+    out.closest = std::min(out.closest, (pos[pr.i] - pos[pr.j]).norm());
   }
   return out;
 }
 
-std::size_t components(const std::vector<Vec2>& pos, double sense_radius, const std::vector<std::vector<std::size_t>>& near) {
+std::size_t components(const std::vector<Vec2>& pos, double sense_radius, const Near& near) {
   const std::size_t n = pos.size();
   std::vector<std::size_t> parent(n);
   std::iota(parent.begin(), parent.end(), std::size_t{0});
@@ -139,6 +167,8 @@ SwarmMetrics computeMetrics(const std::vector<Vec2>& pos, const std::vector<Vec2
     m.connectivity = 0.0;
     return m;
   }
+  // Every pair not in the table is farther apart than every pair in it.
+  m.min_separation = std::isfinite(near.closest) ? near.closest : minSeparation(pos);
   const double pairs = static_cast<double>(n) * static_cast<double>(n - 1) / 2.0;
   m.safety = std::clamp(1.0 - static_cast<double>(close_pairs) / pairs, 0.0, 1.0);
 

@@ -7,29 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace swarmnet::world {
 
 namespace {
 /// Swarms up to this size get their algebraic connectivity computed every tick.
 constexpr std::size_t kConnectivityEveryTickUpTo = 100;
-
-/// [m] smallest distance between two of `pos` (+infinity for fewer than 2). The pairs closer than
-/// `near` come from the hazard monitor's uniform grid (O(N) for a spread swarm); only when no pair
-/// is that close does it fall back to all pairs. Either way the exact minimum.
-double instantMinSeparation(const std::vector<Vec2>& pos, double near) {
-  if (pos.size() < 2) {
-    return std::numeric_limits<double>::infinity();
-  }
-  const std::vector<bool> present(pos.size(), true);
-  double best = std::numeric_limits<double>::infinity();
-  if (std::isfinite(near) && near > 0.0) {
-    for (const PairApproach& p : sweptPairsWithin(pos, pos, present, near)) {
-      best = std::min(best, (pos[p.i] - pos[p.j]).norm());
-    }
-  }
-  return std::isfinite(best) ? best : minSeparation(pos);
-}
 
 /// Every threat id a run can have: the scenario's threats and the added ones.
 std::uint32_t threatIdCount(const Scenario& s) {
@@ -229,26 +214,45 @@ void SimWorld::setCommand(std::uint32_t id, const Vec2& accel, const SafetyNote&
   safety_tally_.hold(id, safety);
 }
 
-void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpan>& threats) {
-  std::vector<Vec2> pos;
-  std::vector<Vec2> vel;
+std::optional<SimWorld::Snapshot> SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpan>& threats) {
+  Snapshot s;
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     if (!flying(id)) {
       continue;
     }
     const auto& b = bodies_[id - 1];
     samples_.push_back(TrajectorySample{time(), id, b.position, b.velocity, applied_safety_[id - 1]});
-    pos.push_back(b.position);
-    vel.push_back(b.velocity);
+    s.ids.push_back(id);
+    s.pos.push_back(b.position);
+    s.vel.push_back(b.velocity);
+    s.from.push_back(prev[id - 1]);
   }
-  if (pos.empty()) {
-    return;
+  if (s.ids.empty()) {
+    return std::nullopt;
   }
+  s.t = time();
+  s.tick = tick_;
+  s.intervening = intervening_;
+  s.arrived = arrivedCount();
+  s.threats = threats;
+  return s;
+}
+
+void SimWorld::measure() {
+  if (pending_) {
+    const Snapshot s = std::move(*pending_);
+    pending_.reset();
+    measure(s);
+  }
+}
+
+void SimWorld::measure(const Snapshot& s) {
   // The algebraic connectivity costs O(N^3): for large swarms it is sampled every
   // (N / kConnectivityEveryTickUpTo)^2 ticks (every tick up to that size), the rest every tick.
-  const std::size_t every = std::max<std::size_t>(1, (pos.size() / kConnectivityEveryTickUpTo) * (pos.size() / kConnectivityEveryTickUpTo));
-  const bool connectivity = tick_ % every == 0;
-  const auto m = computeMetrics(pos, vel, scenario_.behavior.sense_radius, scenario_.world.collision_radius, connectivity);
+  const std::size_t n = s.pos.size();
+  const std::size_t every = std::max<std::size_t>(1, (n / kConnectivityEveryTickUpTo) * (n / kConnectivityEveryTickUpTo));
+  const bool connectivity = s.tick % every == 0;
+  const auto m = computeMetrics(s.pos, s.vel, scenario_.behavior.sense_radius, scenario_.world.collision_radius, connectivity);
   order_.add(m.order);
   safety_.add(m.safety);
   union_.add(m.union_);
@@ -256,36 +260,34 @@ void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpa
     connectivity_.add(m.connectivity);
   }
   TimelineSample sample;
-  sample.t = time();
-  sample.intervening = intervening_;
+  sample.t = s.t;
+  sample.intervening = s.intervening;
   sample.order = m.order;
   sample.safety = m.safety;
   sample.union_ = m.union_;
   if (connectivity) {
     sample.connectivity = m.connectivity;
   }
-  sample.min_separation = instantMinSeparation(pos, scenario_.behavior.sense_radius);
-  sample.arrived = arrivedCount();
-  sample.active = static_cast<std::uint32_t>(pos.size());
-  if (tick_ == 0) {
+  sample.min_separation = m.min_separation;
+  sample.arrived = s.arrived;
+  sample.active = static_cast<std::uint32_t>(n);
+  if (s.tick == 0) {
     // The start, a zero-length step. After a step the hazard monitor's sweep has already lowered
     // min_separation_ to the step's closest approach (step()).
     min_separation_ = std::min(min_separation_, sample.min_separation);
   }
-  // Clearance to every threat over the step's segment prev -> position (the closest approach of
-  // the segment to the centre), except to a threat a UAV started inside, until it is out by the
+  // Clearance to every threat over the step's segment from -> pos (the closest approach of the
+  // segment to the centre), except to a threat a UAV started inside, until it is out by the
   // safety margin l (UAV 1 of the paper's scenario starts at the centre of T1: its way out is the
   // start, not a threat entry; a re-entry is still counted by the hazard monitor). The step in
   // which it gets out by the margin counts only its end point: the rest of that segment is the
   // way out.
   const std::size_t nt = scenario_.threats.size();
-  for (std::uint32_t id = 1; id <= uavCount(); ++id) {
-    if (!flying(id)) {
-      continue;
-    }
-    const Vec2& from = prev[id - 1];
-    const Vec2& to = bodies_[id - 1].position;
-    for (const ThreatSpan& th : threats) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t id = s.ids[k];
+    const Vec2& from = s.from[k];
+    const Vec2& to = s.pos[k];
+    for (const ThreatSpan& th : s.threats) {
       if (th.id <= nt) {
         char& leaving = leaving_start_threat_[(id - 1) * nt + (th.id - 1)];
         if (leaving) {
@@ -306,14 +308,17 @@ void SimWorld::record(const std::vector<Vec2>& prev, const std::vector<ThreatSpa
   timeline_.push_back(sample);
 }
 
-std::vector<Hazard> SimWorld::step() {
+std::vector<Hazard> SimWorld::step(Measure when) {
+  measure(); // the last step's, if it is still pending
   std::vector<Vec2> prev(uavCount()); // [m] every UAV's position before the step
   for (std::uint32_t id = 1; id <= uavCount(); ++id) {
     prev[id - 1] = bodies_[id - 1].position;
   }
   const double dt = scenario_.world.dt;
   if (tick_ == 0 && samples_.empty()) {
-    record(prev, threatSpans(0.0)); // tick 0: a zero-length step
+    if (auto s = record(prev, threatSpans(0.0))) { // tick 0: a zero-length step
+      measure(*s);
+    }
   }
   const std::vector<ThreatSpan> threats = threatSpans(dt); // the threats over this step
   intervening_ = 0;
@@ -364,7 +369,13 @@ std::vector<Hazard> SimWorld::step() {
       ++collisions_;
     }
   }
-  record(prev, threats);
+  if (auto s = record(prev, threats)) {
+    if (when == Measure::Now) {
+      measure(*s);
+    } else {
+      pending_ = std::move(s);
+    }
+  }
   advancePicture();
   return events;
 }
@@ -384,6 +395,10 @@ bool SimWorld::finished() const {
 }
 
 RunReport SimWorld::report() const {
+  if (pending_) {
+    throw std::logic_error("SimWorld::report: the measurement of tick " + std::to_string(pending_->tick) +
+                           " is pending (measure() first)");
+  }
   RunReport r;
   r.scenario = scenario_.name;
   r.scenario_source = scenario_.source;

@@ -288,6 +288,7 @@ int WorldApp::Impl::run(ShutdownSignal& shutdown) {
   }
   run_finished = true;
   publishStates();
+  sim.measure(); // the last step's metrics, if its frames went out first
   const RunReport report = this->report(std::chrono::duration<double>(Clock::now() - flight_start).count());
   publishStatus(swarmnet_msg_RUN_FINISHED, report.success);
   out.flush();

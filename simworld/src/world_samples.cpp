@@ -195,7 +195,9 @@ bool WorldApp::Impl::advanceTick() {
 
 std::string WorldApp::Impl::stepTick() {
   commands.onStep();
-  const std::vector<Hazard> hits = sim.step();
+  // Radio comms: the tick's frames go out before its metrics are taken (publishTick), so that the
+  // agents compute while the world measures.
+  const std::vector<Hazard> hits = sim.step(radioComms() ? SimWorld::Measure::Later : SimWorld::Measure::Now);
   out.hits(sim, hits);
   for (const auto& h : hits) {
     if (h.kind == Hazard::Kind::ThreatEntry) {
@@ -213,6 +215,7 @@ std::string WorldApp::Impl::stepTick() {
 }
 
 void WorldApp::Impl::publishStatus(swarmnet_msg_RunPhase phase, bool success) {
+  sim.measure(); // the status tells the tick's metrics
   out.status(sim, phase, success);
   status_dirty = false;
 }

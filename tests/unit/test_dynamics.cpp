@@ -575,6 +575,74 @@ TEST_CASE("SimWorld: per UAV and tick, what the safety filter did to the command
   CHECK(w.report().safety_filter.ticks_changed == 3); // as the marks: U1 twice, U3 once
 }
 
+TEST_CASE("SimWorld: a measurement left for later is the one taken at the step, whatever happens between", "[dynamics][timeline]") {
+  Scenario s;
+  s.world.dt = 0.1;
+  s.world.duration = 10.0;
+  s.world.collision_radius = 1.0;
+  s.world.target_radius = 3.0;
+  s.target = Vec2(8, 0);
+  s.behavior.max_speed = 10.0;
+  s.behavior.max_accel = 1000.0;
+  s.behavior.sense_radius = 5.0;
+  s.behavior.safety_margin = 1.0;
+  s.threats = {{Vec2(0, 0), 2.0}, {Vec2(4, 5), 1.5}}; // UAV 1 starts inside T1: leaving it
+  s.uavs = {Vec2(0, 0), Vec2(1, 2), Vec2(-3, 1), Vec2(2, -2)};
+  SimWorld now(s), later(s);
+  for (SimWorld* w : {&now, &later}) {
+    for (std::uint32_t id = 1; id <= 3; ++id) {
+      w->activate(id);
+    }
+  }
+  for (int k = 0; k < 30; ++k) {
+    for (SimWorld* w : {&now, &later}) {
+      for (std::uint32_t id = 1; id <= 3; ++id) {
+        w->setCommand(id, Vec2(40.0 - 10.0 * id, k % 4 == 0 ? 15.0 : -5.0 * id));
+      }
+      w->setCommand(4, Vec2(10, 10));
+    }
+    now.step(SimWorld::Measure::Now);
+    later.step(SimWorld::Measure::Later);
+    CHECK(later.measurePending());
+    // What the world does between a step and its measurement: a UAV joins, one is lost.
+    if (k == 5) {
+      now.activate(4);
+      later.activate(4);
+    }
+    if (k == 12) {
+      now.markLost(2);
+      later.markLost(2);
+    }
+    if (k == 20) {
+      CHECK_THROWS_WITH(later.report(), Catch::Contains("measurement of tick 21 is pending"));
+    }
+    if (k % 2 == 0) {
+      later.measure(); // else the next step takes it
+      CHECK_FALSE(later.measurePending());
+    }
+  }
+  later.measure();
+  const RunReport a = now.report();
+  const RunReport b = later.report();
+  REQUIRE(a.timeline.size() == 31);
+  REQUIRE(b.timeline.size() == a.timeline.size());
+  for (std::size_t k = 0; k < a.timeline.size(); ++k) {
+    INFO("tick " << k);
+    CHECK(b.timeline[k].t == a.timeline[k].t);
+    CHECK(b.timeline[k].active == a.timeline[k].active);
+    CHECK(b.timeline[k].arrived == a.timeline[k].arrived);
+    CHECK(b.timeline[k].order == a.timeline[k].order);
+    CHECK(b.timeline[k].min_separation == a.timeline[k].min_separation);
+    CHECK(b.timeline[k].min_clearance == a.timeline[k].min_clearance);
+  }
+  CHECK(a.timeline[3].active == 3);
+  CHECK(a.timeline[8].active == 4);  // U4 joined after step 6
+  CHECK(a.timeline[20].active == 3); // U2 lost after step 13
+  CHECK(b.min_threat_clearance == a.min_threat_clearance);
+  CHECK(b.min_separation == a.min_separation);
+  CHECK(b.order.mean() == a.order.mean());
+}
+
 TEST_CASE("SimWorld: the timeline has one sample per recorded tick, as computeMetrics of that tick", "[dynamics][timeline]") {
   Scenario s;
   s.world.dt = 0.1;

@@ -192,6 +192,8 @@ TEST_CASE("random swarms: finite metrics within their ranges", "[metrics]") {
     }
     const double sep = minSeparation(pos);
     CHECK((n < 2 ? std::isinf(sep) : std::isfinite(sep)));
+    CHECK(m.min_separation == sep); // from the grid's pairs (or all pairs when none is near): exact
+
   }
   // The generator covers both cases of the equivalence.
   CHECK(connected_seen > 20);

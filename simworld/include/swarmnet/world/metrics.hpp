@@ -8,11 +8,13 @@
 #include "swarmnet/scenario.hpp"
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace swarmnet::world {
 
-/// The four metrics of one instant. All are finite for finite input (never NaN).
+/// The four metrics of one instant, and the closest pair. All are finite for finite input (never
+/// NaN), but min_separation, which is +infinity for fewer than 2 UAVs.
 struct SwarmMetrics {
   /// [-] in [-1, 1]. Mean over UAVs that have at least one neighbour of the mean cosine between
   /// the UAV's velocity and each neighbour's velocity. A pair where either speed is below
@@ -27,6 +29,8 @@ struct SwarmMetrics {
   /// by N (K_N gives 1). 0 when N < 2. Exactly 0 when the graph is disconnected (the eigenvalue is
   /// not computed then), so connectivity > 0 if and only if union_ == 1 (for N >= 2).
   double connectivity = 0.0;
+  /// [m] smallest distance between two UAVs, as minSeparation(); +infinity when N < 2.
+  double min_separation = std::numeric_limits<double>::infinity();
 };
 
 /// [m/s] below this speed a velocity has no direction (its cosine with any other counts as 0).

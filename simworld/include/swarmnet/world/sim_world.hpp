@@ -63,7 +63,16 @@ class SimWorld {
   /// Hazards, the minimum separation and the threat clearance are checked continuously over the
   /// step (each UAV on its straight segment from the previous to the new position), not only at
   /// the tick instants; a hit's time is the tick at which it is reported (the end of the step).
-  std::vector<Hazard> step();
+  /// With Measure::Later the tick's swarm metrics and threat clearances (the timeline sample) are
+  /// left for measure(): the world app sends the tick's frames first and measures while the
+  /// agents compute. Everything the measurement needs is taken at the step (the flying UAVs, their
+  /// fixes, the threats over the step), so it is the same whenever it runs. A step, and report(),
+  /// with a measurement pending take it first.
+  enum class Measure { Now, Later };
+  std::vector<Hazard> step(Measure when = Measure::Now);
+  /// Takes the pending measurement of the last step, if any (a no-op otherwise).
+  void measure();
+  bool measurePending() const { return pending_.has_value(); }
 
   /// Every UAV still flying has arrived (and at least one flies), or none flies any more.
   bool finished() const;
@@ -95,12 +104,27 @@ class SimWorld {
 
   /// The report of the run so far (route, wall time, mode and faults are the caller's to fill).
   /// min_separation and min_threat_clearance are true minima over the run (see the members).
+  /// Throws std::logic_error with a measurement pending (measure() first).
   RunReport report() const;
 
  private:
-  /// Samples and metrics at this tick; threat clearance over the step just made. prev: [m] every
-  /// UAV's position at the previous tick (at tick 0 the current ones: a zero-length step).
-  void record(const std::vector<Vec2>& prev, const std::vector<ThreatSpan>& threats);
+  /// What a tick's measurement needs, taken at the tick: the flying UAVs and their segments of the
+  /// step, the threats over it.
+  struct Snapshot {
+    double t = 0.0;
+    std::uint64_t tick = 0;
+    std::uint32_t intervening = 0;
+    std::uint32_t arrived = 0;
+    std::vector<std::uint32_t> ids;
+    std::vector<Vec2> pos, vel, from; ///< [m], [m/s], [m] per flying UAV (from: before the step)
+    std::vector<ThreatSpan> threats;
+  };
+  /// The trajectory samples of this tick, and the snapshot of its measurement (nothing when no
+  /// UAV flies). prev: [m] every UAV's position at the previous tick (at tick 0 the current ones:
+  /// a zero-length step).
+  std::optional<Snapshot> record(const std::vector<Vec2>& prev, const std::vector<ThreatSpan>& threats);
+  /// Metrics at the snapshot's tick; threat clearance over its step: the timeline sample.
+  void measure(const Snapshot& s);
   /// The live threats over a step of dt from time(): each on its span from where it is now.
   std::vector<ThreatSpan> threatSpans(double dt) const;
   /// The picture moved to time(); threats that appeared are announced to the hazard monitor.
@@ -140,6 +164,7 @@ class SimWorld {
   MetricSeries order_, safety_, union_, connectivity_;
   std::vector<TimelineSample> timeline_;
   std::vector<TrajectorySample> samples_;
+  std::optional<Snapshot> pending_; ///< the last step's measurement, with Measure::Later
 };
 
 } // namespace swarmnet::world
