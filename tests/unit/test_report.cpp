@@ -52,8 +52,8 @@ RunReport sampleReport() {
   r.route.k = 0.5;
   r.route.mode = "safe";
   r.route.version = 1;
-  r.uavs.push_back({1, "arrived", true, 14.5, 220.0, 1, -1.0, ""});
-  r.uavs.push_back({2, "lost", false, -1.0, 80.0, 0, 6.0, "agent crashed (SIGSEGV)"});
+  r.uavs.push_back({1, "arrived", true, 14.5, 220.0, 1, -1.0, "", {}});
+  r.uavs.push_back({2, "lost", false, -1.0, 80.0, 0, 6.0, "agent crashed (SIGSEGV)", {}});
   r.hits.push_back({swarmnet::HitKind::ThreatEntry, 1, 1, 0.0, Vec2(-50.0, -80.0), 15.0});
   r.faults.push_back({swarmnet::FaultKind::Pause, 2, 5.0, -1.0, -1.0, "lost"});
   r.slots.push_back({2, 0x2a24e7b6fe7c3fc4ull, 0.8125, 4.25});
@@ -411,7 +411,7 @@ TEST_CASE("reportJson has every key with the right type", "[report]") {
 TEST_CASE("reportJson writes null for values that do not exist", "[report]") {
   RunReport r; // nothing measured, no route
   r.mission_time_s = std::numeric_limits<double>::quiet_NaN();
-  r.uavs.push_back({1, "active", false, -1.0, std::numeric_limits<double>::infinity(), 0, -1.0, ""});
+  r.uavs.push_back({1, "active", false, -1.0, std::numeric_limits<double>::infinity(), 0, -1.0, "", {}});
   const std::string text = reportJson(r);
   CHECK_FALSE(hasNonFiniteText(text));
   const json j = json::parse(text);
