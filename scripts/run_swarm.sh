@@ -314,6 +314,11 @@ cleanup() {
     wait "$p" 2>/dev/null
     note_end "$p" $?
   done
+  if [ -n "${world_tee:-}" ]; then
+    exec {world_log}>&- # the tee ends at its input's end, once every process holding it is gone
+    wait "$world_tee" 2>/dev/null
+    world_tee=
+  fi
   wait 2>/dev/null
 }
 interrupted() { echo "run_swarm.sh: interrupted, stopping every process" >&2; cleanup; exit 130; }
@@ -338,7 +343,12 @@ agent_nice=0
 planner_args=()
 [ -n "$cost" ] && planner_args+=(--cost "$cost")
 start_world() {
-  CYCLONEDDS_URI=$(uri world) "$bin/swarm-world" "${world_args[@]}" "${common[@]}" 2> >(tee "$out/logs/world.log" >&2) &
+  # The world's log goes to this terminal and to world.log through a tee of this shell (a process
+  # substitution of the world's own would outlive the launcher), which cleanup waits for: the
+  # launcher leaves no process behind, and the log's last lines are written before it exits.
+  exec {world_log}> >(tee "$out/logs/world.log" >&2)
+  world_tee=$!
+  CYCLONEDDS_URI=$(uri world) "$bin/swarm-world" "${world_args[@]}" "${common[@]}" 2>&"$world_log" {world_log}>&- &
   world=$!
   track "$world" world ""
   echo "$world" >"$out/pids/world.pid"
