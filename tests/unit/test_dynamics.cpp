@@ -575,16 +575,24 @@ TEST_CASE("SimWorld: per UAV and tick, what the safety filter did to the command
   CHECK(w.report().safety_filter.ticks_changed == 3); // as the marks: U1 twice, U3 once
 }
 
-TEST_CASE("SimWorld: a measurement left for later is the one taken at the step, whatever happens between", "[dynamics][timeline]") {
+namespace {
+/// Four UAVs at 10 m/s on a 10 s clock of 0.1 s ticks, the target at (target_x, 0): the timeline tests' field.
+Scenario timelineField(double target_x) {
   Scenario s;
   s.world.dt = 0.1;
   s.world.duration = 10.0;
   s.world.collision_radius = 1.0;
   s.world.target_radius = 3.0;
-  s.target = Vec2(8, 0);
+  s.target = Vec2(target_x, 0);
   s.behavior.max_speed = 10.0;
   s.behavior.max_accel = 1000.0;
   s.behavior.sense_radius = 5.0;
+  return s;
+}
+} // namespace
+
+TEST_CASE("SimWorld: a measurement left for later is the one taken at the step, whatever happens between", "[dynamics][timeline]") {
+  Scenario s = timelineField(8);
   s.behavior.safety_margin = 1.0;
   s.threats = {{Vec2(0, 0), 2.0}, {Vec2(4, 5), 1.5}}; // UAV 1 starts inside T1: leaving it
   s.uavs = {Vec2(0, 0), Vec2(1, 2), Vec2(-3, 1), Vec2(2, -2)};
@@ -644,15 +652,7 @@ TEST_CASE("SimWorld: a measurement left for later is the one taken at the step, 
 }
 
 TEST_CASE("SimWorld: the timeline has one sample per recorded tick, as computeMetrics of that tick", "[dynamics][timeline]") {
-  Scenario s;
-  s.world.dt = 0.1;
-  s.world.duration = 10.0;
-  s.world.collision_radius = 1.0;
-  s.world.target_radius = 3.0;
-  s.target = Vec2(6, 0);
-  s.behavior.max_speed = 10.0;
-  s.behavior.max_accel = 1000.0;
-  s.behavior.sense_radius = 5.0;
+  Scenario s = timelineField(6);
   s.threats = {{Vec2(5, 8), 2.0}, {Vec2(-4, -6), 1.5}};
   s.uavs = {Vec2(0, 0), Vec2(1, 2), Vec2(-3, 1), Vec2(9, -1)};
   SimWorld w(s);
