@@ -12,7 +12,17 @@ void Steering::start(const Scenario& mission) {
   filter_ = SafetyFilter();
   filter_.configure(mission.behavior, mission.world);
   collision_radius_ = mission.world.collision_radius;
-  max_speed_ = mission.behavior.max_speed;
+  max_accel_ = mission.behavior.max_accel;
+  dt_ = mission.world.dt;
+}
+
+double Steering::staleWidening(double age) const {
+  // The world integrates v_i = clamp(v_{i-1} + clamp(u, a_max) dt, v_max), p_i = p_{i-1} + v_i dt;
+  // the clamp onto the speed disc never moves v farther from v_0, so |v_i - v_0| <= i a_max dt.
+  // After L = age / dt ticks the position is off p_0 + L v_0 dt by at most a_max dt^2 L (L + 1) / 2
+  // = a_max age (age + dt) / 2, and over the next tick, which the filter predicts with v_0, by
+  // a_max age dt more.
+  return max_accel_ * age * (0.5 * age + 1.5 * dt_);
 }
 
 Steering::Command Steering::command(std::uint32_t id, const Kinematics& self, const std::vector<Neighbour>& neighbours) {
@@ -38,9 +48,9 @@ Steering::Command Steering::command(std::uint32_t id, const Kinematics& self, co
       continue;
     }
     SafetyFilter::Obstacle o;
-    o.position = n.position - n.velocity * n.age; // where it was heard
+    o.position = n.position; // dead-reckoned to the tick by the HeardTable: p + v age
     o.velocity = n.velocity;
-    o.radius = collision_radius_ + max_speed_ * n.age;
+    o.radius = collision_radius_ + staleWidening(n.age);
     o.shared = !n.obstacle;
     near_.push_back(o);
   }

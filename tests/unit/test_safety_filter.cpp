@@ -342,41 +342,75 @@ Scenario steeringMission(bool safety) {
 
 } // namespace
 
-TEST_CASE("steering: the filter after the behaviours, a stale neighbour widened by max_speed x its age", "[safety]") {
+TEST_CASE("steering: the filter after the behaviours, a stale neighbour widened by what its acceleration allows", "[safety]") {
   Steering on, off;
   on.start(steeringMission(true));
   off.start(steeringMission(false));
   CHECK(on.filtering());
   CHECK_FALSE(off.filtering());
-  // UAV 1 flies east at 3 m/s at a neighbour 5 m ahead, heard 0.25 s ago (dead-reckoned as the
-  // HeardTable does: heard at 5.5 m, moving west at 2 m/s). Stale: D = 1 + 0.5 + 8 x 0.25 = 3.5,
-  // s = 2, B = 2 - 25 / (4 a) > 0, the half-plane u.x <= 2.25 m/s^2 binds on the desired a_max east.
+  // 1 s (20 ticks) old: a_max age (age / 2 + 3 dt / 2) = 4 x 1 x (0.5 + 0.075) = 2.3 m.
+  CHECK(on.staleWidening(1.0) == Approx(2.3).epsilon(1e-12));
+  CHECK(on.staleWidening(0.0) == 0.0);
+  // UAV 1 flies east at 3 m/s at a neighbour 5 m ahead, heard 1 s ago (dead-reckoned as the
+  // HeardTable does: moving west at 2 m/s). Stale: D = 1 + 0.5 + 2.3 = 3.8, s = 1.2, B = 1.2 - 25 / (4 a)
+  // < 0: the half-plane that keeps B from getting worse binds on the desired a_max east.
   // Fresh: s = 3.5, nothing binds.
   const Kinematics self{Vec2(0, 0), Vec2(3, 0)};
   Neighbour stale{2, Vec2(5.0, 0), Vec2(-2, 0)};
-  stale.age = 0.25;
+  stale.age = 1.0;
   const auto a = on.command(1, self, {stale});
   const auto b = off.command(1, self, {stale});
   CHECK(b.acceleration == b.desired); // off: the behaviours' command, bit for bit
   CHECK(b.safety.change == 0.0);
   CHECK(a.desired == b.desired);      // the same behaviours underneath
-  // On: the filter's answer for the neighbour where it was heard, its collision radius + max_speed x age.
+  // On: the filter's answer for the neighbour at its dead-reckoned place, its collision radius widened.
   SafetyFilter f;
   f.configure(steeringMission(true).behavior, steeringMission(true).world);
   SafetyFilter::Obstacle o;
-  o.position = Vec2(5.5, 0);
+  o.position = Vec2(5.0, 0);
   o.velocity = Vec2(-2, 0);
-  o.radius = 1.0 + kVmax * 0.25;
+  o.radius = 1.0 + 2.3;
   o.shared = true;
   const auto want = f.filter(a.desired, self.position, self.velocity, {o});
   REQUIRE(want.changed);
-  CHECK(a.acceleration.x() == Approx(want.acceleration.x()).margin(1e-12));
-  CHECK(a.acceleration.y() == Approx(want.acceleration.y()).margin(1e-12));
-  CHECK(a.safety.change == Approx((want.acceleration - a.desired).norm()).margin(1e-12));
+  CHECK(a.acceleration.x() == Approx(want.acceleration.x()).margin(1e-9));
+  CHECK(a.acceleration.y() == Approx(want.acceleration.y()).margin(1e-9));
+  CHECK(a.safety.change == Approx((want.acceleration - a.desired).norm()).margin(1e-9));
   // The same neighbour fresh (age 0, at the same dead-reckoned place) leaves more room.
   Neighbour fresh{2, Vec2(5.0, 0), Vec2(-2, 0)};
   const auto c = on.command(1, self, {fresh});
   CHECK(c.acceleration.x() > a.acceleration.x() + 1.0);
+}
+
+TEST_CASE("steering: a stale state's widening bounds where the world's integrator can have taken it", "[safety]") {
+  // Random commands within a_max, from random starts within v_max, flown by the world's own step:
+  // after L ticks and one more, the airframe is never farther from the dead-reckoned line
+  // p_0 + (L + 1) v_0 dt than the widening plus the next tick's own a_max dt^2 (what the filter's
+  // pair split covers for a fresh neighbour too).
+  Steering s;
+  s.start(steeringMission(true));
+  const world::Limits limits{kVmax, kAmax};
+  std::mt19937_64 rng(24);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double worst = 0.0; // the largest share of the bound used
+  for (int trial = 0; trial < 2000; ++trial) {
+    world::Body b;
+    b.position = Vec2(10 * unit(rng), 10 * unit(rng));
+    b.velocity = Vec2(unit(rng), unit(rng)).normalized() * (kVmax * std::abs(unit(rng)));
+    const Vec2 p0 = b.position, v0 = b.velocity;
+    const int ticks = 1 + static_cast<int>(std::abs(unit(rng)) * 12);
+    const bool extreme = trial % 2 == 0; // full a_max the same way, or random
+    const Vec2 push = Vec2(unit(rng), unit(rng)).normalized() * kAmax;
+    for (int k = 0; k <= ticks; ++k) { // L = ticks, then the next tick
+      b = world::step(b, extreme ? push : Vec2(unit(rng), unit(rng)) * kAmax, kDt, limits);
+    }
+    const double off = (b.position - (p0 + v0 * ((ticks + 1) * kDt))).norm();
+    const double bound = s.staleWidening(ticks * kDt) + kAmax * kDt * kDt;
+    INFO("trial " << trial << ", " << ticks << " ticks");
+    REQUIRE(off <= bound + 1e-9);
+    worst = std::max(worst, off / bound);
+  }
+  CHECK(worst > 0.9); // the bound is nearly reached: it is not slack
 }
 
 TEST_CASE("steering: a moving threat of the picture is filtered with its track's velocity", "[safety]") {
