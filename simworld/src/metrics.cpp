@@ -85,7 +85,7 @@ Near candidates(const std::vector<Vec2>& pos, double within) {
   for (const auto& pr : pairs) {
     out.neighbours[fill[pr.i]++] = pr.j;
     out.neighbours[fill[pr.j]++] = pr.i;
-    out.closest = std::min(out.closest, (pos[pr.i] - pos[pr.j]).norm());
+    out.closest = std::min(out.closest, pr.approach.distance); // a static pair's: its distance
   }
   return out;
 }

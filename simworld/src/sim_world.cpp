@@ -316,9 +316,8 @@ std::vector<Hazard> SimWorld::step(Measure when) {
   }
   const double dt = scenario_.world.dt;
   if (tick_ == 0 && samples_.empty()) {
-    if (auto s = record(prev, threatSpans(0.0))) { // tick 0: a zero-length step
-      measure(*s);
-    }
+    pending_ = record(prev, threatSpans(0.0)); // tick 0: a zero-length step
+    measure();
   }
   const std::vector<ThreatSpan> threats = threatSpans(dt); // the threats over this step
   intervening_ = 0;
@@ -369,12 +368,9 @@ std::vector<Hazard> SimWorld::step(Measure when) {
       ++collisions_;
     }
   }
-  if (auto s = record(prev, threats)) {
-    if (when == Measure::Now) {
-      measure(*s);
-    } else {
-      pending_ = std::move(s);
-    }
+  pending_ = record(prev, threats);
+  if (when == Measure::Now) {
+    measure();
   }
   advancePicture();
   return events;

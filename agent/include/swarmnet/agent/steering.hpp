@@ -8,8 +8,8 @@
 // tracks' velocities) grown by behavior.safety_threat_margin, and every neighbour heard at the
 // collision radius + behavior.safety_uav_margin, at its dead-reckoned position (HeardTable: p + v
 // age, for its latency and held states), widened by how far its bounded acceleration can have taken
-// it off that line: max_accel age (age / 2 + 3 dt / 2) (staleWidening). A flying neighbour shares each pair's constraint (half each); a
-// silent airframe is all this UAV's. With behavior.safety false the command is the behaviours'.
+// it off that line: max_accel age (age / 2 + 3 dt / 2) (staleWidening). A flying neighbour shares
+// each pair's constraint (half each); a silent airframe is all this UAV's. With behavior.safety false the command is the behaviours'.
 #include "swarmnet/agent/behaviors.hpp"
 #include "swarmnet/agent/safety_filter.hpp"
 #include "swarmnet/safety_note.hpp"

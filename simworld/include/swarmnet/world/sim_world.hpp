@@ -66,8 +66,8 @@ class SimWorld {
   /// With Measure::Later the tick's swarm metrics and threat clearances (the timeline sample) are
   /// left for measure(): the world app sends the tick's frames first and measures while the
   /// agents compute. Everything the measurement needs is taken at the step (the flying UAVs, their
-  /// fixes, the threats over the step), so it is the same whenever it runs. A step, and report(),
-  /// with a measurement pending take it first.
+  /// fixes, the threats over the step), so it is the same whenever it runs. A step with a
+  /// measurement pending takes it first; report() refuses one.
   enum class Measure { Now, Later };
   std::vector<Hazard> step(Measure when = Measure::Now);
   /// Takes the pending measurement of the last step, if any (a no-op otherwise).
